@@ -1,0 +1,378 @@
+//! A bridge file: the beam, its damping, optional tuning of EI to a measured first frequency,
+//! and measured modal data for model updating. [`Bridge`] is the checked, assembled result that
+//! the dynamic models consume.
+
+#![allow(non_snake_case)]
+
+use crate::damping::Damping;
+use crate::error::{BeamError, invalid, positive};
+use crate::modal::Modes;
+use crate::model::CondensedBeam;
+use crate::spec::{BeamSpec, Mesh, Support};
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+/// Measured modal data of the bridge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Measured {
+    /// Measured vertical natural frequencies, lowest first [Hz].
+    #[serde(default)]
+    pub frequencies_hz: Vec<f64>,
+    /// Measured damping ratios of those modes [-] (information; damping is set in `[damping]`).
+    #[serde(default)]
+    pub damping_ratios: Vec<f64>,
+}
+
+/// What is done to the model before use.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Tuning {
+    /// When set, all flexural rigidities are scaled so that the first natural frequency of the
+    /// condensed model is exactly this [Hz].
+    pub first_frequency_hz: Option<f64>,
+}
+
+/// A bridge file (TOML): `name`, `[beam]`, `[damping]`, `[tuning]`, `[measured]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BridgeSpec {
+    /// A name for reports.
+    #[serde(default)]
+    pub name: String,
+    /// The beam.
+    pub beam: BeamSpec,
+    /// The damping (default: none).
+    #[serde(default = "no_damping")]
+    pub damping: Damping,
+    /// Tuning applied before use.
+    #[serde(default)]
+    pub tuning: Tuning,
+    /// Measured modal data, for `--update`.
+    #[serde(default)]
+    pub measured: Measured,
+}
+
+fn no_damping() -> Damping {
+    Damping::None
+}
+
+/// The checked, assembled and condensed bridge: M_B, C_B, K_B, modes and the contact rows.
+#[derive(Debug, Clone)]
+pub struct Bridge {
+    /// The specification it was built from, after tuning (EI as used).
+    pub spec: BridgeSpec,
+    /// The factor the tuning applied to every flexural rigidity (1 without tuning).
+    pub flexural_rigidity_factor: f64,
+    /// The condensed beam (M_B, K_B, interpolation).
+    pub beam: CondensedBeam,
+    /// Its modes.
+    pub modes: Modes,
+    /// Condensed damping matrix C_B [N·s/m].
+    pub damping: Mat<f64>,
+}
+
+impl BridgeSpec {
+    /// The test beam of the paper (Section "Experimental Setup"): a W30x132 A992 steel beam,
+    /// E = 200 GPa, bending about its weak axis (I_y = 196 in⁴ = 8.158e-5 m⁴: the weak axis gives
+    /// 2.11 Hz against the measured 2.15 Hz, the strong axis about 11.5 Hz), mass per length
+    /// 29.4 kN / g / 15.24 m, simply supported over 14.64 m, meshed at the 0.7 m step length
+    /// (21 elements, 20 vertical DOFs), consistent mass. EI is tuned to the measured first
+    /// frequency 2.15 Hz; modal damping 0.28 %, 0.48 %, 0.31 %.
+    pub fn paper_beam() -> BridgeSpec {
+        const INCH_M: f64 = 0.0254;
+        let ei = 200e9 * 196.0 * INCH_M.powi(4);
+        let mass = 29.4e3 / 9.80665 / 15.24;
+        BridgeSpec {
+            name: "paper-beam: W30x132 simply supported, 14.64 m".into(),
+            beam: BeamSpec::simply_supported(14.64, ei, mass, Mesh::NodeSpacingM(0.7)),
+            damping: Damping::Modal {
+                ratios: vec![0.0028, 0.0048, 0.0031],
+            },
+            tuning: Tuning {
+                first_frequency_hz: Some(2.15),
+            },
+            measured: Measured {
+                frequencies_hz: vec![2.15, 8.31, 18.12],
+                damping_ratios: vec![0.0028, 0.0048, 0.0031],
+            },
+        }
+    }
+
+    /// Checks, assembles, tunes and condenses.
+    pub fn build(&self) -> Result<Bridge, BeamError> {
+        self.damping.validate()?;
+        let mut spec = self.clone();
+        let mut factor = 1.0;
+        if let Some(target) = self.tuning.first_frequency_hz {
+            positive("tuning.first_frequency_hz", target)?;
+            // With rigid supports f ∝ √EI and one step is exact; elastic supports need a few.
+            for _ in 0..100 {
+                let f1 = first_frequency_hz(&spec.beam)?;
+                let step = (target / f1).powi(2);
+                factor *= step;
+                spec.beam = scale_flexural_rigidity(&self.beam, factor);
+                if (step - 1.0).abs() < 1e-13 {
+                    break;
+                }
+            }
+        }
+        let beam = CondensedBeam::new(&spec.beam.build()?)?;
+        let modes = Modes::of(&beam)?;
+        let damping = spec.damping.matrix(&beam, &modes)?;
+        Ok(Bridge {
+            spec,
+            flexural_rigidity_factor: factor,
+            beam,
+            modes,
+            damping,
+        })
+    }
+}
+
+fn first_frequency_hz(beam: &BeamSpec) -> Result<f64, BeamError> {
+    let condensed = CondensedBeam::new(&beam.build()?)?;
+    Ok(Modes::of(&condensed)?.frequencies_hz()[0])
+}
+
+/// The beam with every flexural rigidity multiplied by `factor`.
+pub fn scale_flexural_rigidity(beam: &BeamSpec, factor: f64) -> BeamSpec {
+    let mut out = beam.clone();
+    out.flexural_rigidity_n_m2 *= factor;
+    for s in &mut out.segments {
+        if let Some(ei) = s.flexural_rigidity_n_m2.as_mut() {
+            *ei *= factor;
+        }
+    }
+    out
+}
+
+impl Bridge {
+    /// Number of condensed DOFs.
+    pub fn dofs(&self) -> usize {
+        self.beam.dofs()
+    }
+    /// Damping ratio of each mode, as built.
+    pub fn damping_ratios(&self) -> Vec<f64> {
+        (0..self.modes.len())
+            .map(|j| self.spec.damping.ratio_of_mode(j, self.modes.omega[j]))
+            .collect()
+    }
+    /// Midpoint of the first span [m] (the default response point).
+    pub fn midspan_m(&self) -> f64 {
+        self.spec.beam.overhang_left_m + 0.5 * self.spec.beam.spans_m[0]
+    }
+}
+
+/// A parameter that model updating may fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UpdateParameter {
+    /// A factor on every flexural rigidity [-].
+    FlexuralRigidityFactor,
+    /// All supports become vertical springs of one stiffness [N/m] (rotation free).
+    SupportVerticalStiffness,
+    /// Both overhangs get one length [m].
+    OverhangLength,
+}
+
+impl UpdateParameter {
+    /// Name with unit, for reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            UpdateParameter::FlexuralRigidityFactor => "flexural_rigidity_factor",
+            UpdateParameter::SupportVerticalStiffness => "support_vertical_stiffness_n_per_m",
+            UpdateParameter::OverhangLength => "overhang_length_m",
+        }
+    }
+}
+
+/// One fitted parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FittedParameter {
+    /// Name with unit.
+    pub name: String,
+    /// Starting value.
+    pub initial: f64,
+    /// Fitted value.
+    pub fitted: f64,
+}
+
+/// The result of fitting parameters to measured frequencies.
+#[derive(Debug, Clone, Serialize)]
+pub struct UpdateReport {
+    /// Parameters, starting and fitted.
+    pub parameters: Vec<FittedParameter>,
+    /// Measured frequencies [Hz].
+    pub measured_frequencies_hz: Vec<f64>,
+    /// Model frequencies after updating [Hz].
+    pub model_frequencies_hz: Vec<f64>,
+    /// Relative residuals (model − measured)/measured [-].
+    pub relative_residuals: Vec<f64>,
+    /// Why the optimiser stopped.
+    pub termination: String,
+    /// The updated bridge file (tuning removed: the fitted values stand).
+    #[serde(skip)]
+    pub spec: BridgeSpec,
+}
+
+struct UpdateProblem {
+    base: BridgeSpec,
+    parameters: Vec<UpdateParameter>,
+    measured: Vec<f64>,
+    /// Parameters in the optimiser's space: log of each physical value.
+    log_params: nalgebra::DVector<f64>,
+}
+
+impl UpdateProblem {
+    fn spec_for(&self, log_params: &nalgebra::DVector<f64>) -> BridgeSpec {
+        let mut spec = self.base.clone();
+        spec.tuning.first_frequency_hz = None;
+        for (p, lv) in self.parameters.iter().zip(log_params.iter()) {
+            let v = lv.exp();
+            match p {
+                UpdateParameter::FlexuralRigidityFactor => {
+                    spec.beam = scale_flexural_rigidity(&spec.beam, v);
+                }
+                UpdateParameter::SupportVerticalStiffness => {
+                    for s in &mut spec.beam.supports {
+                        *s = Support::VerticalSpring {
+                            stiffness_n_per_m: v,
+                        };
+                    }
+                }
+                UpdateParameter::OverhangLength => {
+                    spec.beam.overhang_left_m = v;
+                    spec.beam.overhang_right_m = v;
+                }
+            }
+        }
+        spec
+    }
+
+    fn frequencies(&self, log_params: &nalgebra::DVector<f64>) -> Option<Vec<f64>> {
+        let spec = self.spec_for(log_params);
+        let beam = CondensedBeam::new(&spec.beam.build().ok()?).ok()?;
+        Some(Modes::of(&beam).ok()?.frequencies_hz())
+    }
+
+    fn residuals_at(&self, log_params: &nalgebra::DVector<f64>) -> Option<nalgebra::DVector<f64>> {
+        let f = self.frequencies(log_params)?;
+        if f.len() < self.measured.len() {
+            return None;
+        }
+        Some(nalgebra::DVector::from_iterator(
+            self.measured.len(),
+            self.measured.iter().zip(&f).map(|(m, f)| (f - m) / m),
+        ))
+    }
+}
+
+impl levenberg_marquardt::LeastSquaresProblem<f64, nalgebra::Dyn, nalgebra::Dyn> for UpdateProblem {
+    type ResidualStorage = nalgebra::storage::Owned<f64, nalgebra::Dyn>;
+    type JacobianStorage = nalgebra::storage::Owned<f64, nalgebra::Dyn, nalgebra::Dyn>;
+    type ParameterStorage = nalgebra::storage::Owned<f64, nalgebra::Dyn>;
+
+    fn set_params(&mut self, x: &nalgebra::DVector<f64>) {
+        self.log_params.copy_from(x);
+    }
+    fn params(&self) -> nalgebra::DVector<f64> {
+        self.log_params.clone()
+    }
+    fn residuals(&self) -> Option<nalgebra::DVector<f64>> {
+        self.residuals_at(&self.log_params)
+    }
+    fn jacobian(&self) -> Option<nalgebra::DMatrix<f64>> {
+        // Central differences in log space.
+        let h = 1e-6;
+        let (m, n) = (self.measured.len(), self.log_params.len());
+        let mut J = nalgebra::DMatrix::zeros(m, n);
+        for j in 0..n {
+            let mut plus = self.log_params.clone();
+            let mut minus = self.log_params.clone();
+            plus[j] += h;
+            minus[j] -= h;
+            let d = (self.residuals_at(&plus)? - self.residuals_at(&minus)?) / (2.0 * h);
+            J.set_column(j, &d);
+        }
+        Some(J)
+    }
+}
+
+/// Fits `parameters` so that the lowest model frequencies match `measured.frequencies_hz` in the
+/// least-squares sense of relative error (Levenberg-Marquardt in log space, so every parameter
+/// stays positive). Starts from the bridge as specified (after tuning), with support springs
+/// starting at 100 × the beam's k = 48 EI/L³ and overhangs at 1 % of the first span.
+pub fn update(
+    spec: &BridgeSpec,
+    parameters: &[UpdateParameter],
+) -> Result<UpdateReport, BeamError> {
+    let measured = spec.measured.frequencies_hz.clone();
+    if measured.is_empty() {
+        return Err(invalid(
+            "measured.frequencies_hz",
+            "[]",
+            "give the measured frequencies to update against",
+        ));
+    }
+    for (i, f) in measured.iter().enumerate() {
+        positive(&format!("measured.frequencies_hz[{i}]"), *f)?;
+    }
+    if parameters.is_empty() || parameters.len() > measured.len() {
+        return Err(invalid(
+            "parameters",
+            parameters.len(),
+            &format!(
+                "fit between 1 and {} parameters (the number of measured frequencies)",
+                measured.len()
+            ),
+        ));
+    }
+    let tuned = spec.build()?;
+    let base = BridgeSpec {
+        beam: tuned.spec.beam.clone(),
+        ..spec.clone()
+    };
+    let span = spec.beam.spans_m[0];
+    let ei = base.beam.flexural_rigidity_n_m2;
+    let initial: Vec<f64> = parameters
+        .iter()
+        .map(|p| match p {
+            UpdateParameter::FlexuralRigidityFactor => 1.0,
+            UpdateParameter::SupportVerticalStiffness => 100.0 * 48.0 * ei / span.powi(3),
+            UpdateParameter::OverhangLength => spec.beam.overhang_left_m.max(0.01 * span),
+        })
+        .collect();
+    let problem = UpdateProblem {
+        base,
+        parameters: parameters.to_vec(),
+        measured: measured.clone(),
+        log_params: nalgebra::DVector::from_iterator(initial.len(), initial.iter().map(|v| v.ln())),
+    };
+    let (problem, report) = levenberg_marquardt::LevenbergMarquardt::new()
+        .with_tol(1e-12)
+        .minimize(problem);
+    let fitted: Vec<f64> = problem.log_params.iter().map(|v| v.exp()).collect();
+    let frequencies = problem
+        .frequencies(&problem.log_params)
+        .ok_or_else(|| BeamError::Numerical("the fitted model could not be built".into()))?;
+    let residuals = problem
+        .residuals_at(&problem.log_params)
+        .ok_or_else(|| BeamError::Numerical("the fitted model could not be built".into()))?;
+    Ok(UpdateReport {
+        parameters: parameters
+            .iter()
+            .zip(initial.iter().zip(&fitted))
+            .map(|(p, (i, f))| FittedParameter {
+                name: p.name().into(),
+                initial: *i,
+                fitted: *f,
+            })
+            .collect(),
+        model_frequencies_hz: frequencies[..measured.len()].to_vec(),
+        measured_frequencies_hz: measured,
+        relative_residuals: residuals.iter().copied().collect(),
+        termination: format!("{:?}", report.termination),
+        spec: problem.spec_for(&problem.log_params),
+    })
+}

@@ -1,0 +1,133 @@
+//! Proportional damping of the condensed beam.
+//!
+//! * Rayleigh: `C = a₀ M + a₁ K` with `ζ(ω) = a₀/(2ω) + a₁ω/2` through two (ω, ζ) pairs.
+//! * Modal: `C = M Φ diag(2 ζⱼ ωⱼ) Φᵀ M` with M-orthonormal `Φ`, so that `Φᵀ C Φ =
+//!   diag(2 ζⱼ ωⱼ)` and every mode has exactly its ratio; the last ratio given applies to all
+//!   higher modes.
+
+#![allow(non_snake_case)]
+
+use crate::error::{BeamError, invalid, non_negative, positive};
+use crate::modal::Modes;
+use crate::model::CondensedBeam;
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// How the damping matrix is built.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Damping {
+    /// No damping.
+    None,
+    /// Rayleigh damping through two (frequency, ratio) pairs.
+    Rayleigh {
+        /// The two frequencies [Hz].
+        frequencies_hz: [f64; 2],
+        /// The damping ratios at those frequencies [-].
+        ratios: [f64; 2],
+    },
+    /// Modal damping: one ratio per mode, lowest first; the last applies to all higher modes.
+    Modal {
+        /// Damping ratios [-].
+        ratios: Vec<f64>,
+    },
+}
+
+impl Damping {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), BeamError> {
+        match self {
+            Damping::None => Ok(()),
+            Damping::Rayleigh {
+                frequencies_hz,
+                ratios,
+            } => {
+                positive("damping.frequencies_hz[0]", frequencies_hz[0])?;
+                positive("damping.frequencies_hz[1]", frequencies_hz[1])?;
+                if (frequencies_hz[0] - frequencies_hz[1]).abs() <= 1e-9 * frequencies_hz[0] {
+                    return Err(invalid(
+                        "damping.frequencies_hz",
+                        format!("{frequencies_hz:?}"),
+                        "the two frequencies must differ",
+                    ));
+                }
+                for (i, z) in ratios.iter().enumerate() {
+                    ratio(&format!("damping.ratios[{i}]"), *z)?;
+                }
+                Ok(())
+            }
+            Damping::Modal { ratios } => {
+                if ratios.is_empty() {
+                    return Err(invalid("damping.ratios", "[]", "give at least one ratio"));
+                }
+                for (i, z) in ratios.iter().enumerate() {
+                    ratio(&format!("damping.ratios[{i}]"), *z)?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Rayleigh coefficients `(a₀ [1/s], a₁ [s])` from two (f, ζ) pairs.
+    pub fn rayleigh_coefficients(frequencies_hz: [f64; 2], ratios: [f64; 2]) -> (f64, f64) {
+        let (w1, w2) = (2.0 * PI * frequencies_hz[0], 2.0 * PI * frequencies_hz[1]);
+        let (z1, z2) = (ratios[0], ratios[1]);
+        // ζᵢ = a₀/(2ωᵢ) + a₁ωᵢ/2 for i = 1, 2, solved for a₀, a₁.
+        let a1 = 2.0 * (z2 * w2 - z1 * w1) / (w2 * w2 - w1 * w1);
+        let a0 = 2.0 * z1 * w1 - a1 * w1 * w1;
+        (a0, a1)
+    }
+
+    /// Damping ratio of mode `j` (0-based) at circular frequency ω [rad/s].
+    pub fn ratio_of_mode(&self, j: usize, omega: f64) -> f64 {
+        match self {
+            Damping::None => 0.0,
+            Damping::Rayleigh {
+                frequencies_hz,
+                ratios,
+            } => {
+                let (a0, a1) = Self::rayleigh_coefficients(*frequencies_hz, *ratios);
+                a0 / (2.0 * omega) + a1 * omega / 2.0
+            }
+            Damping::Modal { ratios } => ratios[j.min(ratios.len() - 1)],
+        }
+    }
+
+    /// The damping matrix C_B [N·s/m] of a condensed beam with its modes.
+    pub fn matrix(&self, beam: &CondensedBeam, modes: &Modes) -> Result<Mat<f64>, BeamError> {
+        self.validate()?;
+        let n = beam.dofs();
+        let (M, K) = (&beam.mass, &beam.stiffness);
+        Ok(match self {
+            Damping::None => Mat::zeros(n, n),
+            Damping::Rayleigh {
+                frequencies_hz,
+                ratios,
+            } => {
+                let (a0, a1) = Self::rayleigh_coefficients(*frequencies_hz, *ratios);
+                Mat::from_fn(n, n, |i, j| a0 * M[(i, j)] + a1 * K[(i, j)])
+            }
+            Damping::Modal { .. } => {
+                let MPhi = M * &modes.shapes;
+                let mut scaled = MPhi.clone();
+                for j in 0..n {
+                    let c = 2.0 * self.ratio_of_mode(j, modes.omega[j]) * modes.omega[j];
+                    for i in 0..n {
+                        scaled[(i, j)] *= c;
+                    }
+                }
+                let C = &scaled * MPhi.transpose();
+                Mat::from_fn(n, n, |i, j| 0.5 * (C[(i, j)] + C[(j, i)]))
+            }
+        })
+    }
+}
+
+fn ratio(key: &str, z: f64) -> Result<f64, BeamError> {
+    non_negative(key, z)?;
+    if z >= 1.0 {
+        return Err(invalid(key, z, "a damping ratio must lie in [0, 1)"));
+    }
+    Ok(z)
+}

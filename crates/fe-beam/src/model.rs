@@ -1,0 +1,303 @@
+//! Assembly of the full model and its static (Guyan) condensation onto the vertical DOFs.
+//!
+//! Full DOF order: node by node from x = 0, `[vᵢ, θᵢ]` per node, with the rigidly restrained
+//! DOFs removed. Condensed DOF order: the free vertical DOFs, node by node from x = 0.
+//!
+//! With the full free DOFs split into vertical `v` and rotational `θ`, the condensation (Eq. 1
+//! of the paper) is
+//!
+//! ```text
+//! θ = R y,            R  = −K_θθ⁻¹ K_θv        (recovery matrix)
+//! K_B = K_vv + K_vθ R,   M_B = Tᵀ M T,  T = [I; R]
+//! ```
+//!
+//! which is exact for static loads applied at the vertical DOFs.
+
+#![allow(non_snake_case)]
+
+use crate::element;
+use crate::error::BeamError;
+use crate::spec::{Beam, MassMatrix};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+
+/// Which displacement a full-model DOF is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DofKind {
+    /// Vertical displacement [m], up positive.
+    Vertical,
+    /// Rotation [rad], counter-clockwise (θ = dv/dx).
+    Rotation,
+}
+
+/// One DOF of the full model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dof {
+    /// Node index.
+    pub node: usize,
+    /// Vertical or rotational.
+    pub kind: DofKind,
+}
+
+/// The assembled full model over its free DOFs (rigid restraints removed, springs included).
+#[derive(Debug, Clone)]
+pub struct FullModel {
+    /// The meshed beam.
+    pub beam: Beam,
+    /// The free DOFs, in order.
+    pub dofs: Vec<Dof>,
+    /// Stiffness matrix [N/m, N, N·m per rad].
+    pub stiffness: Mat<f64>,
+    /// Mass matrix [kg, kg·m, kg·m²].
+    pub mass: Mat<f64>,
+}
+
+impl FullModel {
+    /// Assembles the element matrices, springs and point masses.
+    pub fn assemble(beam: &Beam) -> FullModel {
+        let nodes = beam.node_positions_m.len();
+        let mut fixed = vec![false; 2 * nodes];
+        for (node, s) in &beam.supports {
+            fixed[2 * node] |= s.fixes_displacement();
+            fixed[2 * node + 1] |= s.fixes_rotation();
+        }
+        let mut index = vec![usize::MAX; 2 * nodes];
+        let mut dofs = Vec::new();
+        for g in 0..2 * nodes {
+            if !fixed[g] {
+                index[g] = dofs.len();
+                dofs.push(Dof {
+                    node: g / 2,
+                    kind: if g % 2 == 0 {
+                        DofKind::Vertical
+                    } else {
+                        DofKind::Rotation
+                    },
+                });
+            }
+        }
+        let n = dofs.len();
+        let mut K = Mat::<f64>::zeros(n, n);
+        let mut M = Mat::<f64>::zeros(n, n);
+        for e in 0..nodes - 1 {
+            let h = beam.node_positions_m[e + 1] - beam.node_positions_m[e];
+            let ke = element::stiffness(beam.element_flexural_rigidity_n_m2[e], h);
+            let m = beam.element_mass_per_length_kg_per_m[e];
+            let me = match beam.spec.mass_matrix {
+                MassMatrix::Consistent => element::consistent_mass(m, h),
+                MassMatrix::Lumped => element::lumped_mass(m, h),
+            };
+            let g = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3];
+            for a in 0..4 {
+                for b in 0..4 {
+                    let (i, j) = (index[g[a]], index[g[b]]);
+                    if i != usize::MAX && j != usize::MAX {
+                        K[(i, j)] += ke[a][b];
+                        M[(i, j)] += me[a][b];
+                    }
+                }
+            }
+        }
+        for (node, s) in &beam.supports {
+            if let Some(&i) = Some(&index[2 * node]).filter(|&&i| i != usize::MAX) {
+                K[(i, i)] += s.vertical_stiffness();
+            }
+            if let Some(&i) = Some(&index[2 * node + 1]).filter(|&&i| i != usize::MAX) {
+                K[(i, i)] += s.rotational_stiffness();
+            }
+        }
+        for &(node, mass) in &beam.point_masses {
+            let i = index[2 * node];
+            if i != usize::MAX {
+                M[(i, i)] += mass;
+            }
+        }
+        FullModel {
+            beam: beam.clone(),
+            dofs,
+            stiffness: K,
+            mass: M,
+        }
+    }
+
+    /// Work-equivalent load vector of a uniform load `q` [N/m] (up positive) over the deck.
+    pub fn uniform_load(&self, q_n_per_m: f64) -> Vec<f64> {
+        let x = &self.beam.node_positions_m;
+        let mut by_global = vec![0.0; 2 * x.len()];
+        for e in 0..x.len() - 1 {
+            let fe = element::uniform_load(q_n_per_m, x[e + 1] - x[e]);
+            for a in 0..4 {
+                by_global[2 * e + a] += fe[a];
+            }
+        }
+        self.dofs
+            .iter()
+            .map(|d| by_global[2 * d.node + usize::from(d.kind == DofKind::Rotation)])
+            .collect()
+    }
+
+    /// Solves K u = f on the full model.
+    pub fn solve_static(&self, load: &[f64]) -> Result<Vec<f64>, BeamError> {
+        let llt = self
+            .stiffness
+            .llt(Side::Lower)
+            .map_err(|e| BeamError::Numerical(format!("stiffness not positive definite: {e:?}")))?;
+        let f = Mat::from_fn(load.len(), 1, |i, _| load[i]);
+        let u = llt.solve(&f);
+        Ok((0..load.len()).map(|i| u[(i, 0)]).collect())
+    }
+}
+
+/// The bridge substructure of the paper: the beam condensed onto its free vertical DOFs.
+#[derive(Debug, Clone)]
+pub struct CondensedBeam {
+    /// The meshed beam.
+    pub beam: Beam,
+    /// Node index of each condensed DOF.
+    pub dof_nodes: Vec<usize>,
+    /// Position of each condensed DOF [m].
+    pub dof_positions_m: Vec<f64>,
+    /// Condensed mass matrix M_B [kg].
+    pub mass: Mat<f64>,
+    /// Condensed stiffness matrix K_B [N/m].
+    pub stiffness: Mat<f64>,
+    /// Recovery matrix R: free rotations [rad] = R · y.
+    pub recovery: Mat<f64>,
+    /// Row of R for each node's rotation (`None` where the rotation is fixed).
+    pub rotation_row: Vec<Option<usize>>,
+    /// Condensed DOF of each node's vertical displacement (`None` where it is fixed).
+    pub vertical_dof: Vec<Option<usize>>,
+}
+
+impl CondensedBeam {
+    /// Assembles and condenses a beam.
+    pub fn new(beam: &Beam) -> Result<CondensedBeam, BeamError> {
+        FullModel::assemble(beam).condense()
+    }
+
+    /// Number of condensed (vertical) DOFs.
+    pub fn dofs(&self) -> usize {
+        self.dof_nodes.len()
+    }
+
+    /// Deck length [m].
+    pub fn deck_length_m(&self) -> f64 {
+        *self.beam.node_positions_m.last().expect("nodes")
+    }
+
+    /// The row vector `r(x)` with `v(x) = r(x) · y`: Hermite interpolation of the element under
+    /// `x` with the rotations recovered from the condensed DOFs. At a node it is the unit row
+    /// of that node's DOF (zero at a rigid support).
+    pub fn interpolation_row(&self, x_m: f64) -> Result<Vec<f64>, BeamError> {
+        let x = &self.beam.node_positions_m;
+        let length = self.deck_length_m();
+        let tol = 1e-12 * length;
+        if !(x_m.is_finite() && x_m >= -tol && x_m <= length + tol) {
+            return Err(BeamError::OffDeck {
+                position_m: x_m,
+                length_m: length,
+            });
+        }
+        let mut row = vec![0.0; self.dofs()];
+        // A node within rounding of x gets its unit row exactly.
+        if let Some(i) = x.iter().position(|&xi| (xi - x_m).abs() <= tol) {
+            if let Some(d) = self.vertical_dof[i] {
+                row[d] = 1.0;
+            }
+            return Ok(row);
+        }
+        let e = x.partition_point(|&xi| xi <= x_m).clamp(1, x.len() - 1) - 1;
+        let h = x[e + 1] - x[e];
+        let n = element::shape_functions((x_m - x[e]) / h, h);
+        for (k, node) in [(0, e), (2, e + 1)] {
+            if let Some(d) = self.vertical_dof[node] {
+                row[d] += n[k];
+            }
+            if let Some(r) = self.rotation_row[node] {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v += n[k + 1] * self.recovery[(r, j)];
+                }
+            }
+        }
+        Ok(row)
+    }
+
+    /// Rotations [rad] of every node recovered from condensed displacements `y` [m]
+    /// (zero where the rotation is fixed).
+    pub fn recover_rotations(&self, y: &[f64]) -> Vec<f64> {
+        self.rotation_row
+            .iter()
+            .map(|r| match r {
+                Some(r) => (0..y.len()).map(|j| self.recovery[(*r, j)] * y[j]).sum(),
+                None => 0.0,
+            })
+            .collect()
+    }
+}
+
+impl FullModel {
+    /// Condenses the rotational DOFs onto the vertical ones.
+    pub fn condense(&self) -> Result<CondensedBeam, BeamError> {
+        let v: Vec<usize> = (0..self.dofs.len())
+            .filter(|&i| self.dofs[i].kind == DofKind::Vertical)
+            .collect();
+        let t: Vec<usize> = (0..self.dofs.len())
+            .filter(|&i| self.dofs[i].kind == DofKind::Rotation)
+            .collect();
+        let (nv, nt) = (v.len(), t.len());
+        if nv == 0 {
+            return Err(BeamError::Numerical(
+                "the beam has no free vertical DOF to condense onto".into(),
+            ));
+        }
+        let K = &self.stiffness;
+        let M = &self.mass;
+        let Ktt = Mat::from_fn(nt, nt, |i, j| K[(t[i], t[j])]);
+        let Ktv = Mat::from_fn(nt, nv, |i, j| K[(t[i], v[j])]);
+        let R = if nt > 0 {
+            let llt = Ktt.llt(Side::Lower).map_err(|e| {
+                BeamError::Numerical(format!("rotational stiffness not positive definite: {e:?}"))
+            })?;
+            -llt.solve(&Ktv)
+        } else {
+            Mat::zeros(0, nv)
+        };
+        // T = [I; R] maps y to the full free DOFs in the (v, θ) partition.
+        let T = Mat::from_fn(nv + nt, nv, |i, j| {
+            if i < nv {
+                f64::from(i == j)
+            } else {
+                R[(i - nv, j)]
+            }
+        });
+        let order: Vec<usize> = v.iter().chain(&t).copied().collect();
+        let Kp = Mat::from_fn(nv + nt, nv + nt, |i, j| K[(order[i], order[j])]);
+        let Mp = Mat::from_fn(nv + nt, nv + nt, |i, j| M[(order[i], order[j])]);
+        let KB = T.transpose() * &Kp * &T;
+        let MB = T.transpose() * &Mp * &T;
+        let symmetrise = |A: Mat<f64>| Mat::from_fn(nv, nv, |i, j| 0.5 * (A[(i, j)] + A[(j, i)]));
+        let nodes = self.beam.node_positions_m.len();
+        let mut vertical_dof = vec![None; nodes];
+        let mut rotation_row = vec![None; nodes];
+        for (k, &i) in v.iter().enumerate() {
+            vertical_dof[self.dofs[i].node] = Some(k);
+        }
+        for (k, &i) in t.iter().enumerate() {
+            rotation_row[self.dofs[i].node] = Some(k);
+        }
+        let dof_nodes: Vec<usize> = v.iter().map(|&i| self.dofs[i].node).collect();
+        Ok(CondensedBeam {
+            beam: self.beam.clone(),
+            dof_positions_m: dof_nodes
+                .iter()
+                .map(|&n| self.beam.node_positions_m[n])
+                .collect(),
+            dof_nodes,
+            mass: symmetrise(MB),
+            stiffness: symmetrise(KB),
+            recovery: R,
+            rotation_row,
+            vertical_dof,
+        })
+    }
+}
