@@ -1,1 +1,42 @@
-//! placeholder
+//! # pbi-core
+//!
+//! The coupled, time-varying pedestrian-bridge interaction (PBI) model of the paper: the
+//! condensed FE bridge of [`fe_beam`] and the walkers of [`biodyn`] coupled through moving
+//! contact points, solved step by step (Fig. 5): during each step (1/F_p) the contacts stand
+//! still and the coupled system is linear, time-invariant and autonomous; at a heel strike the
+//! contact moves and ẇ takes the heel-strike velocity; the state at the end of a step is the
+//! initial condition of the next. After the last walker leaves, the bridge rings down freely.
+//!
+//! * [`system`]: the coupled state-space `ẋ = A x + b` of one configuration;
+//! * [`exact`]: exact propagation (eigen-decomposition, or the matrix exponential);
+//! * [`stepping`]: Newmark-β and RK4;
+//! * [`solve`]: the event-driven procedure and its options and results;
+//! * [`frozen`]: coupled modes with the walker standing still along the span;
+//! * [`walk`]: walkers and footfalls.
+//!
+//! ```
+//! use biodyn::{Gait, HeelStrikeRule, Pedestrian};
+//! use pbi_core::{Placement, Solver, SolverOptions, Walker, Channel};
+//! let bridge = fe_beam::BridgeSpec::paper_beam().build()?;
+//! let gait = Gait { pace_frequency_hz: 1.9, step_length_m: 0.7 };
+//! let walker = Walker::crossing(&bridge, Pedestrian::SA, gait, &Placement::Nodes, 0.0,
+//!     HeelStrikeRule::Set)?;
+//! let response = Solver::new(&bridge, SolverOptions::default())?.run(&[walker])?;
+//! assert_eq!(response.samples, 21_019);
+//! let peak = response.channel(Channel::ResponseAccel).unwrap().iter().fold(0.0f64, |m, a| m.max(a.abs()));
+//! assert!(peak > 0.1 && peak < 2.0);
+//! # Ok::<(), pbi_core::SolverError>(())
+//! ```
+
+pub mod error;
+pub mod exact;
+pub mod frozen;
+pub mod solve;
+pub mod stepping;
+pub mod system;
+pub mod walk;
+
+pub use error::SolverError;
+pub use solve::{EventRecord, Integrator, Response, SolveStats, Solver, SolverOptions};
+pub use system::{BridgeOperators, Channel, CoupledSystem};
+pub use walk::{Footfall, Placement, Walker};

@@ -1,0 +1,232 @@
+//! Exact propagation of `ẋ = A x + b` between events.
+//!
+//! With `x = x_eq + x̃`, `x̃(t) = e^{A t} x̃(0)`. Two ways:
+//!
+//! * [`Modal`]: the eigen-decomposition `A = V Λ V⁻¹` (computed once per configuration). In
+//!   modal coordinates `q = V⁻¹ x̃` a sample costs one complex multiplication per eigenvalue,
+//!   `q ← q ⊙ e^{λΔt}`, and an output channel `c·x` is `Σ Re(gⱼ qⱼ)` with `g = c V`. Of each
+//!   complex-conjugate pair only one member is kept, with weight 2. Output channels are formed
+//!   directly in modal coordinates, O(states) per channel and sample.
+//! * [`Dense`]: the matrix exponential `Φ = e^{AΔt}` (nalgebra's Padé scaling-and-squaring),
+//!   O(states²) per sample: the reference, and the fallback where the eigenvectors are
+//!   ill-conditioned.
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+type C64 = Complex<f64>;
+
+/// Largest accepted residual of the eigen-decomposition, relative (see [`Modal::new`]).
+pub const EIGEN_TOLERANCE: f64 = 1e-9;
+
+/// The eigen-decomposition of one configuration's A.
+#[derive(Debug, Clone)]
+pub struct Modal {
+    /// Kept eigenvalues λ [1/s]: one per conjugate pair (Im > 0) and the real ones.
+    pub lambda: Vec<C64>,
+    /// 2 for a pair, 1 for a real eigenvalue.
+    pub weight: Vec<f64>,
+    /// Right eigenvectors of the kept eigenvalues, column j at `v[j·N..(j+1)·N]`.
+    v: Vec<C64>,
+    /// Rows of V⁻¹ for the kept eigenvalues, row j at `w[j·N..(j+1)·N]`.
+    w: Vec<C64>,
+    /// Size N of the state.
+    size: usize,
+    /// Largest of ‖AV − VΛ‖/‖A‖ and ‖V V⁻¹ − I‖ (max norms).
+    pub residual: f64,
+}
+
+impl Modal {
+    /// Decomposes `a`. `None` when the decomposition fails or its residual exceeds
+    /// [`EIGEN_TOLERANCE`] (nearly defective A): the caller then uses [`Dense`].
+    pub fn new(a: &DMatrix<f64>) -> Option<Modal> {
+        let n = a.nrows();
+        let fa = faer::Mat::from_fn(n, n, |i, j| a[(i, j)]);
+        let evd = fa.eigen().ok()?;
+        let (u, s) = (evd.U(), evd.S().column_vector());
+        let vinv = u.partial_piv_lu();
+        let winv = faer::linalg::solvers::DenseSolveCore::inverse(&vinv);
+        let norm_a = a.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+        let mut residual = 0.0f64;
+        for j in 0..n {
+            let l = C64::new(s[j].re, s[j].im);
+            for i in 0..n {
+                let mut av = C64::new(0.0, 0.0);
+                for k in 0..n {
+                    av += a[(i, k)] * C64::new(u[(k, j)].re, u[(k, j)].im);
+                }
+                let r = av - l * C64::new(u[(i, j)].re, u[(i, j)].im);
+                residual = residual.max(r.norm() / norm_a);
+                let mut e = C64::new(0.0, 0.0);
+                for k in 0..n {
+                    e += C64::new(u[(i, k)].re, u[(i, k)].im) * C64::new(winv[(k, j)].re, winv[(k, j)].im);
+                }
+                residual = residual.max((e - C64::new(f64::from(i == j), 0.0)).norm());
+            }
+        }
+        if !(residual <= EIGEN_TOLERANCE) {
+            return None;
+        }
+        let scale = s.iter().fold(0.0f64, |m, l| m.max(l.norm()));
+        let tol = 1e-12 * scale;
+        let positive = (0..n).filter(|&j| s[j].im > tol).count();
+        let negative = (0..n).filter(|&j| s[j].im < -tol).count();
+        let pair_up = positive == negative;
+        let kept: Vec<usize> = (0..n)
+            .filter(|&j| !pair_up || s[j].im >= -tol)
+            .collect();
+        let mut modal = Modal {
+            lambda: Vec::with_capacity(kept.len()),
+            weight: Vec::with_capacity(kept.len()),
+            v: Vec::with_capacity(kept.len() * n),
+            w: Vec::with_capacity(kept.len() * n),
+            size: n,
+            residual,
+        };
+        for &j in &kept {
+            modal.lambda.push(C64::new(s[j].re, s[j].im));
+            modal
+                .weight
+                .push(if pair_up && s[j].im > tol { 2.0 } else { 1.0 });
+            modal
+                .v
+                .extend((0..n).map(|i| C64::new(u[(i, j)].re, u[(i, j)].im)));
+            modal
+                .w
+                .extend((0..n).map(|i| C64::new(winv[(j, i)].re, winv[(j, i)].im)));
+        }
+        Some(modal)
+    }
+
+    /// Number of kept eigenvalues.
+    pub fn len(&self) -> usize {
+        self.lambda.len()
+    }
+
+    /// `true` when no eigenvalue is kept.
+    pub fn is_empty(&self) -> bool {
+        self.lambda.is_empty()
+    }
+
+    /// Modal coordinates `q = V⁻¹ x̃` of the kept eigenvalues.
+    pub fn to_modal(&self, x: &DVector<f64>) -> Vec<C64> {
+        self.w
+            .chunks_exact(self.size)
+            .map(|row| row.iter().zip(x.iter()).map(|(w, x)| w * x).sum())
+            .collect()
+    }
+
+    /// The state `x̃ = Σ weightⱼ Re(vⱼ qⱼ)`.
+    pub fn from_modal(&self, q: &[C64]) -> DVector<f64> {
+        let mut x = DVector::zeros(self.size);
+        for (j, col) in self.v.chunks_exact(self.size).enumerate() {
+            let qj = q[j] * self.weight[j];
+            for (xi, v) in x.iter_mut().zip(col) {
+                *xi += (v * qj).re;
+            }
+        }
+        x
+    }
+
+    /// `q ← q ⊙ e^{λτ}`.
+    pub fn advance(&self, q: &mut [C64], tau: f64) {
+        for (qj, l) in q.iter_mut().zip(&self.lambda) {
+            *qj *= (l * tau).exp();
+        }
+    }
+
+    /// The modal weights `g = weight ⊙ (c V)` of an output row `c`.
+    pub fn output_weights(&self, c: &DVector<f64>) -> Vec<C64> {
+        self.v
+            .chunks_exact(self.size)
+            .zip(&self.weight)
+            .map(|(col, w)| col.iter().zip(c.iter()).map(|(v, c)| v * *c).sum::<C64>() * *w)
+            .collect()
+    }
+}
+
+/// Lanes of the sample kernel.
+const LANES: usize = 4;
+
+/// One output channel in modal coordinates, laid out for the sample loop: `zⱼ = gⱼ qⱼ(t)` and
+/// the per-sample factors `μⱼ = e^{λⱼ Δt}`, split into real and imaginary parts and padded to
+/// whole lanes.
+#[derive(Debug, Clone, Default)]
+pub struct ModalChannel {
+    zr: Vec<[f64; LANES]>,
+    zi: Vec<[f64; LANES]>,
+    mr: Vec<[f64; LANES]>,
+    mi: Vec<[f64; LANES]>,
+}
+
+impl ModalChannel {
+    /// Prepares `z = g ⊙ q` and `μ`; buffers are reused between calls.
+    pub fn load(&mut self, g: &[C64], q: &[C64], mu: &[C64]) {
+        let chunks = g.len().div_ceil(LANES);
+        for v in [&mut self.zr, &mut self.zi, &mut self.mr, &mut self.mi] {
+            v.clear();
+            v.resize(chunks, [0.0; LANES]);
+        }
+        for j in 0..g.len() {
+            let z = g[j] * q[j];
+            let (c, l) = (j / LANES, j % LANES);
+            self.zr[c][l] = z.re;
+            self.zi[c][l] = z.im;
+            self.mr[c][l] = mu[j].re;
+            self.mi[c][l] = mu[j].im;
+        }
+    }
+
+    /// Writes `offset + Σ Re zⱼ` to each element of `out`, advancing `z ← z ⊙ μ` after each.
+    /// No allocation; O(states) per sample.
+    #[inline(never)]
+    pub fn run(&mut self, offset: f64, out: &mut [f64]) {
+        let (zr, zi, mr, mi) = (&mut self.zr, &mut self.zi, &self.mr, &self.mi);
+        for o in out.iter_mut() {
+            let mut acc = [0.0; LANES];
+            for k in 0..zr.len() {
+                let (a, b, c, d) = (&mut zr[k], &mut zi[k], &mr[k], &mi[k]);
+                for l in 0..LANES {
+                    acc[l] += a[l];
+                    let re = a[l] * c[l] - b[l] * d[l];
+                    let im = a[l] * d[l] + b[l] * c[l];
+                    a[l] = re;
+                    b[l] = im;
+                }
+            }
+            *o = offset + ((acc[0] + acc[1]) + (acc[2] + acc[3]));
+        }
+    }
+}
+
+/// Dense propagation by the matrix exponential.
+#[derive(Debug, Clone)]
+pub struct Dense {
+    /// e^{AΔt} for the output step Δt.
+    pub phi_step: DMatrix<f64>,
+    a: DMatrix<f64>,
+    step_s: f64,
+}
+
+impl Dense {
+    /// Exponentiates `a` over the output step `step_s` [s].
+    pub fn new(a: &DMatrix<f64>, step_s: f64) -> Dense {
+        Dense {
+            phi_step: (a * step_s).exp(),
+            a: a.clone(),
+            step_s,
+        }
+    }
+
+    /// `x̃ ← e^{Aτ} x̃` (the cached Φ when τ is the output step).
+    pub fn advance(&self, x: &mut DVector<f64>, tau: f64) {
+        if tau == 0.0 {
+            return;
+        }
+        let next = if tau == self.step_s {
+            &self.phi_step * &*x
+        } else {
+            (&self.a * tau).exp() * &*x
+        };
+        x.copy_from(&next);
+    }
+}

@@ -1,0 +1,640 @@
+//! The paper's solution procedure (Fig. 5): step by step, each step with the contact fixed at
+//! the footfall, the state at the end of one step the initial condition of the next.
+
+use crate::error::{SolverError, invalid, positive};
+use crate::exact::{Dense, Modal, ModalChannel};
+use crate::stepping::{Newmark, Rk4, rk4_stability_limit};
+use crate::system::{BridgeOperators, Channel, Contact, CoupledSystem};
+use crate::walk::Walker;
+use fe_beam::Bridge;
+use nalgebra::{Complex, DVector};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// How the coupled system is integrated between events.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Exact: eigen-decomposition of each configuration, O(states) per sample and channel
+    /// (falls back to `exact_dense` for a configuration whose eigenvectors are
+    /// ill-conditioned). Default.
+    #[default]
+    Exact,
+    /// Exact by the matrix exponential, O(states²) per sample: the reference.
+    ExactDense,
+    /// Newmark-β with time step ≤ `time_step_s` [s] (average acceleration: β = 1/4, γ = 1/2).
+    Newmark {
+        /// β [-] (default 0.25).
+        #[serde(default = "quarter")]
+        beta: f64,
+        /// γ [-] (default 0.5).
+        #[serde(default = "half")]
+        gamma: f64,
+        /// Largest time step [s]; the output step is divided into equal steps no longer.
+        time_step_s: f64,
+    },
+    /// Classic fourth-order Runge-Kutta with time step ≤ `time_step_s` [s], checked against its
+    /// stability limit before the run.
+    Rk4 {
+        /// Largest time step [s].
+        time_step_s: f64,
+    },
+}
+
+fn quarter() -> f64 {
+    0.25
+}
+fn half() -> f64 {
+    0.5
+}
+
+/// What the simulation computes and outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverOptions {
+    /// Integrator (default exact).
+    pub integrator: Integrator,
+    /// Output sample rate [Hz] (default 1024, as in the experiment).
+    pub sample_rate_hz: f64,
+    /// Free vibration after the last walker leaves [s] (default 10).
+    pub free_vibration_s: f64,
+    /// Response point [m] (default: midspan of the first span).
+    pub response_position_m: Option<f64>,
+    /// Include the walkers' weight m_p g (default false, as in the paper).
+    pub include_weight: bool,
+    /// Gravitational acceleration g [m/s²] (default 9.80665).
+    pub gravity_m_s2: f64,
+    /// Keep the absolute body displacement (and velocity, before the heel-strike rule) continuous
+    /// when the contact moves: `w ← w + (r_old − r_new)·y` (default false: `w` carried over).
+    pub continuous_body_motion: bool,
+    /// Channels to output (default: response acceleration, and contact force and body
+    /// acceleration of every walker).
+    pub channels: Option<Vec<Channel>>,
+    /// Keep the state before and after every event (default false).
+    pub record_events: bool,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            integrator: Integrator::Exact,
+            sample_rate_hz: 1024.0,
+            free_vibration_s: 10.0,
+            response_position_m: None,
+            include_weight: false,
+            gravity_m_s2: 9.80665,
+            continuous_body_motion: false,
+            channels: None,
+            record_events: false,
+        }
+    }
+}
+
+/// The state just before and just after an event.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventRecord {
+    /// Event time [s].
+    pub time_s: f64,
+    /// State before, in the layout of `contacts_before`.
+    pub before: Vec<f64>,
+    /// State after, in the layout of `contacts_after`.
+    pub after: Vec<f64>,
+    /// `(walker, position [m])` on the deck before.
+    pub contacts_before: Vec<(usize, f64)>,
+    /// `(walker, position [m])` on the deck after.
+    pub contacts_after: Vec<(usize, f64)>,
+}
+
+/// Counters of a run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct SolveStats {
+    /// Distinct contact configurations built.
+    pub configurations: usize,
+    /// Configurations propagated densely because their eigenvectors were ill-conditioned.
+    pub dense_fallbacks: usize,
+    /// Largest eigen-decomposition residual.
+    pub eigen_residual: f64,
+    /// Events (heel strikes and exits, grouped by time).
+    pub events: usize,
+}
+
+/// The response of a simulation on the uniform grid `tᵢ = i / sample_rate_hz`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Response {
+    /// Sample rate [Hz].
+    pub sample_rate_hz: f64,
+    /// Number of samples.
+    pub samples: usize,
+    /// The channels, in the order of `data`.
+    pub channels: Vec<Channel>,
+    /// One vector of samples per channel; a walker's channels are NaN while it is off the deck
+    /// (its contact force 0).
+    pub data: Vec<Vec<f64>>,
+    /// Per walker: contact position [m] at each sample (NaN off the deck).
+    pub contact_position_m: Vec<Vec<f64>>,
+    /// Per walker: (entry, exit) times [s].
+    pub on_deck_s: Vec<(f64, f64)>,
+    /// Response point [m].
+    pub response_position_m: f64,
+    /// States around events, when asked for.
+    pub events: Vec<EventRecord>,
+    /// Counters.
+    pub stats: SolveStats,
+}
+
+impl Response {
+    /// Time of sample `i` [s].
+    pub fn time_s(&self, i: usize) -> f64 {
+        i as f64 / self.sample_rate_hz
+    }
+    /// Samples of a channel, if it was computed.
+    pub fn channel(&self, channel: Channel) -> Option<&[f64]> {
+        self.channels
+            .iter()
+            .position(|c| *c == channel)
+            .map(|i| self.data[i].as_slice())
+    }
+    /// Duration [s] (time of the last sample).
+    pub fn duration_s(&self) -> f64 {
+        self.time_s(self.samples.saturating_sub(1))
+    }
+}
+
+enum Engine {
+    Modal { modal: Modal, mu: Vec<Complex<f64>> },
+    Dense(Dense),
+    Newmark(Newmark),
+    Rk4(Rk4),
+}
+
+struct Configuration {
+    system: CoupledSystem,
+    equilibrium: DVector<f64>,
+    engine: Engine,
+}
+
+/// Key of a configuration: the walkers on the deck and their positions (bit patterns).
+type Key = Vec<(usize, u64)>;
+
+/// A solver for one bridge and one set of options; it caches the configurations it builds, so
+/// runs of the same walkers on the same positions (a sweep over pace frequency) reuse them.
+pub struct Solver {
+    bridge: Bridge,
+    ops: BridgeOperators,
+    options: SolverOptions,
+    response_row: DVector<f64>,
+    response_position_m: f64,
+    cache: HashMap<(Key, Vec<u64>), Arc<Configuration>>,
+    stats: SolveStats,
+}
+
+impl Solver {
+    /// Prepares a solver; checks the options.
+    pub fn new(bridge: &Bridge, options: SolverOptions) -> Result<Solver, SolverError> {
+        positive("sample_rate_hz", options.sample_rate_hz)?;
+        if !(options.free_vibration_s.is_finite() && options.free_vibration_s >= 0.0) {
+            return Err(invalid(
+                "free_vibration_s",
+                options.free_vibration_s,
+                "must be a finite number ≥ 0",
+            ));
+        }
+        positive("gravity_m_s2", options.gravity_m_s2)?;
+        match options.integrator {
+            Integrator::Newmark {
+                beta,
+                gamma,
+                time_step_s,
+            } => {
+                positive("solver.time_step_s", time_step_s)?;
+                if !(gamma >= 0.5 && beta >= 0.25 * (0.5 + gamma).powi(2) - 1e-15 && beta <= 0.5) {
+                    return Err(invalid(
+                        "solver.beta",
+                        beta,
+                        format!(
+                            "with γ = {gamma}, unconditional stability needs γ ≥ 1/2 and \
+                             (γ + 1/2)²/4 ≤ β ≤ 1/2"
+                        ),
+                    ));
+                }
+            }
+            Integrator::Rk4 { time_step_s } => {
+                positive("solver.time_step_s", time_step_s)?;
+            }
+            _ => {}
+        }
+        let response_position_m = options.response_position_m.unwrap_or(bridge.midspan_m());
+        let response_row = DVector::from_vec(
+            bridge
+                .beam
+                .interpolation_row(response_position_m)
+                .map_err(|_| {
+                    invalid(
+                        "output.response_position_m",
+                        response_position_m,
+                        format!("must lie on the deck, [0, {}] m", bridge.beam.deck_length_m()),
+                    )
+                })?,
+        );
+        Ok(Solver {
+            ops: BridgeOperators::new(bridge)?,
+            bridge: bridge.clone(),
+            options,
+            response_row,
+            response_position_m,
+            cache: HashMap::new(),
+            stats: SolveStats::default(),
+        })
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
+    }
+
+    /// The bridge matrices.
+    pub fn operators(&self) -> &BridgeOperators {
+        &self.ops
+    }
+
+    /// The coupled system for walkers at these positions (`(walker, position [m])`).
+    pub fn system(&self, walkers: &[Walker], contacts: &[(usize, f64)]) -> Result<CoupledSystem, SolverError> {
+        let contacts = contacts
+            .iter()
+            .map(|&(walker, position_m)| {
+                Ok(Contact {
+                    walker,
+                    position_m,
+                    row: DVector::from_vec(self.bridge.beam.interpolation_row(position_m)?),
+                })
+            })
+            .collect::<Result<Vec<_>, SolverError>>()?;
+        Ok(CoupledSystem::new(
+            &self.ops,
+            walkers,
+            contacts,
+            self.response_row.clone(),
+            self.options
+                .include_weight
+                .then_some(self.options.gravity_m_s2),
+        ))
+    }
+
+    fn step_s(&self) -> f64 {
+        1.0 / self.options.sample_rate_hz
+    }
+
+    fn configuration(
+        &mut self,
+        walkers: &[Walker],
+        contacts: &[(usize, f64)],
+    ) -> Result<Arc<Configuration>, SolverError> {
+        let key: Key = contacts.iter().map(|&(w, x)| (w, x.to_bits())).collect();
+        // The walkers' parameters are part of the key: a cache may outlive one set of walkers.
+        let params: Vec<u64> = contacts
+            .iter()
+            .flat_map(|&(w, _)| {
+                let p = &walkers[w].pedestrian;
+                [p.mass_kg, p.damping_n_s_per_m, p.stiffness_n_per_m].map(f64::to_bits)
+            })
+            .collect();
+        if let Some(c) = self.cache.get(&(key.clone(), params.clone())) {
+            return Ok(c.clone());
+        }
+        let system = self.system(walkers, contacts)?;
+        let equilibrium = system.equilibrium()?;
+        let dt = self.step_s();
+        let engine = match self.options.integrator {
+            Integrator::Exact => match Modal::new(&system.a) {
+                Some(modal) => {
+                    self.stats.eigen_residual = self.stats.eigen_residual.max(modal.residual);
+                    let mu = modal.lambda.iter().map(|l| (l * dt).exp()).collect();
+                    Engine::Modal { modal, mu }
+                }
+                None => {
+                    self.stats.dense_fallbacks += 1;
+                    Engine::Dense(Dense::new(&system.a, dt))
+                }
+            },
+            Integrator::ExactDense => Engine::Dense(Dense::new(&system.a, dt)),
+            Integrator::Newmark {
+                beta,
+                gamma,
+                time_step_s,
+            } => Engine::Newmark(Newmark::new(&system, beta, gamma, substep(dt, time_step_s))?),
+            Integrator::Rk4 { time_step_s } => {
+                let h = substep(dt, time_step_s);
+                let eig = system.a.complex_eigenvalues();
+                let eig: Vec<Complex<f64>> = eig.iter().copied().collect();
+                let limit = rk4_stability_limit(&eig);
+                if h > limit {
+                    let fastest = eig.iter().fold(0.0f64, |m, l| m.max(l.norm()));
+                    return Err(SolverError::UnstableTimeStep {
+                        time_step_s: h,
+                        limit_s: limit,
+                        fastest_hz: fastest / (2.0 * std::f64::consts::PI),
+                    });
+                }
+                Engine::Rk4(Rk4::new(&system, h))
+            }
+        };
+        self.stats.configurations += 1;
+        let c = Arc::new(Configuration {
+            system,
+            equilibrium,
+            engine,
+        });
+        self.cache.insert((key, params), c.clone());
+        Ok(c)
+    }
+
+    /// Simulates the walkers crossing the bridge, then the free vibration.
+    pub fn run(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
+        if walkers.is_empty() {
+            return Err(invalid("walkers", "[]", "give at least one walker"));
+        }
+        let fs = self.options.sample_rate_hz;
+        let length = self.bridge.beam.deck_length_m();
+        for (i, w) in walkers.iter().enumerate() {
+            w.validate(i)?;
+            for (k, f) in w.footfalls.iter().enumerate() {
+                if !(f.position_m.is_finite() && (0.0..=length).contains(&f.position_m)) {
+                    return Err(invalid(
+                        &format!("walkers[{i}].footfalls[{k}].position_m"),
+                        f.position_m,
+                        format!("must lie on the deck, [0, {length}] m"),
+                    ));
+                }
+            }
+            let shortest = w
+                .footfalls
+                .windows(2)
+                .map(|p| p[1].time_s - p[0].time_s)
+                .chain([w.exit_time_s - w.footfalls.last().expect("validated").time_s])
+                .fold(f64::INFINITY, f64::min);
+            if shortest < 1.0 / fs {
+                return Err(invalid(
+                    "walk.pace_frequency_hz",
+                    1.0 / shortest,
+                    format!(
+                        "a step ({shortest:e} s) is shorter than one output sample (1/{fs} s): \
+                         the pace frequency must be below the sample rate {fs} Hz"
+                    ),
+                ));
+            }
+        }
+        let channels: Vec<Channel> = self.options.channels.clone().unwrap_or_else(|| {
+            let mut c = vec![Channel::ResponseAccel];
+            for w in 0..walkers.len() {
+                c.push(Channel::ContactForce(w));
+                c.push(Channel::BodyAccel(w));
+            }
+            c
+        });
+        let end = walkers
+            .iter()
+            .map(|w| w.exit_time_s)
+            .fold(0.0, f64::max)
+            + self.options.free_vibration_s;
+        let samples = (end * fs).floor() as usize + 1;
+        let mut data: Vec<Vec<f64>> = vec![vec![f64::NAN; samples]; channels.len()];
+        let mut contact_position_m = vec![vec![f64::NAN; samples]; walkers.len()];
+
+        // Events: (time, walker, Some(position) for a footfall, None for an exit).
+        let mut events: Vec<(f64, usize, Option<f64>)> = Vec::new();
+        for (i, w) in walkers.iter().enumerate() {
+            events.extend(w.footfalls.iter().map(|f| (f.time_s, i, Some(f.position_m))));
+            events.push((w.exit_time_s, i, None));
+        }
+        events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+
+        let n = self.ops.dofs;
+        let mut contacts: Vec<(usize, f64)> = Vec::new();
+        let mut x = DVector::<f64>::zeros(2 * n);
+        let mut config = self.configuration(walkers, &contacts)?;
+        let mut t = 0.0;
+        let mut next_sample = 0usize;
+        let mut records = Vec::new();
+        let mut buffers = Buffers::default();
+        let mut e = 0;
+        self.stats.events = 0;
+        while e < events.len() {
+            let te = events[e].0;
+            let stop = samples_before(te, fs).min(samples);
+            self.segment(&config, walkers, &channels, &mut x, t, te, next_sample..stop, &mut data, &mut buffers)?;
+            fill_positions(&contacts, &mut contact_position_m, next_sample..stop);
+            next_sample = stop;
+            t = te;
+            let before = x.clone();
+            let contacts_before = contacts.clone();
+            let mut new_contacts = contacts.clone();
+            let mut group_end = e;
+            while group_end < events.len() && events[group_end].0 == te {
+                let (_, w, pos) = events[group_end];
+                new_contacts.retain(|c| c.0 != w);
+                if let Some(p) = pos {
+                    new_contacts.push((w, p));
+                }
+                group_end += 1;
+            }
+            new_contacts.sort_by_key(|c| c.0);
+            let next_config = self.configuration(walkers, &new_contacts)?;
+            x = self.transfer(&config, &next_config, walkers, &x, &events[e..group_end]);
+            if self.options.record_events {
+                records.push(EventRecord {
+                    time_s: te,
+                    before: before.iter().copied().collect(),
+                    after: x.iter().copied().collect(),
+                    contacts_before,
+                    contacts_after: new_contacts.clone(),
+                });
+            }
+            contacts = new_contacts;
+            config = next_config;
+            e = group_end;
+            self.stats.events += 1;
+        }
+        self.segment(&config, walkers, &channels, &mut x, t, end, next_sample..samples, &mut data, &mut buffers)?;
+        fill_positions(&contacts, &mut contact_position_m, next_sample..samples);
+        for (c, ch) in channels.iter().enumerate() {
+            if let Channel::ContactForce(w) = ch {
+                for (v, pos) in data[c].iter_mut().zip(&contact_position_m[*w]) {
+                    if pos.is_nan() {
+                        *v = 0.0;
+                    }
+                }
+            }
+        }
+        Ok(Response {
+            sample_rate_hz: fs,
+            samples,
+            channels,
+            data,
+            contact_position_m,
+            on_deck_s: walkers
+                .iter()
+                .map(|w| (w.entry_time_s(), w.exit_time_s))
+                .collect(),
+            response_position_m: self.response_position_m,
+            events: records,
+            stats: self.stats.clone(),
+        })
+    }
+
+    /// The state after an event group: the bridge carried over, walkers that stay keep (w, ẇ)
+    /// (adjusted for continuity when asked), walkers that enter start at w = 0 (or the static
+    /// compression with weight) at rest, then each footfall applies the heel-strike rule.
+    fn transfer(
+        &self,
+        from: &Configuration,
+        to: &Configuration,
+        walkers: &[Walker],
+        x: &DVector<f64>,
+        group: &[(f64, usize, Option<f64>)],
+    ) -> DVector<f64> {
+        let n = self.ops.dofs;
+        let mut out = DVector::<f64>::zeros(to.system.size());
+        out.rows_mut(0, 2 * n).copy_from(&x.rows(0, 2 * n));
+        for (p, contact) in to.system.contacts.iter().enumerate() {
+            let i = 2 * n + 2 * p;
+            let walker = &walkers[contact.walker];
+            let (mut w, mut v) = match from.system.walker_offset(contact.walker) {
+                Some(j) => (x[j], x[j + 1]),
+                None => {
+                    let w0 = if self.options.include_weight {
+                        walker.pedestrian.static_displacement_m(self.options.gravity_m_s2)
+                    } else {
+                        0.0
+                    };
+                    (w0, 0.0)
+                }
+            };
+            if self.options.continuous_body_motion
+                && let Some(j) = from.system.walker_offset(contact.walker)
+            {
+                let old = &from.system.contacts[(j - 2 * n) / 2].row;
+                let dr = old - &contact.row;
+                w += dr.dot(&x.rows(0, n));
+                v += dr.dot(&x.rows(n, n));
+            }
+            if group.iter().any(|g| g.1 == contact.walker && g.2.is_some()) {
+                v = walker
+                    .rule
+                    .apply(v, walker.pedestrian.heel_strike_velocity_m_per_s);
+            }
+            out[i] = w;
+            out[i + 1] = v;
+        }
+        out
+    }
+
+    /// Propagates `x` from `t_a` to `t_b`, writing the samples in `range` (all with
+    /// `t_a ≤ tₛ < t_b`, or ≤ t_b for the last segment).
+    #[allow(clippy::too_many_arguments)]
+    fn segment(
+        &self,
+        config: &Configuration,
+        walkers: &[Walker],
+        channels: &[Channel],
+        x: &mut DVector<f64>,
+        t_a: f64,
+        t_b: f64,
+        range: std::ops::Range<usize>,
+        data: &mut [Vec<f64>],
+        buffers: &mut Buffers,
+    ) -> Result<(), SolverError> {
+        let fs = self.options.sample_rate_hz;
+        let sys = &config.system;
+        let rows: Vec<Option<(DVector<f64>, f64)>> = channels
+            .iter()
+            .map(|&c| sys.channel_row(c, walkers))
+            .collect();
+        let mut xt = &*x - &config.equilibrium;
+        match &config.engine {
+            Engine::Modal { modal, mu } => {
+                let mut q = modal.to_modal(&xt);
+                if !range.is_empty() {
+                    let mut q0 = q.clone();
+                    modal.advance(&mut q0, range.start as f64 / fs - t_a);
+                    for (c, row) in rows.iter().enumerate() {
+                        let out = &mut data[c][range.clone()];
+                        match row {
+                            Some((cv, d)) => {
+                                let g = modal.output_weights(cv);
+                                buffers.channel.load(&g, &q0, mu);
+                                buffers.channel.run(cv.dot(&config.equilibrium) + d, out);
+                            }
+                            None => out.fill(f64::NAN),
+                        }
+                    }
+                }
+                modal.advance(&mut q, t_b - t_a);
+                xt = modal.from_modal(&q);
+            }
+            engine => {
+                let mut t = t_a;
+                for s in range.clone() {
+                    let ts = s as f64 / fs;
+                    advance(engine, &mut xt, ts - t, &config.equilibrium)?;
+                    t = ts;
+                    for (c, row) in rows.iter().enumerate() {
+                        data[c][s] = match row {
+                            Some((cv, d)) => cv.dot(&xt) + cv.dot(&config.equilibrium) + d,
+                            None => f64::NAN,
+                        };
+                    }
+                }
+                advance(engine, &mut xt, t_b - t, &config.equilibrium)?;
+            }
+        }
+        *x = xt + &config.equilibrium;
+        Ok(())
+    }
+}
+
+#[derive(Default)]
+struct Buffers {
+    channel: ModalChannel,
+}
+
+/// Advances the deviation `x̃ = x − x_eq` by `tau` with a step-by-step or dense engine.
+fn advance(engine: &Engine, xt: &mut DVector<f64>, tau: f64, eq: &DVector<f64>) -> Result<(), SolverError> {
+    match engine {
+        Engine::Dense(d) => d.advance(xt, tau),
+        Engine::Newmark(nm) => {
+            let mut x = &*xt + eq;
+            nm.advance(&mut x, tau)?;
+            *xt = x - eq;
+        }
+        Engine::Rk4(rk) => {
+            let mut x = &*xt + eq;
+            rk.advance(&mut x, tau);
+            *xt = x - eq;
+        }
+        Engine::Modal { .. } => unreachable!("modal segments are handled in place"),
+    }
+    Ok(())
+}
+
+/// Step no longer than `max_s` that divides the output step `dt` into equal parts.
+fn substep(dt: f64, max_s: f64) -> f64 {
+    dt / (dt / max_s * (1.0 - 1e-12)).ceil().max(1.0)
+}
+
+/// The number of samples `s` with `s / fs < t` (the first sample at or after `t`).
+fn samples_before(t: f64, fs: f64) -> usize {
+    let mut s = (t * fs).ceil().max(0.0) as usize;
+    while s > 0 && (s - 1) as f64 / fs >= t {
+        s -= 1;
+    }
+    while (s as f64 / fs) < t {
+        s += 1;
+    }
+    s
+}
+
+fn fill_positions(contacts: &[(usize, f64)], out: &mut [Vec<f64>], range: std::ops::Range<usize>) {
+    for &(w, x) in contacts {
+        out[w][range.clone()].fill(x);
+    }
+}
