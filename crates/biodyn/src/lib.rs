@@ -38,7 +38,9 @@ pub enum PedestrianError {
         allowed: String,
     },
     /// An unknown preset name.
-    #[error("unknown pedestrian preset `{0}`: the presets are SA, SB and SC (Table 1 of the paper)")]
+    #[error(
+        "unknown pedestrian preset `{0}`: the presets are SA, SB and SC (Table 1 of the paper)"
+    )]
     UnknownPreset(String),
 }
 
@@ -266,7 +268,13 @@ pub fn rigid_floor(
 ) -> Result<RigidFloorWalk, PedestrianError> {
     positive("pace_frequency_hz", pace_frequency_hz)?;
     let strikes: Vec<f64> = (0..steps).map(|k| k as f64 / pace_frequency_hz).collect();
-    rigid_floor_at(pedestrian, &strikes, steps as f64 / pace_frequency_hz, rule, sample_rate_hz)
+    rigid_floor_at(
+        pedestrian,
+        &strikes,
+        steps as f64 / pace_frequency_hz,
+        rule,
+        sample_rate_hz,
+    )
 }
 
 /// As [`rigid_floor`] with given heel-strike times [s] (increasing, first ≥ 0), until `end_s`.
@@ -353,10 +361,17 @@ mod tests {
         let sb = Pedestrian::preset("sb").unwrap();
         assert_eq!(sb, Pedestrian::SB);
         // Mass ratios of Table 1 against a modal mass of about 1500 kg: 3.73 %, 6.47 %, 4.80 %.
-        for (p, ratio) in [(Pedestrian::SA, 3.73), (Pedestrian::SB, 6.47), (Pedestrian::SC, 4.80)] {
+        for (p, ratio) in [
+            (Pedestrian::SA, 3.73),
+            (Pedestrian::SB, 6.47),
+            (Pedestrian::SC, 4.80),
+        ] {
             assert!((p.mass_kg / 1500.0 * 100.0 - ratio).abs() < 0.01);
         }
-        assert!(matches!(Pedestrian::preset("SD"), Err(PedestrianError::UnknownPreset(_))));
+        assert!(matches!(
+            Pedestrian::preset("SD"),
+            Err(PedestrianError::UnknownPreset(_))
+        ));
     }
 
     #[test]

@@ -36,16 +36,22 @@ pub struct Modal {
 }
 
 impl Modal {
-    /// Decomposes `a`. `None` when the decomposition fails or its residual exceeds
-    /// [`EIGEN_TOLERANCE`] (nearly defective A): the caller then uses [`Dense`].
-    pub fn new(a: &DMatrix<f64>) -> Option<Modal> {
+    /// Decomposes `a`, in the coordinates scaled by `scale` (`x_s = S x`, `S = diag(scale)`),
+    /// where a well-balanced `S A S⁻¹` is decomposed accurately: `V = S⁻¹ V_s`, `V⁻¹ = V_s⁻¹ S`.
+    /// `None` when the decomposition fails or its residual exceeds [`EIGEN_TOLERANCE`] (nearly
+    /// defective A): the caller then uses [`Dense`].
+    pub fn new(a: &DMatrix<f64>, scale: &DVector<f64>) -> Option<Modal> {
         let n = a.nrows();
+        let a = &DMatrix::from_fn(n, n, |i, j| a[(i, j)] * scale[i] / scale[j]);
         let fa = faer::Mat::from_fn(n, n, |i, j| a[(i, j)]);
         let evd = fa.eigen().ok()?;
         let (u, s) = (evd.U(), evd.S().column_vector());
         let vinv = u.partial_piv_lu();
         let winv = faer::linalg::solvers::DenseSolveCore::inverse(&vinv);
-        let norm_a = a.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+        let norm_a = a
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
         let mut residual = 0.0f64;
         for j in 0..n {
             let l = C64::new(s[j].re, s[j].im);
@@ -58,7 +64,8 @@ impl Modal {
                 residual = residual.max(r.norm() / norm_a);
                 let mut e = C64::new(0.0, 0.0);
                 for k in 0..n {
-                    e += C64::new(u[(i, k)].re, u[(i, k)].im) * C64::new(winv[(k, j)].re, winv[(k, j)].im);
+                    e += C64::new(u[(i, k)].re, u[(i, k)].im)
+                        * C64::new(winv[(k, j)].re, winv[(k, j)].im);
                 }
                 residual = residual.max((e - C64::new(f64::from(i == j), 0.0)).norm());
             }
@@ -66,14 +73,12 @@ impl Modal {
         if !(residual <= EIGEN_TOLERANCE) {
             return None;
         }
-        let scale = s.iter().fold(0.0f64, |m, l| m.max(l.norm()));
-        let tol = 1e-12 * scale;
+        let lambda_max = s.iter().fold(0.0f64, |m, l| m.max(l.norm()));
+        let tol = 1e-12 * lambda_max;
         let positive = (0..n).filter(|&j| s[j].im > tol).count();
         let negative = (0..n).filter(|&j| s[j].im < -tol).count();
         let pair_up = positive == negative;
-        let kept: Vec<usize> = (0..n)
-            .filter(|&j| !pair_up || s[j].im >= -tol)
-            .collect();
+        let kept: Vec<usize> = (0..n).filter(|&j| !pair_up || s[j].im >= -tol).collect();
         let mut modal = Modal {
             lambda: Vec::with_capacity(kept.len()),
             weight: Vec::with_capacity(kept.len()),
@@ -89,10 +94,10 @@ impl Modal {
                 .push(if pair_up && s[j].im > tol { 2.0 } else { 1.0 });
             modal
                 .v
-                .extend((0..n).map(|i| C64::new(u[(i, j)].re, u[(i, j)].im)));
+                .extend((0..n).map(|i| C64::new(u[(i, j)].re, u[(i, j)].im) / scale[i]));
             modal
                 .w
-                .extend((0..n).map(|i| C64::new(winv[(j, i)].re, winv[(j, i)].im)));
+                .extend((0..n).map(|i| C64::new(winv[(j, i)].re, winv[(j, i)].im) * scale[i]));
         }
         Some(modal)
     }
@@ -198,21 +203,26 @@ impl ModalChannel {
     }
 }
 
-/// Dense propagation by the matrix exponential.
+/// Dense propagation by the matrix exponential, in scaled coordinates
+/// (`e^{Aτ} = S⁻¹ e^{S A S⁻¹ τ} S`).
 #[derive(Debug, Clone)]
 pub struct Dense {
-    /// e^{AΔt} for the output step Δt.
+    /// e^{S A S⁻¹ Δt} for the output step Δt.
     pub phi_step: DMatrix<f64>,
-    a: DMatrix<f64>,
+    scaled_a: DMatrix<f64>,
+    scale: DVector<f64>,
     step_s: f64,
 }
 
 impl Dense {
     /// Exponentiates `a` over the output step `step_s` [s].
-    pub fn new(a: &DMatrix<f64>, step_s: f64) -> Dense {
+    pub fn new(a: &DMatrix<f64>, scale: &DVector<f64>, step_s: f64) -> Dense {
+        let n = a.nrows();
+        let scaled_a = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * scale[i] / scale[j]);
         Dense {
-            phi_step: (a * step_s).exp(),
-            a: a.clone(),
+            phi_step: (&scaled_a * step_s).exp(),
+            scaled_a,
+            scale: scale.clone(),
             step_s,
         }
     }
@@ -222,11 +232,12 @@ impl Dense {
         if tau == 0.0 {
             return;
         }
+        let xs = x.component_mul(&self.scale);
         let next = if tau == self.step_s {
-            &self.phi_step * &*x
+            &self.phi_step * xs
         } else {
-            (&self.a * tau).exp() * &*x
+            (&self.scaled_a * tau).exp() * xs
         };
-        x.copy_from(&next);
+        x.copy_from(&next.component_div(&self.scale));
     }
 }

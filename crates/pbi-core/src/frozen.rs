@@ -38,7 +38,7 @@ pub fn frozen_modes(
         .map(|&x| {
             let system = solver.system(walkers, &[(0, x)])?;
             let mut modes: Vec<CoupledMode> = system
-                .a
+                .scaled_a()
                 .complex_eigenvalues()
                 .iter()
                 .filter(|l| l.im > 0.0)

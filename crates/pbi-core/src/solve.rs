@@ -72,6 +72,8 @@ pub struct SolverOptions {
     pub channels: Option<Vec<Channel>>,
     /// Keep the state before and after every event (default false).
     pub record_events: bool,
+    /// Number of bridge modes kept (default: all, which is exact).
+    pub modes: Option<usize>,
 }
 
 impl Default for SolverOptions {
@@ -86,6 +88,7 @@ impl Default for SolverOptions {
             continuous_body_motion: false,
             channels: None,
             record_events: false,
+            modes: None,
         }
     }
 }
@@ -182,7 +185,7 @@ pub struct Solver {
     bridge: Bridge,
     ops: BridgeOperators,
     options: SolverOptions,
-    response_row: DVector<f64>,
+    response_psi: DVector<f64>,
     response_position_m: f64,
     cache: HashMap<(Key, Vec<u64>), Arc<Configuration>>,
     stats: SolveStats,
@@ -224,23 +227,25 @@ impl Solver {
             _ => {}
         }
         let response_position_m = options.response_position_m.unwrap_or(bridge.midspan_m());
-        let response_row = DVector::from_vec(
-            bridge
-                .beam
-                .interpolation_row(response_position_m)
-                .map_err(|_| {
+        let ops = BridgeOperators::new(bridge, options.modes)?;
+        let response_row =
+            DVector::from_vec(bridge.beam.interpolation_row(response_position_m).map_err(
+                |_| {
                     invalid(
                         "output.response_position_m",
                         response_position_m,
-                        format!("must lie on the deck, [0, {}] m", bridge.beam.deck_length_m()),
+                        format!(
+                            "must lie on the deck, [0, {}] m",
+                            bridge.beam.deck_length_m()
+                        ),
                     )
-                })?,
-        );
+                },
+            )?);
         Ok(Solver {
-            ops: BridgeOperators::new(bridge)?,
+            response_psi: ops.participation(&response_row),
+            ops,
             bridge: bridge.clone(),
             options,
-            response_row,
             response_position_m,
             cache: HashMap::new(),
             stats: SolveStats::default(),
@@ -258,14 +263,20 @@ impl Solver {
     }
 
     /// The coupled system for walkers at these positions (`(walker, position [m])`).
-    pub fn system(&self, walkers: &[Walker], contacts: &[(usize, f64)]) -> Result<CoupledSystem, SolverError> {
+    pub fn system(
+        &self,
+        walkers: &[Walker],
+        contacts: &[(usize, f64)],
+    ) -> Result<CoupledSystem, SolverError> {
         let contacts = contacts
             .iter()
             .map(|&(walker, position_m)| {
+                let row = DVector::from_vec(self.bridge.beam.interpolation_row(position_m)?);
                 Ok(Contact {
                     walker,
                     position_m,
-                    row: DVector::from_vec(self.bridge.beam.interpolation_row(position_m)?),
+                    psi: self.ops.participation(&row),
+                    row,
                 })
             })
             .collect::<Result<Vec<_>, SolverError>>()?;
@@ -273,7 +284,7 @@ impl Solver {
             &self.ops,
             walkers,
             contacts,
-            self.response_row.clone(),
+            self.response_psi.clone(),
             self.options
                 .include_weight
                 .then_some(self.options.gravity_m_s2),
@@ -305,7 +316,7 @@ impl Solver {
         let equilibrium = system.equilibrium()?;
         let dt = self.step_s();
         let engine = match self.options.integrator {
-            Integrator::Exact => match Modal::new(&system.a) {
+            Integrator::Exact => match Modal::new(&system.a, &system.state_scale) {
                 Some(modal) => {
                     self.stats.eigen_residual = self.stats.eigen_residual.max(modal.residual);
                     let mu = modal.lambda.iter().map(|l| (l * dt).exp()).collect();
@@ -313,18 +324,23 @@ impl Solver {
                 }
                 None => {
                     self.stats.dense_fallbacks += 1;
-                    Engine::Dense(Dense::new(&system.a, dt))
+                    Engine::Dense(Dense::new(&system.a, &system.state_scale, dt))
                 }
             },
-            Integrator::ExactDense => Engine::Dense(Dense::new(&system.a, dt)),
+            Integrator::ExactDense => Engine::Dense(Dense::new(&system.a, &system.state_scale, dt)),
             Integrator::Newmark {
                 beta,
                 gamma,
                 time_step_s,
-            } => Engine::Newmark(Newmark::new(&system, beta, gamma, substep(dt, time_step_s))?),
+            } => Engine::Newmark(Newmark::new(
+                &system,
+                beta,
+                gamma,
+                substep(dt, time_step_s),
+            )?),
             Integrator::Rk4 { time_step_s } => {
                 let h = substep(dt, time_step_s);
-                let eig = system.a.complex_eigenvalues();
+                let eig = system.scaled_a().complex_eigenvalues();
                 let eig: Vec<Complex<f64>> = eig.iter().copied().collect();
                 let limit = rk4_stability_limit(&eig);
                 if h > limit {
@@ -391,10 +407,7 @@ impl Solver {
             }
             c
         });
-        let end = walkers
-            .iter()
-            .map(|w| w.exit_time_s)
-            .fold(0.0, f64::max)
+        let end = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max)
             + self.options.free_vibration_s;
         let samples = (end * fs).floor() as usize + 1;
         let mut data: Vec<Vec<f64>> = vec![vec![f64::NAN; samples]; channels.len()];
@@ -403,12 +416,16 @@ impl Solver {
         // Events: (time, walker, Some(position) for a footfall, None for an exit).
         let mut events: Vec<(f64, usize, Option<f64>)> = Vec::new();
         for (i, w) in walkers.iter().enumerate() {
-            events.extend(w.footfalls.iter().map(|f| (f.time_s, i, Some(f.position_m))));
+            events.extend(
+                w.footfalls
+                    .iter()
+                    .map(|f| (f.time_s, i, Some(f.position_m))),
+            );
             events.push((w.exit_time_s, i, None));
         }
         events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
 
-        let n = self.ops.dofs;
+        let n = self.ops.modes;
         let mut contacts: Vec<(usize, f64)> = Vec::new();
         let mut x = DVector::<f64>::zeros(2 * n);
         let mut config = self.configuration(walkers, &contacts)?;
@@ -421,7 +438,17 @@ impl Solver {
         while e < events.len() {
             let te = events[e].0;
             let stop = samples_before(te, fs).min(samples);
-            self.segment(&config, walkers, &channels, &mut x, t, te, next_sample..stop, &mut data, &mut buffers)?;
+            self.segment(
+                &config,
+                walkers,
+                &channels,
+                &mut x,
+                t,
+                te,
+                next_sample..stop,
+                &mut data,
+                &mut buffers,
+            )?;
             fill_positions(&contacts, &mut contact_position_m, next_sample..stop);
             next_sample = stop;
             t = te;
@@ -454,7 +481,17 @@ impl Solver {
             e = group_end;
             self.stats.events += 1;
         }
-        self.segment(&config, walkers, &channels, &mut x, t, end, next_sample..samples, &mut data, &mut buffers)?;
+        self.segment(
+            &config,
+            walkers,
+            &channels,
+            &mut x,
+            t,
+            end,
+            next_sample..samples,
+            &mut data,
+            &mut buffers,
+        )?;
         fill_positions(&contacts, &mut contact_position_m, next_sample..samples);
         for (c, ch) in channels.iter().enumerate() {
             if let Channel::ContactForce(w) = ch {
@@ -492,7 +529,7 @@ impl Solver {
         x: &DVector<f64>,
         group: &[(f64, usize, Option<f64>)],
     ) -> DVector<f64> {
-        let n = self.ops.dofs;
+        let n = self.ops.modes;
         let mut out = DVector::<f64>::zeros(to.system.size());
         out.rows_mut(0, 2 * n).copy_from(&x.rows(0, 2 * n));
         for (p, contact) in to.system.contacts.iter().enumerate() {
@@ -502,7 +539,9 @@ impl Solver {
                 Some(j) => (x[j], x[j + 1]),
                 None => {
                     let w0 = if self.options.include_weight {
-                        walker.pedestrian.static_displacement_m(self.options.gravity_m_s2)
+                        walker
+                            .pedestrian
+                            .static_displacement_m(self.options.gravity_m_s2)
                     } else {
                         0.0
                     };
@@ -512,8 +551,8 @@ impl Solver {
             if self.options.continuous_body_motion
                 && let Some(j) = from.system.walker_offset(contact.walker)
             {
-                let old = &from.system.contacts[(j - 2 * n) / 2].row;
-                let dr = old - &contact.row;
+                let old = &from.system.contacts[(j - 2 * n) / 2].psi;
+                let dr = old - &contact.psi;
                 w += dr.dot(&x.rows(0, n));
                 v += dr.dot(&x.rows(n, n));
             }
@@ -598,7 +637,12 @@ struct Buffers {
 }
 
 /// Advances the deviation `x̃ = x − x_eq` by `tau` with a step-by-step or dense engine.
-fn advance(engine: &Engine, xt: &mut DVector<f64>, tau: f64, eq: &DVector<f64>) -> Result<(), SolverError> {
+fn advance(
+    engine: &Engine,
+    xt: &mut DVector<f64>,
+    tau: f64,
+    eq: &DVector<f64>,
+) -> Result<(), SolverError> {
     match engine {
         Engine::Dense(d) => d.advance(xt, tau),
         Engine::Newmark(nm) => {

@@ -35,11 +35,18 @@ pub struct Newmark {
 
 impl Newmark {
     /// Prepares Newmark for one configuration with nominal step `h` [s].
-    pub fn new(system: &CoupledSystem, beta: f64, gamma: f64, h: f64) -> Result<Newmark, SolverError> {
+    pub fn new(
+        system: &CoupledSystem,
+        beta: f64,
+        gamma: f64,
+        h: f64,
+    ) -> Result<Newmark, SolverError> {
         let n = system.dofs;
         let p = system.contacts.len();
         let u_index: Vec<usize> = (0..n).chain((0..p).map(|q| 2 * n + 2 * q)).collect();
-        let v_index: Vec<usize> = (n..2 * n).chain((0..p).map(|q| 2 * n + 2 * q + 1)).collect();
+        let v_index: Vec<usize> = (n..2 * n)
+            .chain((0..p).map(|q| 2 * n + 2 * q + 1))
+            .collect();
         let m = u_index.len();
         let a = &system.a;
         let k = DMatrix::from_fn(m, m, |i, j| -a[(v_index[i], u_index[j])]);
@@ -59,14 +66,19 @@ impl Newmark {
         Ok(nm)
     }
 
-    fn effective(&self, h: f64) -> Result<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, SolverError> {
+    fn effective(
+        &self,
+        h: f64,
+    ) -> Result<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, SolverError> {
         let m = self.k.nrows();
         let khat = &self.k
             + &self.c * (self.gamma / (self.beta * h))
             + DMatrix::<f64>::identity(m, m) / (self.beta * h * h);
         let lu = khat.lu();
         if !lu.is_invertible() {
-            return Err(SolverError::Numerical("Newmark effective matrix is singular".into()));
+            return Err(SolverError::Numerical(
+                "Newmark effective matrix is singular".into(),
+            ));
         }
         Ok(lu)
     }
@@ -93,7 +105,8 @@ impl Newmark {
         let (b, g) = (self.beta, self.gamma);
         for _ in 0..steps {
             let pred = &u / (b * h * h) + &v / (b * h) + &acc * (1.0 / (2.0 * b) - 1.0);
-            let predc = &u * (g / (b * h)) + &v * (g / b - 1.0) + &acc * (h * (g / (2.0 * b) - 1.0));
+            let predc =
+                &u * (g / (b * h)) + &v * (g / b - 1.0) + &acc * (h * (g / (2.0 * b) - 1.0));
             let rhs = &self.f + pred + &self.c * predc;
             let u1 = lu.solve(&rhs).expect("invertible");
             let a1 = (&u1 - &u) / (b * h * h) - &v / (b * h) - &acc * (1.0 / (2.0 * b) - 1.0);

@@ -1,15 +1,19 @@
-//! The coupled state-space system of one contact configuration (Eqs. 4–8 of the paper).
+//! The coupled state-space system of one contact configuration (Eqs. 4–8 of the paper),
+//! written in the bridge's modal coordinates.
 //!
-//! State layout: `x = [y (n), ẏ (n), w₁, ẇ₁, …, w_P, ẇ_P]` for the P walkers on the deck, in
-//! walker order. With `r_p` the interpolation row of walker p's contact (Eq. 2's `L` for a
-//! contact on a node) and `F_p = k_p w_p + c_p ẇ_p`:
+//! The bridge displacement is `y = Φ η` with the first `k` M-orthonormal mode shapes
+//! (all `n` by default, an exact change of coordinates). With `ψ_p = Φᵀ r_p` the modal
+//! participation of walker p's contact row `r_p` (Eq. 2's `L` for a contact on a node) and
+//! `F_p = k_p w_p + c_p ẇ_p`:
 //!
 //! ```text
-//! ÿ   = M_B⁻¹ (−K_B y − C_B ẏ + Σ_p r_p F_p)
-//! ẅ_p = −F_p / m_p − r_pᵀ ÿ − g·[weight]
+//! η̈   = −Ω² η − D η̇ + Σ_p ψ_p F_p          (D = Φᵀ C_B Φ, Ω = diag ωⱼ)
+//! ẅ_p = −F_p / m_p − ψ_pᵀ η̈ − g·[weight]
 //! ```
 //!
-//! Between two events the system `ẋ = A x + b` is linear, time-invariant and autonomous.
+//! State layout: `x = [η (k), η̇ (k), w₁, ẇ₁, …, w_P, ẇ_P]` for the P walkers on the deck, in
+//! walker order; η in [m·√kg], w in [m]. Between two events `ẋ = A x + b` is linear,
+//! time-invariant and autonomous.
 
 #![allow(non_snake_case)]
 
@@ -23,45 +27,45 @@ pub(crate) fn to_nalgebra(m: &faer::Mat<f64>) -> DMatrix<f64> {
     DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
 }
 
-/// The bridge matrices the coupled system is made of, factorised once.
+/// The bridge in modal coordinates, the part of the coupled system that never changes.
 #[derive(Debug, Clone)]
 pub struct BridgeOperators {
-    /// Number of condensed DOFs n.
-    pub dofs: usize,
-    /// M_B [kg].
-    pub mass: DMatrix<f64>,
-    /// C_B [N·s/m].
-    pub damping: DMatrix<f64>,
-    /// K_B [N/m].
-    pub stiffness: DMatrix<f64>,
-    /// M_B⁻¹.
-    pub mass_inv: DMatrix<f64>,
-    /// M_B⁻¹ K_B.
-    pub mass_inv_stiffness: DMatrix<f64>,
-    /// M_B⁻¹ C_B.
-    pub mass_inv_damping: DMatrix<f64>,
+    /// Number of modes kept k.
+    pub modes: usize,
+    /// Circular frequencies of the kept modes ω [rad/s].
+    pub omega: DVector<f64>,
+    /// Mass-normalised shapes of the kept modes Φ (n × k).
+    pub shapes: DMatrix<f64>,
+    /// Modal damping matrix D = Φᵀ C_B Φ [1/s] (diagonal for proportional damping).
+    pub modal_damping: DMatrix<f64>,
 }
 
 impl BridgeOperators {
-    /// Factorises M_B of a bridge.
-    pub fn new(bridge: &Bridge) -> Result<BridgeOperators, SolverError> {
-        let mass = to_nalgebra(&bridge.beam.mass);
-        let stiffness = to_nalgebra(&bridge.beam.stiffness);
-        let damping = to_nalgebra(&bridge.damping);
-        let chol = mass
-            .clone()
-            .cholesky()
-            .ok_or_else(|| SolverError::Numerical("M_B is not positive definite".into()))?;
-        let mass_inv = chol.inverse();
+    /// The bridge with its first `modes` modes (all when `None`).
+    pub fn new(bridge: &Bridge, modes: Option<usize>) -> Result<BridgeOperators, SolverError> {
+        let n = bridge.dofs();
+        let k = modes.unwrap_or(n);
+        if k == 0 || k > n {
+            return Err(crate::error::invalid(
+                "solver.modes",
+                k,
+                format!("must lie in [1, {n}] (the bridge's DOFs)"),
+            ));
+        }
+        let shapes = DMatrix::from_fn(n, k, |i, j| bridge.modes.shapes[(i, j)]);
+        let c = to_nalgebra(&bridge.damping);
+        let d = shapes.transpose() * c * &shapes;
         Ok(BridgeOperators {
-            dofs: mass.nrows(),
-            mass_inv_stiffness: &mass_inv * &stiffness,
-            mass_inv_damping: &mass_inv * &damping,
-            mass_inv,
-            mass,
-            damping,
-            stiffness,
+            modes: k,
+            omega: DVector::from_fn(k, |j, _| bridge.modes.omega[j]),
+            modal_damping: DMatrix::from_fn(k, k, |i, j| 0.5 * (d[(i, j)] + d[(j, i)])),
+            shapes,
         })
+    }
+
+    /// Modal participation ψ = Φᵀ r of a row r over the condensed DOFs.
+    pub fn participation(&self, row: &DVector<f64>) -> DVector<f64> {
+        self.shapes.transpose() * row
     }
 }
 
@@ -74,6 +78,8 @@ pub struct Contact {
     pub position_m: f64,
     /// Interpolation row r(x) over the condensed DOFs.
     pub row: DVector<f64>,
+    /// Its modal participation ψ = Φᵀ r.
+    pub psi: DVector<f64>,
 }
 
 /// An output channel of the simulation.
@@ -92,7 +98,7 @@ pub enum Channel {
 /// `ẋ = A x + b` for one configuration of contacts.
 #[derive(Debug, Clone)]
 pub struct CoupledSystem {
-    /// Number of bridge DOFs n.
+    /// Number of bridge modes k.
     pub dofs: usize,
     /// The walkers on the deck, in walker order.
     pub contacts: Vec<Contact>,
@@ -100,8 +106,12 @@ pub struct CoupledSystem {
     pub a: DMatrix<f64>,
     /// Constant term b (the weights, when included; else zero).
     pub b: DVector<f64>,
-    /// Interpolation row of the response point.
-    pub response_row: DVector<f64>,
+    /// Modal participation of the response point, Φᵀ r.
+    pub response_psi: DVector<f64>,
+    /// Similarity scaling S of the state for eigen-decomposition and exponentiation: ωⱼ for
+    /// ηⱼ, √(k_p/m_p) for w_p, 1 for velocities, so that S A S⁻¹ has entries of order of the
+    /// frequencies rather than their squares.
+    pub state_scale: DVector<f64>,
 }
 
 impl CoupledSystem {
@@ -111,35 +121,37 @@ impl CoupledSystem {
         ops: &BridgeOperators,
         walkers: &[Walker],
         contacts: Vec<Contact>,
-        response_row: DVector<f64>,
+        response_psi: DVector<f64>,
         gravity_m_s2: Option<f64>,
     ) -> CoupledSystem {
-        let n = ops.dofs;
-        let size = 2 * n + 2 * contacts.len();
+        let k = ops.modes;
+        let size = 2 * k + 2 * contacts.len();
         let mut A = DMatrix::<f64>::zeros(size, size);
         let mut b = DVector::<f64>::zeros(size);
-        for i in 0..n {
-            A[(i, n + i)] = 1.0;
+        let mut scale = DVector::<f64>::from_element(size, 1.0);
+        for i in 0..k {
+            A[(i, k + i)] = 1.0;
+            A[(k + i, i)] = -ops.omega[i] * ops.omega[i];
+            scale[i] = ops.omega[i];
         }
-        A.view_mut((n, 0), (n, n)).copy_from(&(-&ops.mass_inv_stiffness));
-        A.view_mut((n, n), (n, n)).copy_from(&(-&ops.mass_inv_damping));
+        A.view_mut((k, k), (k, k)).copy_from(&(-&ops.modal_damping));
         for (p, contact) in contacts.iter().enumerate() {
             let ped = &walkers[contact.walker].pedestrian;
-            let (iw, iv) = (2 * n + 2 * p, 2 * n + 2 * p + 1);
-            let u = &ops.mass_inv * &contact.row; // M⁻¹ r_p
-            for i in 0..n {
-                A[(n + i, iw)] += u[i] * ped.stiffness_n_per_m;
-                A[(n + i, iv)] += u[i] * ped.damping_n_s_per_m;
+            let (iw, iv) = (2 * k + 2 * p, 2 * k + 2 * p + 1);
+            for i in 0..k {
+                A[(k + i, iw)] += contact.psi[i] * ped.stiffness_n_per_m;
+                A[(k + i, iv)] += contact.psi[i] * ped.damping_n_s_per_m;
             }
             A[(iw, iv)] = 1.0;
+            scale[iw] = ped.omega_n();
         }
-        // ẅ_p = −F_p/m_p − r_pᵀ ÿ − g, with ÿ the (already complete) rows n..2n.
+        // ẅ_p = −F_p/m_p − ψ_pᵀ η̈ − g, with η̈ the (already complete) rows k..2k.
         for (p, contact) in contacts.iter().enumerate() {
             let ped = &walkers[contact.walker].pedestrian;
-            let (iw, iv) = (2 * n + 2 * p, 2 * n + 2 * p + 1);
+            let (iw, iv) = (2 * k + 2 * p, 2 * k + 2 * p + 1);
             let mut row = DVector::<f64>::zeros(size);
-            for i in 0..n {
-                row.axpy(-contact.row[i], &A.row(n + i).transpose(), 1.0);
+            for i in 0..k {
+                row.axpy(-contact.psi[i], &A.row(k + i).transpose(), 1.0);
             }
             row[iw] -= ped.stiffness_n_per_m / ped.mass_kg;
             row[iv] -= ped.damping_n_s_per_m / ped.mass_kg;
@@ -149,12 +161,21 @@ impl CoupledSystem {
             }
         }
         CoupledSystem {
-            dofs: n,
+            dofs: k,
             contacts,
             a: A,
             b,
-            response_row,
+            response_psi,
+            state_scale: scale,
         }
+    }
+
+    /// `S A S⁻¹`, the state matrix in scaled coordinates.
+    pub fn scaled_a(&self) -> DMatrix<f64> {
+        let s = &self.state_scale;
+        DMatrix::from_fn(self.size(), self.size(), |i, j| {
+            self.a[(i, j)] * s[i] / s[j]
+        })
     }
 
     /// Number of states.
@@ -175,7 +196,7 @@ impl CoupledSystem {
     pub fn channel_row(&self, channel: Channel, walkers: &[Walker]) -> Option<(DVector<f64>, f64)> {
         let n = self.dofs;
         let size = self.size();
-        // r · (rows n..2n of A x + b): the deck acceleration under row r.
+        // ψ · (rows k..2k of A x + b): the deck acceleration r·ÿ = ψ·η̈.
         let deck_accel = |r: &DVector<f64>| {
             let mut c = DVector::<f64>::zeros(size);
             let mut d = 0.0;
@@ -188,10 +209,10 @@ impl CoupledSystem {
             (c, d)
         };
         match channel {
-            Channel::ResponseAccel => Some(deck_accel(&self.response_row)),
+            Channel::ResponseAccel => Some(deck_accel(&self.response_psi)),
             Channel::ResponseDisplacement => {
                 let mut c = DVector::<f64>::zeros(size);
-                c.rows_mut(0, n).copy_from(&self.response_row);
+                c.rows_mut(0, n).copy_from(&self.response_psi);
                 Some((c, 0.0))
             }
             Channel::ContactForce(w) => {
@@ -205,7 +226,7 @@ impl CoupledSystem {
             Channel::BodyAccel(w) => {
                 let i = self.walker_offset(w)?;
                 let p = (i - 2 * n) / 2;
-                let (mut c, mut d) = deck_accel(&self.contacts[p].row);
+                let (mut c, mut d) = deck_accel(&self.contacts[p].psi);
                 c.axpy(1.0, &self.a.row(i + 1).transpose(), 1.0);
                 d += self.b[i + 1];
                 Some((c, d))
@@ -219,9 +240,9 @@ impl CoupledSystem {
             return Ok(DVector::zeros(self.size()));
         }
         let lu = self.a.clone().lu();
-        let x = lu
-            .solve(&(-&self.b))
-            .ok_or_else(|| SolverError::Numerical("the coupled system matrix is singular".into()))?;
+        let x = lu.solve(&(-&self.b)).ok_or_else(|| {
+            SolverError::Numerical("the coupled system matrix is singular".into())
+        })?;
         Ok(x)
     }
 }

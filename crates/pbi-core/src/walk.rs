@@ -59,7 +59,11 @@ impl Walker {
         pedestrian.validate()?;
         gait.validate()?;
         if !(start_time_s.is_finite() && start_time_s >= 0.0) {
-            return Err(invalid("start_time_s", start_time_s, "must be a finite number ≥ 0"));
+            return Err(invalid(
+                "start_time_s",
+                start_time_s,
+                "must be a finite number ≥ 0",
+            ));
         }
         let length = bridge.beam.deck_length_m();
         let positions: Vec<f64> = match placement {
@@ -126,7 +130,11 @@ impl Walker {
         self.pedestrian.validate()?;
         let key = |k: &str| format!("walkers[{index}].{k}");
         if self.footfalls.is_empty() {
-            return Err(invalid(&key("footfalls"), "[]", "a walker needs at least one footfall"));
+            return Err(invalid(
+                &key("footfalls"),
+                "[]",
+                "a walker needs at least one footfall",
+            ));
         }
         positive(&key("exit_time_s"), self.exit_time_s)?;
         for (i, w) in self.footfalls.windows(2).enumerate() {
@@ -134,7 +142,10 @@ impl Walker {
                 return Err(invalid(
                     &key(&format!("footfalls[{}].time_s", i + 1)),
                     w[1].time_s,
-                    format!("footfalls must be later than the previous one ({})", w[0].time_s),
+                    format!(
+                        "footfalls must be later than the previous one ({})",
+                        w[0].time_s
+                    ),
                 ));
             }
         }
