@@ -1,1 +1,165 @@
-//! placeholder
+//! # metrics
+//!
+//! Signal metrics on plain slices and a sample rate; nothing here knows about bridges.
+//!
+//! * [`peak`], [`rms`], [`running_rms`], [`max_running_rms`];
+//! * [`ComfortClass`]: the comfort classes of the French footbridge guide (Sétra 2006) for
+//!   vertical acceleration, and the EN 1990 Annex A2 vertical limit [`EN1990_VERTICAL_LIMIT_M_S2`].
+//!
+//! ```
+//! let x: Vec<f64> = (0..1024).map(|i| (2.0 * std::f64::consts::PI * 4.0 * i as f64 / 1024.0).sin()).collect();
+//! assert!((metrics::rms(&x) - 0.5f64.sqrt()).abs() < 1e-12);
+//! ```
+
+use serde::Serialize;
+
+/// Largest absolute value, and its index (`(0.0, 0)` for an empty slice).
+pub fn peak_with_index(x: &[f64]) -> (f64, usize) {
+    x.iter().enumerate().fold(
+        (0.0, 0),
+        |(m, i), (j, v)| if v.abs() > m { (v.abs(), j) } else { (m, i) },
+    )
+}
+
+/// Largest absolute value (0 for an empty slice).
+pub fn peak(x: &[f64]) -> f64 {
+    peak_with_index(x).0
+}
+
+/// Root mean square (0 for an empty slice).
+pub fn rms(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+/// Running RMS over a trailing window of `window` samples: element `i` is the RMS of
+/// `x[i + 1 − window ..= i]`, for `i ≥ window − 1` (so `x.len() − window + 1` values; empty when
+/// the record is shorter than the window). The running sum is rebuilt exactly every `window`
+/// samples, so rounding cannot accumulate over a long record. O(len).
+pub fn running_rms(x: &[f64], window: usize) -> Vec<f64> {
+    if window == 0 || x.len() < window {
+        return Vec::new();
+    }
+    let mut out = Vec::with_capacity(x.len() - window + 1);
+    let mut sum: f64 = x[..window].iter().map(|v| v * v).sum();
+    out.push((sum / window as f64).max(0.0).sqrt());
+    for i in window..x.len() {
+        if (i - window + 1) % window == 0 {
+            sum = x[i + 1 - window..=i].iter().map(|v| v * v).sum();
+        } else {
+            sum += x[i] * x[i] - x[i - window] * x[i - window];
+        }
+        out.push((sum / window as f64).max(0.0).sqrt());
+    }
+    out
+}
+
+/// Largest running RMS over a window of `window_s` seconds at `sample_rate_hz`
+/// (window = round(window_s · fs) samples); the RMS of the whole record when it is shorter.
+pub fn max_running_rms(x: &[f64], sample_rate_hz: f64, window_s: f64) -> f64 {
+    let window = ((window_s * sample_rate_hz).round() as usize).max(1);
+    if x.len() < window {
+        return rms(x);
+    }
+    running_rms(x, window).into_iter().fold(0.0, f64::max)
+}
+
+/// EN 1990 Annex A2 (A2.4.3.2): recommended maximum vertical deck acceleration [m/s²].
+pub const EN1990_VERTICAL_LIMIT_M_S2: f64 = 0.7;
+
+/// Comfort class of a vertical acceleration by the Sétra footbridge guide (2006, Table 2):
+/// maximum < 0.5, mean 0.5–1.0, minimum 1.0–2.5, unacceptable > 2.5 m/s². A value on a
+/// boundary takes the lower comfort (0.5 is "mean", 1.0 "minimum"); 2.5 is still "minimum".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ComfortClass {
+    /// CL1, maximum comfort: below 0.5 m/s².
+    Maximum,
+    /// CL2, mean comfort: 0.5 to 1.0 m/s².
+    Mean,
+    /// CL3, minimum comfort: 1.0 to 2.5 m/s².
+    Minimum,
+    /// CL4, unacceptable discomfort: above 2.5 m/s².
+    Unacceptable,
+}
+
+impl ComfortClass {
+    /// The class of a vertical acceleration [m/s²] (its absolute value).
+    pub fn of_vertical(accel_m_s2: f64) -> ComfortClass {
+        let a = accel_m_s2.abs();
+        if a < 0.5 {
+            ComfortClass::Maximum
+        } else if a < 1.0 {
+            ComfortClass::Mean
+        } else if a <= 2.5 {
+            ComfortClass::Minimum
+        } else {
+            ComfortClass::Unacceptable
+        }
+    }
+
+    /// Short label, e.g. `CL1 maximum`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            ComfortClass::Maximum => "CL1 maximum comfort",
+            ComfortClass::Mean => "CL2 mean comfort",
+            ComfortClass::Minimum => "CL3 minimum comfort",
+            ComfortClass::Unacceptable => "CL4 unacceptable",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn comfort_classes_at_their_boundaries() {
+        use ComfortClass::*;
+        for (a, c) in [
+            (0.0, Maximum),
+            (0.4999, Maximum),
+            (0.5, Mean),
+            (-0.7, Mean),
+            (1.0, Minimum),
+            (2.5, Minimum),
+            (2.5001, Unacceptable),
+        ] {
+            assert_eq!(ComfortClass::of_vertical(a), c, "{a}");
+        }
+    }
+
+    #[test]
+    fn rms_of_a_sine_is_amplitude_over_root_two() {
+        let fs = 1000.0;
+        let x: Vec<f64> = (0..10_000)
+            .map(|i| 3.0 * (2.0 * std::f64::consts::PI * 5.0 * i as f64 / fs).sin())
+            .collect();
+        assert!((rms(&x) - 3.0 / 2f64.sqrt()).abs() < 1e-10);
+        // Every 1 s window holds whole periods: the running RMS is constant.
+        for v in running_rms(&x, 1000) {
+            assert!((v - 3.0 / 2f64.sqrt()).abs() < 1e-10);
+        }
+        assert_eq!(peak_with_index(&[1.0, -4.0, 2.0]), (4.0, 1));
+    }
+
+    proptest! {
+        /// The O(n) running RMS equals the direct definition.
+        #[test]
+        fn running_rms_matches_its_definition(x in prop::collection::vec(-10.0..10.0f64, 1..300), w in 1usize..40) {
+            let fast = running_rms(&x, w);
+            if x.len() < w {
+                prop_assert!(fast.is_empty());
+            } else {
+                prop_assert_eq!(fast.len(), x.len() - w + 1);
+                for (i, v) in fast.iter().enumerate() {
+                    let direct = rms(&x[i..i + w]);
+                    prop_assert!((v - direct).abs() < 1e-9 * (1.0 + direct));
+                }
+            }
+        }
+    }
+}

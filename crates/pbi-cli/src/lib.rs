@@ -1,0 +1,8 @@
+//! # pbi-cli
+//!
+//! The `pbi` binary and the pieces it is made of: scenario files ([`scenario`]), run summaries
+//! ([`summary`]) and CSV output ([`output`]).
+
+pub mod output;
+pub mod scenario;
+pub mod summary;

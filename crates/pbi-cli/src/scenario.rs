@@ -1,0 +1,341 @@
+//! Scenario files: what to simulate, read from TOML, checked once into model types.
+//!
+//! ```toml
+//! [bridge]            # one of: preset = "paper-beam" (default), file = "bridge.toml", [bridge.inline]
+//! file = "../bridges/paper-beam.toml"
+//!
+//! [pedestrian]        # a Table 1 preset, optionally with parameters overridden, or all four
+//! preset = "SA"
+//!
+//! [walk]
+//! pace_frequency_hz = 1.9
+//! step_length_m = 0.7          # or walking_speed_m_per_s
+//! placement = "nodes"          # or "step_length"
+//! heel_strike_rule = "set"     # or "add"
+//!
+//! [output]
+//! sample_rate_hz = 1024
+//! free_vibration_s = 10
+//! response_position_m = 7.32   # default: midspan
+//!
+//! [solver]
+//! integrator = { kind = "exact" }
+//! include_weight = false
+//! continuous_body_motion = false
+//! ```
+
+use anyhow::{Context, Result, anyhow, bail};
+use biodyn::{Gait, HeelStrikeRule, Pedestrian};
+use fe_beam::{Bridge, BridgeSpec};
+use pbi_core::{Integrator, Placement, SolverOptions, Walker};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// `[bridge]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BridgeRef {
+    /// A built-in bridge: `paper-beam`.
+    pub preset: Option<String>,
+    /// A bridge file, relative to the scenario file.
+    pub file: Option<PathBuf>,
+    /// A bridge given in place.
+    pub inline: Option<BridgeSpec>,
+}
+
+/// `[pedestrian]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PedestrianRaw {
+    /// A subject of Table 1: SA, SB or SC.
+    pub preset: Option<String>,
+    /// Body mass [kg].
+    pub mass_kg: Option<f64>,
+    /// Damping [N·s/m].
+    pub damping_n_s_per_m: Option<f64>,
+    /// Stiffness [N/m].
+    pub stiffness_n_per_m: Option<f64>,
+    /// Heel-strike velocity [m/s].
+    pub heel_strike_velocity_m_per_s: Option<f64>,
+}
+
+/// Footfall placement keyword.
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PlacementRaw {
+    /// On the interior nodes (default).
+    #[default]
+    Nodes,
+    /// Every step length from x = 0.
+    StepLength,
+}
+
+/// `[walk]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WalkRaw {
+    /// Pace frequency F_p [Hz] (default 1.9).
+    pub pace_frequency_hz: Option<f64>,
+    /// Step length [m] (default 0.7).
+    pub step_length_m: Option<f64>,
+    /// Walking speed [m/s], instead of the step length (step = speed / F_p).
+    pub walking_speed_m_per_s: Option<f64>,
+    /// Footfall placement (default nodes).
+    #[serde(default)]
+    pub placement: PlacementRaw,
+    /// Heel-strike rule (default set).
+    #[serde(default)]
+    pub heel_strike_rule: HeelStrikeRule,
+    /// Time of the first heel strike [s] (default 0).
+    #[serde(default)]
+    pub start_time_s: f64,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputRaw {
+    /// Output sample rate [Hz] (default 1024).
+    pub sample_rate_hz: Option<f64>,
+    /// Free vibration after exit [s] (default 10).
+    pub free_vibration_s: Option<f64>,
+    /// Response point [m] (default midspan).
+    pub response_position_m: Option<f64>,
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverRaw {
+    /// Integrator (default exact).
+    pub integrator: Option<Integrator>,
+    /// Include the static weight (default false).
+    #[serde(default)]
+    pub include_weight: bool,
+    /// Keep the absolute body motion continuous when the contact moves (default false).
+    #[serde(default)]
+    pub continuous_body_motion: bool,
+    /// Number of bridge modes kept (default all).
+    pub modes: Option<usize>,
+}
+
+/// A scenario file as written.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// A name for reports.
+    #[serde(default)]
+    pub name: String,
+    /// The bridge.
+    #[serde(default)]
+    pub bridge: BridgeRef,
+    /// The walker.
+    #[serde(default)]
+    pub pedestrian: PedestrianRaw,
+    /// The walk.
+    #[serde(default)]
+    pub walk: WalkRaw,
+    /// The output.
+    #[serde(default)]
+    pub output: OutputRaw,
+    /// The solver.
+    #[serde(default)]
+    pub solver: SolverRaw,
+}
+
+/// A checked scenario, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name for reports.
+    pub name: String,
+    /// The bridge.
+    pub bridge: Bridge,
+    /// The walkers.
+    pub walkers: Vec<Walker>,
+    /// Gait of the (first) walker.
+    pub gait: Gait,
+    /// Solver options.
+    pub options: SolverOptions,
+}
+
+/// Reads a TOML file into `T`, naming the file in every error.
+pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))
+}
+
+/// Loads a bridge file.
+pub fn load_bridge(path: &Path) -> Result<(BridgeSpec, Bridge)> {
+    let spec: BridgeSpec = read_toml(path)?;
+    let bridge = spec
+        .build()
+        .map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+    Ok((spec, bridge))
+}
+
+impl ScenarioFile {
+    /// Checks the scenario; `origin` names the file for errors and anchors relative paths.
+    pub fn build(&self, origin: Option<&Path>) -> Result<Scenario> {
+        let here = origin
+            .map(|p| format!("in `{}`: ", p.display()))
+            .unwrap_or_default();
+        let bridge = self.bridge(origin).map_err(|e| anyhow!("{here}{e}"))?;
+        let pedestrian = self.pedestrian().map_err(|e| anyhow!("{here}{e}"))?;
+        let (gait, placement) = self.gait().map_err(|e| anyhow!("{here}{e}"))?;
+        let walker = Walker::crossing(
+            &bridge,
+            pedestrian,
+            gait,
+            &placement,
+            self.walk.start_time_s,
+            self.walk.heel_strike_rule,
+        )
+        .map_err(|e| anyhow!("{here}{}", prefix_key(&e.to_string(), "walk.")))?;
+        let defaults = SolverOptions::default();
+        let options = SolverOptions {
+            integrator: self.solver.integrator.unwrap_or_default(),
+            sample_rate_hz: self
+                .output
+                .sample_rate_hz
+                .unwrap_or(defaults.sample_rate_hz),
+            free_vibration_s: self
+                .output
+                .free_vibration_s
+                .unwrap_or(defaults.free_vibration_s),
+            response_position_m: self.output.response_position_m,
+            include_weight: self.solver.include_weight,
+            continuous_body_motion: self.solver.continuous_body_motion,
+            modes: self.solver.modes,
+            ..defaults
+        };
+        Ok(Scenario {
+            name: if self.name.is_empty() {
+                "default: paper beam, subject SA, F_p = 1.9 Hz".into()
+            } else {
+                self.name.clone()
+            },
+            bridge,
+            walkers: vec![walker],
+            gait,
+            options,
+        })
+    }
+
+    fn bridge(&self, origin: Option<&Path>) -> Result<Bridge> {
+        let b = &self.bridge;
+        let given = [b.preset.is_some(), b.file.is_some(), b.inline.is_some()];
+        if given.iter().filter(|g| **g).count() > 1 {
+            bail!("`bridge`: give one of `preset`, `file` or `[bridge.inline]`, not several");
+        }
+        if let Some(file) = &b.file {
+            let path = match origin.and_then(Path::parent) {
+                Some(dir) => dir.join(file),
+                None => file.clone(),
+            };
+            return Ok(load_bridge(&path)?.1);
+        }
+        if let Some(spec) = &b.inline {
+            return spec.build().map_err(|e| anyhow!("`bridge.inline`: {e}"));
+        }
+        match b.preset.as_deref().unwrap_or("paper-beam") {
+            "paper-beam" => Ok(BridgeSpec::paper_beam().build()?),
+            other => bail!("`bridge.preset` = \"{other}\": the built-in bridges are: paper-beam"),
+        }
+    }
+
+    fn pedestrian(&self) -> Result<Pedestrian> {
+        let p = &self.pedestrian;
+        let base = match &p.preset {
+            Some(name) => {
+                Some(Pedestrian::preset(name).map_err(|e| anyhow!("`pedestrian.preset`: {e}"))?)
+            }
+            None if [
+                p.mass_kg,
+                p.damping_n_s_per_m,
+                p.stiffness_n_per_m,
+                p.heel_strike_velocity_m_per_s,
+            ]
+            .iter()
+            .all(Option::is_none) =>
+            {
+                Some(Pedestrian::SA)
+            }
+            None => None,
+        };
+        let need = |v: Option<f64>, key: &str| {
+            v.or(base.map(|b| match key {
+                "mass_kg" => b.mass_kg,
+                "damping_n_s_per_m" => b.damping_n_s_per_m,
+                "stiffness_n_per_m" => b.stiffness_n_per_m,
+                _ => b.heel_strike_velocity_m_per_s,
+            }))
+            .ok_or_else(|| {
+                anyhow!("`pedestrian.{key}` is missing: give it, or a `preset` (SA, SB, SC)")
+            })
+        };
+        let ped = Pedestrian::new(
+            need(p.mass_kg, "mass_kg")?,
+            need(p.damping_n_s_per_m, "damping_n_s_per_m")?,
+            need(p.stiffness_n_per_m, "stiffness_n_per_m")?,
+            need(
+                p.heel_strike_velocity_m_per_s,
+                "heel_strike_velocity_m_per_s",
+            )?,
+        );
+        ped.validate()
+            .map_err(|e| anyhow!("{}", prefix_key(&e.to_string(), "pedestrian.")))?;
+        Ok(ped)
+    }
+
+    fn gait(&self) -> Result<(Gait, Placement)> {
+        let w = &self.walk;
+        let pace = w.pace_frequency_hz.unwrap_or(1.9);
+        if !(pace.is_finite() && pace > 0.0) {
+            bail!("`walk.pace_frequency_hz` = {pace}: must be a finite number > 0");
+        }
+        let step = match (w.step_length_m, w.walking_speed_m_per_s) {
+            (Some(_), Some(_)) => {
+                bail!("`walk`: give `step_length_m` or `walking_speed_m_per_s`, not both")
+            }
+            (Some(s), None) => s,
+            (None, Some(v)) => {
+                if !(v.is_finite() && v > 0.0) {
+                    bail!("`walk.walking_speed_m_per_s` = {v}: must be a finite number > 0");
+                }
+                v / pace
+            }
+            (None, None) => 0.7,
+        };
+        if !(step.is_finite() && step > 0.0) {
+            bail!("`walk.step_length_m` = {step}: must be a finite number > 0");
+        }
+        let placement = match w.placement {
+            PlacementRaw::Nodes => Placement::Nodes,
+            PlacementRaw::StepLength => Placement::StepLength,
+        };
+        Ok((
+            Gait {
+                pace_frequency_hz: pace,
+                step_length_m: step,
+            },
+            placement,
+        ))
+    }
+}
+
+/// Puts a section prefix before the backquoted key of an error message.
+fn prefix_key(message: &str, prefix: &str) -> String {
+    match message.strip_prefix('`') {
+        Some(rest) if !rest.starts_with(prefix) => format!("`{prefix}{rest}"),
+        _ => message.to_string(),
+    }
+}
+
+/// Loads a scenario file, or the built-in default when `path` is `None`.
+pub fn load_scenario(path: Option<&Path>) -> Result<Scenario> {
+    match path {
+        Some(p) => read_toml::<ScenarioFile>(p)?.build(Some(p)),
+        None => ScenarioFile::default().build(None),
+    }
+}

@@ -1,0 +1,67 @@
+//! The summary values of one model run.
+
+use metrics::{ComfortClass, EN1990_VERTICAL_LIMIT_M_S2};
+use pbi_core::{Channel, Response};
+use serde::Serialize;
+
+/// Summary of the response-point acceleration of one model run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RunSummary {
+    /// Model name: pbi, mf or mo.
+    pub model: String,
+    /// Largest |acceleration| [m/s²].
+    pub peak_accel_m_s2: f64,
+    /// RMS over the whole record [m/s²].
+    pub rms_accel_m_s2: f64,
+    /// RMS while the walker is on the bridge [m/s²].
+    pub rms_crossing_accel_m_s2: f64,
+    /// Largest 1-second running RMS [m/s²].
+    pub max_rms_1s_m_s2: f64,
+    /// Time of the peak [s].
+    pub t_peak_s: f64,
+    /// Entry time [s].
+    pub t_entry_s: f64,
+    /// Exit time [s].
+    pub t_exit_s: f64,
+    /// Duration of the record [s].
+    pub duration_s: f64,
+    /// Number of samples.
+    pub samples: usize,
+    /// Sétra comfort class of the peak.
+    pub comfort_class: ComfortClass,
+    /// Peak within the EN 1990 A2 vertical limit 0.7 m/s².
+    pub en1990_vertical_ok: bool,
+}
+
+impl RunSummary {
+    /// Summarises the response-point acceleration of a response.
+    pub fn of(model: &str, response: &Response) -> RunSummary {
+        let a = response
+            .channel(Channel::ResponseAccel)
+            .expect("the response acceleration is always computed");
+        let fs = response.sample_rate_hz;
+        let (entry, exit) = response
+            .on_deck_s
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(e, x), (a, b)| {
+                (e.min(*a), x.max(*b))
+            });
+        let i0 = ((entry * fs).ceil() as usize).min(a.len());
+        let i1 = ((exit * fs).ceil() as usize).clamp(i0, a.len());
+        let (peak, i_peak) = metrics::peak_with_index(a);
+        RunSummary {
+            model: model.into(),
+            peak_accel_m_s2: peak,
+            rms_accel_m_s2: metrics::rms(a),
+            rms_crossing_accel_m_s2: metrics::rms(&a[i0..i1]),
+            max_rms_1s_m_s2: metrics::max_running_rms(a, fs, 1.0),
+            t_peak_s: response.time_s(i_peak),
+            t_entry_s: entry,
+            t_exit_s: exit,
+            duration_s: response.duration_s(),
+            samples: response.samples,
+            comfort_class: ComfortClass::of_vertical(peak),
+            en1990_vertical_ok: peak <= EN1990_VERTICAL_LIMIT_M_S2,
+        }
+    }
+}

@@ -1,0 +1,205 @@
+//! The `pbi` binary, driven as a user would.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn pbi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pbi"))
+        .args(args)
+        .output()
+        .expect("the pbi binary runs")
+}
+
+fn ok_json(args: &[&str]) -> Value {
+    let out = pbi(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn fails_with(args: &[&str], needles: &[&str]) {
+    let out = pbi(args);
+    assert!(!out.status.success(), "expected failure for {args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` not in: {err}");
+    }
+}
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scenario(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
+    let p = dir.path().join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+/// The default scenario's summary, pinned. Regenerate (after a deliberate change of the model)
+/// with `cargo run --release -p pbi-cli -- run --json > fixtures/golden/default-run.json`.
+#[test]
+fn default_run_matches_the_golden_file() {
+    let golden: Value = serde_json::from_str(
+        &std::fs::read_to_string(workspace().join("fixtures/golden/default-run.json")).unwrap(),
+    )
+    .unwrap();
+    let now = ok_json(&["run", "--json"]);
+    let (g, n) = (&golden["models"][0], &now["models"][0]);
+    for key in [
+        "peak_accel_m_s2",
+        "rms_accel_m_s2",
+        "rms_crossing_accel_m_s2",
+        "max_rms_1s_m_s2",
+        "t_peak_s",
+        "t_exit_s",
+        "duration_s",
+    ] {
+        let (a, b) = (g[key].as_f64().unwrap(), n[key].as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 1e-7 * a.abs().max(1e-3),
+            "{key}: golden {a}, now {b}"
+        );
+    }
+    assert_eq!(g["samples"], n["samples"]);
+    assert_eq!(n["samples"], 21019);
+    assert_eq!(g["comfort_class"], n["comfort_class"]);
+}
+
+#[test]
+fn run_writes_the_csv_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = pbi(&["run", "--out", dir.path().to_str().unwrap()]);
+    assert!(out.status.success());
+    let csv = std::fs::read_to_string(dir.path().join("pbi.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,accel_m_s2,contact_force_n,pedestrian_accel_m_s2,contact_position_m"
+    );
+    assert_eq!(lines.count(), 21019);
+}
+
+#[test]
+fn modes_reports_what_the_issue_asks() {
+    let v = ok_json(&["modes", "--json", "--modes", "3", "--update"]);
+    for key in [
+        "frequencies_hz",
+        "damping_ratios",
+        "modal_masses_kg",
+        "dofs",
+        "node_positions_m",
+        "update",
+    ] {
+        assert!(!v[key].is_null(), "{key}");
+    }
+    assert_eq!(v["dofs"], 20);
+    assert!((v["frequencies_hz"][0].as_f64().unwrap() - 2.15).abs() < 1e-9);
+    assert!(
+        v["modal_masses_kg"][1].is_null(),
+        "mode 2 has a node at midspan"
+    );
+    let residuals = v["update"]["relative_residuals"].as_array().unwrap();
+    assert!(residuals.iter().all(|r| r.as_f64().unwrap().abs() < 0.012));
+    let fixture = workspace().join("fixtures/bridges/paper-beam.toml");
+    let from_file = ok_json(&["modes", "--json", fixture.to_str().unwrap()]);
+    let built_in = ok_json(&["modes", "--json"]);
+    for j in 0..5 {
+        let (a, b) = (
+            from_file["frequencies_hz"][j].as_f64().unwrap(),
+            built_in["frequencies_hz"][j].as_f64().unwrap(),
+        );
+        assert!((a / b - 1.0).abs() < 1e-9, "mode {}: {a} vs {b}", j + 1);
+    }
+    let coupled = ok_json(&["modes", "--json", "--pedestrian", "SA"]);
+    assert_eq!(
+        coupled["coupled"]["positions"].as_array().unwrap().len(),
+        20
+    );
+}
+
+#[test]
+fn a_scenario_file_runs_with_its_bridge_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let bridge = workspace().join("fixtures/bridges/paper-beam.toml");
+    let s = scenario(
+        &dir,
+        "s.toml",
+        &format!(
+            "[bridge]\nfile = {:?}\n[pedestrian]\npreset = \"SC\"\n[walk]\npace_frequency_hz = 2.0\nwalking_speed_m_per_s = 1.4\nplacement = \"step_length\"\n[output]\nfree_vibration_s = 2.0\nresponse_position_m = 5.0\n",
+            bridge.to_str().unwrap()
+        ),
+    );
+    let v = ok_json(&["run", "--json", &s]);
+    assert!((v["step_length_m"].as_f64().unwrap() - 0.7).abs() < 1e-12);
+    assert!(v["models"][0]["peak_accel_m_s2"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bad_input_is_a_clear_error_never_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(&str, Vec<&str>)> = vec![
+        (
+            "[walk]\npace_frequency_hz = -1.0\n",
+            vec!["walk.pace_frequency_hz", "-1", "> 0"],
+        ),
+        (
+            "[walk]\npace_frequency_hz = 2000.0\n",
+            vec!["pace_frequency_hz", "sample rate"],
+        ),
+        ("[walk]\npace = 2.0\n", vec!["s.toml", "pace"]),
+        (
+            "[pedestrian]\npreset = \"SD\"\n",
+            vec!["SD", "SA, SB and SC"],
+        ),
+        (
+            "[pedestrian]\npreset = \"SA\"\nmass_kg = 0.0\n",
+            vec!["pedestrian.mass_kg", "> 0"],
+        ),
+        (
+            "[output]\nresponse_position_m = 20.0\n",
+            vec!["response_position_m", "20", "[0, 14.64]"],
+        ),
+        ("[walk]\nstep_length_m = 0.0\n", vec!["walk.step_length_m"]),
+        (
+            "[solver]\nintegrator = { kind = \"rk4\", time_step_s = 0.001 }\n",
+            vec!["RK4", "stability limit"],
+        ),
+        (
+            "[solver]\nintegrator = { kind = \"euler\" }\n",
+            vec!["euler", "exact"],
+        ),
+        ("[walk\n", vec!["s.toml"]),
+        (
+            "[bridge]\npreset = \"golden-gate\"\n",
+            vec!["golden-gate", "paper-beam"],
+        ),
+    ];
+    for (text, needles) in cases {
+        let s = scenario(&dir, "s.toml", text);
+        fails_with(&["run", &s], &needles);
+    }
+    fails_with(&["run", "--model", "xyz"], &["xyz", "pbi"]);
+    fails_with(&["run", "/no/such/file.toml"], &["/no/such/file.toml"]);
+    let fixture =
+        std::fs::read_to_string(workspace().join("fixtures/bridges/paper-beam.toml")).unwrap();
+    let b = scenario(&dir, "b.toml", &fixture.replace("{ kind = \"pin\" }, { kind = \"roller\" }", "{ kind = \"rotational_spring\", stiffness_n_m_per_rad = 1.0 }, { kind = \"rotational_spring\", stiffness_n_m_per_rad = 1.0 }"));
+    fails_with(&["modes", &b], &["b.toml", "mechanism"]);
+    let b = scenario(
+        &dir,
+        "b2.toml",
+        &fixture.replace("spans_m = [14.64]", "spans_m = [0.5]"),
+    );
+    fails_with(&["modes", &b], &["b2.toml", "mesh.node_spacing_m", "0.7"]);
+    let b = scenario(
+        &dir,
+        "b3.toml",
+        &fixture.replace("kind = \"roller\"", "kind = \"hinge\""),
+    );
+    fails_with(&["modes", &b], &["b3.toml", "hinge"]);
+}
