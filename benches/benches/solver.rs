@@ -1,1 +1,93 @@
-fn main() {}
+//! One PBI crossing of the default scenario, and the cost per sample against DOFs and modes.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use pbi_benches::{default_walker, paper_beam};
+use pbi_core::{Channel, Integrator, Solver, SolverOptions};
+use std::hint::black_box;
+
+fn only_accel() -> SolverOptions {
+    SolverOptions {
+        channels: Some(vec![Channel::ResponseAccel]),
+        ..SolverOptions::default()
+    }
+}
+
+/// A full crossing (21 019 samples) of the default scenario: cold (configurations built: the
+/// cost of a single run) and warm (configurations cached, as in a sweep over one subject).
+fn crossing(c: &mut Criterion) {
+    let bridge = paper_beam(21);
+    let walkers = [default_walker(&bridge)];
+    let mut g = c.benchmark_group("crossing_default");
+    g.throughput(Throughput::Elements(21_019));
+    g.bench_function("exact_cold_all_channels", |b| {
+        b.iter(|| {
+            let mut s = Solver::new(&bridge, SolverOptions::default()).unwrap();
+            black_box(s.run(black_box(&walkers)).unwrap())
+        })
+    });
+    g.bench_function("exact_cold_accel_only", |b| {
+        b.iter(|| {
+            let mut s = Solver::new(&bridge, only_accel()).unwrap();
+            black_box(s.run(black_box(&walkers)).unwrap())
+        })
+    });
+    let mut warm = Solver::new(&bridge, only_accel()).unwrap();
+    warm.run(&walkers).unwrap();
+    g.bench_function("exact_warm_accel_only", |b| {
+        b.iter(|| black_box(warm.run(black_box(&walkers)).unwrap()))
+    });
+    g.sample_size(10);
+    g.bench_function("exact_dense_cold_accel_only", |b| {
+        b.iter(|| {
+            let mut s = Solver::new(
+                &bridge,
+                SolverOptions {
+                    integrator: Integrator::ExactDense,
+                    ..only_accel()
+                },
+            )
+            .unwrap();
+            black_box(s.run(black_box(&walkers)).unwrap())
+        })
+    });
+    g.finish();
+}
+
+/// Warm cost per output sample against the number of DOFs (all modes kept) and against the
+/// number of modes kept on the 160-DOF beam.
+fn scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("per_sample_vs_dofs");
+    for dofs in [10, 20, 40, 80, 160] {
+        let bridge = paper_beam(dofs + 1);
+        let walkers = [default_walker(&bridge)];
+        let mut solver = Solver::new(&bridge, only_accel()).unwrap();
+        let samples = solver.run(&walkers).unwrap().samples;
+        g.throughput(Throughput::Elements(samples as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(dofs), &dofs, |b, _| {
+            b.iter(|| black_box(solver.run(black_box(&walkers)).unwrap()))
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("per_sample_vs_modes_160_dofs");
+    let bridge = paper_beam(161);
+    for modes in [5, 10, 20, 40, 80, 160] {
+        let walkers = [default_walker(&bridge)];
+        let mut solver = Solver::new(
+            &bridge,
+            SolverOptions {
+                modes: Some(modes),
+                ..only_accel()
+            },
+        )
+        .unwrap();
+        let samples = solver.run(&walkers).unwrap().samples;
+        g.throughput(Throughput::Elements(samples as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(modes), &modes, |b, _| {
+            b.iter(|| black_box(solver.run(black_box(&walkers)).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, crossing, scaling);
+criterion_main!(benches);

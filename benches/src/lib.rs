@@ -1,1 +1,28 @@
-//! Benchmarks live in benches/.
+//! Scenarios shared by the criterion benches in `benches/` (see BENCHMARKS.md).
+
+use biodyn::{Gait, HeelStrikeRule, Pedestrian};
+use fe_beam::{Bridge, BridgeSpec, Mesh};
+use pbi_core::{Placement, Walker};
+
+/// The paper's beam meshed with `elements` elements (`elements − 1` condensed DOFs).
+pub fn paper_beam(elements: usize) -> Bridge {
+    let mut spec = BridgeSpec::paper_beam();
+    spec.beam.mesh = Mesh::ElementsPerSpan(elements);
+    spec.build().expect("the paper beam builds")
+}
+
+/// The default walker: subject SA at 1.9 Hz on every interior node.
+pub fn default_walker(bridge: &Bridge) -> Walker {
+    Walker::crossing(
+        bridge,
+        Pedestrian::SA,
+        Gait {
+            pace_frequency_hz: 1.9,
+            step_length_m: 0.7,
+        },
+        &Placement::Nodes,
+        0.0,
+        HeelStrikeRule::Set,
+    )
+    .expect("the default walker is valid")
+}

@@ -124,7 +124,8 @@ fn bad_beams_are_rejected_with_the_key_and_the_allowed_range() {
         "one pin is a mechanism"
     );
 
-    let cases: Vec<(Box<dyn Fn(&mut BridgeSpec)>, &str)> = vec![
+    type Mutation = Box<dyn Fn(&mut BridgeSpec)>;
+    let cases: Vec<(Mutation, &str)> = vec![
         (Box::new(|s| s.beam.spans_m = vec![-3.0]), "spans_m[0]"),
         (
             Box::new(|s| s.beam.flexural_rigidity_n_m2 = 0.0),

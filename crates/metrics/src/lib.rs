@@ -46,7 +46,7 @@ pub fn running_rms(x: &[f64], window: usize) -> Vec<f64> {
     let mut sum: f64 = x[..window].iter().map(|v| v * v).sum();
     out.push((sum / window as f64).max(0.0).sqrt());
     for i in window..x.len() {
-        if (i - window + 1) % window == 0 {
+        if (i - window + 1).is_multiple_of(window) {
             sum = x[i + 1 - window..=i].iter().map(|v| v * v).sum();
         } else {
             sum += x[i] * x[i] - x[i - window] * x[i - window];

@@ -52,7 +52,7 @@ enum Command {
         /// Print JSON.
         #[arg(long)]
         json: bool,
-        /// Write DIR/<model>.csv.
+        /// Write `DIR/<model>.csv`.
         #[arg(long)]
         out: Option<PathBuf>,
     },

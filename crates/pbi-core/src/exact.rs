@@ -52,22 +52,16 @@ impl Modal {
             .iter()
             .fold(0.0f64, |m, v| m.max(v.abs()))
             .max(f64::MIN_POSITIVE);
+        let ac = faer::Mat::from_fn(n, n, |i, j| faer::c64::new(a[(i, j)], 0.0));
+        let av = &ac * u;
+        let vv = u * &winv;
         let mut residual = 0.0f64;
         for j in 0..n {
-            let l = C64::new(s[j].re, s[j].im);
             for i in 0..n {
-                let mut av = C64::new(0.0, 0.0);
-                for k in 0..n {
-                    av += a[(i, k)] * C64::new(u[(k, j)].re, u[(k, j)].im);
-                }
-                let r = av - l * C64::new(u[(i, j)].re, u[(i, j)].im);
+                let r = av[(i, j)] - u[(i, j)] * s[j];
                 residual = residual.max(r.norm() / norm_a);
-                let mut e = C64::new(0.0, 0.0);
-                for k in 0..n {
-                    e += C64::new(u[(i, k)].re, u[(i, k)].im)
-                        * C64::new(winv[(k, j)].re, winv[(k, j)].im);
-                }
-                residual = residual.max((e - C64::new(f64::from(i == j), 0.0)).norm());
+                let e = vv[(i, j)] - faer::c64::new(f64::from(i == j), 0.0);
+                residual = residual.max(e.norm());
             }
         }
         if !(residual <= EIGEN_TOLERANCE) {
@@ -152,54 +146,114 @@ impl Modal {
 /// Lanes of the sample kernel.
 const LANES: usize = 4;
 
+/// Four eigenvalues' worth of `z = g ⊙ q` and `μ = e^{λΔt}`, real and imaginary parts apart.
+#[derive(Debug, Clone, Copy, Default)]
+struct Lane {
+    zr: [f64; LANES],
+    zi: [f64; LANES],
+    mr: [f64; LANES],
+    mi: [f64; LANES],
+}
+
 /// One output channel in modal coordinates, laid out for the sample loop: `zⱼ = gⱼ qⱼ(t)` and
-/// the per-sample factors `μⱼ = e^{λⱼ Δt}`, split into real and imaginary parts and padded to
-/// whole lanes.
+/// the per-sample factors `μⱼ = e^{λⱼ Δt}`, padded to whole lanes.
 #[derive(Debug, Clone, Default)]
 pub struct ModalChannel {
-    zr: Vec<[f64; LANES]>,
-    zi: Vec<[f64; LANES]>,
-    mr: Vec<[f64; LANES]>,
-    mi: Vec<[f64; LANES]>,
+    lanes: Vec<Lane>,
+    acc: Vec<[f64; LANES]>,
 }
 
 impl ModalChannel {
-    /// Prepares `z = g ⊙ q` and `μ`; buffers are reused between calls.
+    /// Prepares `z = g ⊙ q` and `μ`; the buffer is reused between calls.
     pub fn load(&mut self, g: &[C64], q: &[C64], mu: &[C64]) {
-        let chunks = g.len().div_ceil(LANES);
-        for v in [&mut self.zr, &mut self.zi, &mut self.mr, &mut self.mi] {
-            v.clear();
-            v.resize(chunks, [0.0; LANES]);
-        }
+        self.lanes.clear();
+        self.lanes.resize(g.len().div_ceil(LANES), Lane::default());
         for j in 0..g.len() {
             let z = g[j] * q[j];
-            let (c, l) = (j / LANES, j % LANES);
-            self.zr[c][l] = z.re;
-            self.zi[c][l] = z.im;
-            self.mr[c][l] = mu[j].re;
-            self.mi[c][l] = mu[j].im;
+            let lane = &mut self.lanes[j / LANES];
+            let l = j % LANES;
+            lane.zr[l] = z.re;
+            lane.zi[l] = z.im;
+            lane.mr[l] = mu[j].re;
+            lane.mi[l] = mu[j].im;
         }
     }
 
     /// Writes `offset + Σ Re zⱼ` to each element of `out`, advancing `z ← z ⊙ μ` after each.
-    /// No allocation; O(states) per sample.
-    #[inline(never)]
+    /// No allocation once the buffers have grown; O(states) per sample. Uses AVX2/FMA where
+    /// the processor has them (detected at run time).
     pub fn run(&mut self, offset: f64, out: &mut [f64]) {
-        let (zr, zi, mr, mi) = (&mut self.zr, &mut self.zi, &self.mr, &self.mi);
-        for o in out.iter_mut() {
-            let mut acc = [0.0; LANES];
-            for k in 0..zr.len() {
-                let (a, b, c, d) = (&mut zr[k], &mut zi[k], &mr[k], &mi[k]);
-                for l in 0..LANES {
-                    acc[l] += a[l];
-                    let re = a[l] * c[l] - b[l] * d[l];
-                    let im = a[l] * d[l] + b[l] * c[l];
-                    a[l] = re;
-                    b[l] = im;
-                }
-            }
-            *o = offset + ((acc[0] + acc[1]) + (acc[2] + acc[3]));
+        self.acc.clear();
+        self.acc.resize(out.len(), [0.0; LANES]);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the features the function is compiled for were just detected.
+            unsafe { run_avx2(&mut self.lanes, &mut self.acc) };
+            finish(offset, &self.acc, out);
+            return;
         }
+        run_lanes(&mut self.lanes, &mut self.acc);
+        finish(offset, &self.acc, out);
+    }
+}
+
+fn finish(offset: f64, acc: &[[f64; LANES]], out: &mut [f64]) {
+    for (o, a) in out.iter_mut().zip(acc) {
+        *o = offset + ((a[0] + a[1]) + (a[2] + a[3]));
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn run_avx2(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
+    run_lanes(lanes, acc)
+}
+
+/// Sample loop innermost with two lanes in flight (their z in registers), so that the
+/// multiplication chain of one lane hides the latency of the other's.
+#[inline(always)]
+fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
+    let mut pairs = lanes.chunks_exact_mut(2);
+    for pair in &mut pairs {
+        let (a, b) = pair.split_at_mut(1);
+        let (a, b) = (&mut a[0], &mut b[0]);
+        let (mut ar, mut ai, mut br, mut bi) = (a.zr, a.zi, b.zr, b.zi);
+        let (amr, ami, bmr, bmi) = (a.mr, a.mi, b.mr, b.mi);
+        for s in acc.iter_mut() {
+            for l in 0..LANES {
+                s[l] += ar[l] + br[l];
+                let (r, i) = (
+                    ar[l] * amr[l] - ai[l] * ami[l],
+                    ar[l] * ami[l] + ai[l] * amr[l],
+                );
+                ar[l] = r;
+                ai[l] = i;
+                let (r, i) = (
+                    br[l] * bmr[l] - bi[l] * bmi[l],
+                    br[l] * bmi[l] + bi[l] * bmr[l],
+                );
+                br[l] = r;
+                bi[l] = i;
+            }
+        }
+        (a.zr, a.zi, b.zr, b.zi) = (ar, ai, br, bi);
+    }
+    for lane in pairs.into_remainder() {
+        let (mut ar, mut ai) = (lane.zr, lane.zi);
+        let (amr, ami) = (lane.mr, lane.mi);
+        for s in acc.iter_mut() {
+            for l in 0..LANES {
+                s[l] += ar[l];
+                let (r, i) = (
+                    ar[l] * amr[l] - ai[l] * ami[l],
+                    ar[l] * ami[l] + ai[l] * amr[l],
+                );
+                ar[l] = r;
+                ai[l] = i;
+            }
+        }
+        (lane.zr, lane.zi) = (ar, ai);
     }
 }
 

@@ -174,6 +174,56 @@ struct Configuration {
     system: CoupledSystem,
     equilibrium: DVector<f64>,
     engine: Engine,
+    /// Every channel this configuration can output, projected once.
+    projections: HashMap<Channel, Projection>,
+}
+
+/// A channel of one configuration: `value = row · x̃ + constant` with `x̃ = x − x_eq`, and in
+/// modal coordinates `Σ Re(weightsⱼ qⱼ) + constant`.
+struct Projection {
+    row: DVector<f64>,
+    constant: f64,
+    weights: Vec<Complex<f64>>,
+}
+
+impl Configuration {
+    fn new(
+        system: CoupledSystem,
+        equilibrium: DVector<f64>,
+        engine: Engine,
+        walkers: &[Walker],
+    ) -> Self {
+        let mut channels = vec![Channel::ResponseAccel, Channel::ResponseDisplacement];
+        for c in &system.contacts {
+            channels.push(Channel::ContactForce(c.walker));
+            channels.push(Channel::BodyAccel(c.walker));
+        }
+        let projections = channels
+            .into_iter()
+            .filter_map(|ch| {
+                let (row, d) = system.channel_row(ch, walkers)?;
+                let weights = match &engine {
+                    Engine::Modal { modal, .. } => modal.output_weights(&row),
+                    _ => Vec::new(),
+                };
+                let constant = row.dot(&equilibrium) + d;
+                Some((
+                    ch,
+                    Projection {
+                        row,
+                        constant,
+                        weights,
+                    },
+                ))
+            })
+            .collect();
+        Configuration {
+            system,
+            equilibrium,
+            engine,
+            projections,
+        }
+    }
 }
 
 /// Key of a configuration: the walkers on the deck and their positions (bit patterns).
@@ -355,11 +405,7 @@ impl Solver {
             }
         };
         self.stats.configurations += 1;
-        let c = Arc::new(Configuration {
-            system,
-            equilibrium,
-            engine,
-        });
+        let c = Arc::new(Configuration::new(system, equilibrium, engine, walkers));
         self.cache.insert((key, params), c.clone());
         Ok(c)
     }
@@ -583,11 +629,9 @@ impl Solver {
         buffers: &mut Buffers,
     ) -> Result<(), SolverError> {
         let fs = self.options.sample_rate_hz;
-        let sys = &config.system;
-        let rows: Vec<Option<(DVector<f64>, f64)>> = channels
-            .iter()
-            .map(|&c| sys.channel_row(c, walkers))
-            .collect();
+        let _ = walkers;
+        let rows: Vec<Option<&Projection>> =
+            channels.iter().map(|c| config.projections.get(c)).collect();
         let mut xt = &*x - &config.equilibrium;
         match &config.engine {
             Engine::Modal { modal, mu } => {
@@ -598,10 +642,9 @@ impl Solver {
                     for (c, row) in rows.iter().enumerate() {
                         let out = &mut data[c][range.clone()];
                         match row {
-                            Some((cv, d)) => {
-                                let g = modal.output_weights(cv);
-                                buffers.channel.load(&g, &q0, mu);
-                                buffers.channel.run(cv.dot(&config.equilibrium) + d, out);
+                            Some(p) => {
+                                buffers.channel.load(&p.weights, &q0, mu);
+                                buffers.channel.run(p.constant, out);
                             }
                             None => out.fill(f64::NAN),
                         }
@@ -618,7 +661,7 @@ impl Solver {
                     t = ts;
                     for (c, row) in rows.iter().enumerate() {
                         data[c][s] = match row {
-                            Some((cv, d)) => cv.dot(&xt) + cv.dot(&config.equilibrium) + d,
+                            Some(p) => p.row.dot(&xt) + p.constant,
                             None => f64::NAN,
                         };
                     }

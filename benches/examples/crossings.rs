@@ -1,0 +1,22 @@
+//! Runs the default crossing many times (for profilers): `cargo run --release -p pbi-benches --example crossings -- 200`.
+use pbi_benches::{default_walker, paper_beam};
+use pbi_core::{Channel, Solver, SolverOptions};
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100);
+    let bridge = paper_beam(21);
+    let walkers = [default_walker(&bridge)];
+    let options = SolverOptions {
+        channels: Some(vec![Channel::ResponseAccel]),
+        ..SolverOptions::default()
+    };
+    let mut solver = Solver::new(&bridge, options).unwrap();
+    let mut total = 0.0;
+    for _ in 0..n {
+        total += solver.run(&walkers).unwrap().data[0][1000];
+    }
+    println!("{total}");
+}
