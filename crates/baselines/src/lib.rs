@@ -1,1 +1,23 @@
-//! placeholder
+//! # baselines
+//!
+//! The two models codes and practice use, on the same footing as PBI: same bridge, same walkers,
+//! same output grid and the same result type through [`pbi_core::Simulate`].
+//!
+//! * [`MovingForce`] (MF, Eq. 9 of the paper): `F(t) = −W Σₕ αₕ sin(2π h F_p t − φₕ)` (plus the
+//!   weight −W if asked) at `x = c t`, applied to the first mode (default) or to more modes; with
+//!   all modes it is the nodal force through the interpolation row on the full FE model.
+//! * [`MovingOscillator`] (MO): the walker's mass-spring-damper riding `x = c t`, coupled both ways,
+//!   with the same harmonic force applied to the deck at the contact (default) or between body and
+//!   deck.
+//!
+//! Forces are up positive on the deck (a walker pushes the deck down). Time is measured from the
+//! walker's entry at x = 0; after exit at x = L the bridge rings down freely.
+
+pub mod harmonics;
+pub mod modal_bank;
+pub mod moving_force;
+pub mod moving_oscillator;
+
+pub use harmonics::{Harmonic, HarmonicSet};
+pub use moving_force::{MovingForce, MovingForceOptions};
+pub use moving_oscillator::{ForceApplication, MovingOscillator, MovingOscillatorOptions};

@@ -17,6 +17,25 @@ pub fn shape_functions(xi: f64, h: f64) -> [f64; 4] {
     ]
 }
 
+/// First and second x-derivatives of the shape functions at `ξ` for length `h` [m].
+pub fn shape_derivatives(xi: f64, h: f64) -> ([f64; 4], [f64; 4]) {
+    let xi2 = xi * xi;
+    (
+        [
+            (6.0 * xi2 - 6.0 * xi) / h,
+            1.0 - 4.0 * xi + 3.0 * xi2,
+            (6.0 * xi - 6.0 * xi2) / h,
+            3.0 * xi2 - 2.0 * xi,
+        ],
+        [
+            (12.0 * xi - 6.0) / (h * h),
+            (6.0 * xi - 4.0) / h,
+            (6.0 - 12.0 * xi) / (h * h),
+            (6.0 * xi - 2.0) / h,
+        ],
+    )
+}
+
 /// Element stiffness matrix for flexural rigidity `ei` [N·m²] and length `h` [m].
 pub fn stiffness(ei: f64, h: f64) -> [[f64; 4]; 4] {
     let c = ei / (h * h * h);
@@ -76,6 +95,23 @@ mod tests {
             // v = a·x with x = ξh: v₁ = 0, θ₁ = θ₂ = a, v₂ = a h.
             let v = n[1] + n[2] * h + n[3];
             prop_assert!((v - xi * h).abs() < 1e-12 * h.max(1.0));
+        }
+    }
+
+    #[test]
+    fn shape_derivatives_match_finite_differences() {
+        let h = 1.3;
+        for xi in [0.1, 0.4, 0.77] {
+            let d = 1e-6;
+            let (n1, n2) = shape_derivatives(xi, h);
+            let (a, b) = (shape_functions(xi - d, h), shape_functions(xi + d, h));
+            let (c1, c2) = shape_derivatives(xi + d, h);
+            let (e1, _) = shape_derivatives(xi - d, h);
+            for i in 0..4 {
+                assert!((n1[i] - (b[i] - a[i]) / (2.0 * d * h)).abs() < 1e-7);
+                assert!((n2[i] - (c1[i] - e1[i]) / (2.0 * d * h)).abs() < 1e-6);
+                let _ = c2;
+            }
         }
     }
 

@@ -41,6 +41,6 @@ pub mod spec;
 pub use bridge::{Bridge, BridgeSpec, Measured, Tuning, UpdateParameter, UpdateReport, update};
 pub use damping::Damping;
 pub use error::BeamError;
-pub use modal::{Modes, Normalisation};
+pub use modal::{ModeShapeField, Modes, Normalisation};
 pub use model::{CondensedBeam, FullModel};
 pub use spec::{BeamSpec, MassMatrix, Mesh, PointMass, Segment, Support};

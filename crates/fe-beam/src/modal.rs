@@ -140,3 +140,104 @@ impl Modes {
         Ok(self.scale(beam, j, normalisation)?.map(|s| s * s))
     }
 }
+
+/// The first `k` mass-normalised mode shapes as continuous functions of x: Hermite
+/// interpolation of the modal nodal displacements and (recovered) rotations, so that
+/// `ψⱼ(x) = r(x) · φⱼ` in O(k) per position without forming `r(x)`.
+#[derive(Debug, Clone)]
+pub struct ModeShapeField {
+    /// Node positions [m].
+    x: Vec<f64>,
+    /// Nodal displacements, `v[node·k + j]`.
+    v: Vec<f64>,
+    /// Nodal rotations, `theta[node·k + j]`.
+    theta: Vec<f64>,
+    k: usize,
+}
+
+impl ModeShapeField {
+    /// The field of the first `k` modes of a condensed beam.
+    pub fn new(beam: &CondensedBeam, modes: &Modes, k: usize) -> ModeShapeField {
+        let x = beam.beam.node_positions_m.clone();
+        let nodes = x.len();
+        let mut v = vec![0.0; nodes * k];
+        let mut theta = vec![0.0; nodes * k];
+        for j in 0..k {
+            let phi = modes.shape(j);
+            let rot = beam.recover_rotations(&phi);
+            for node in 0..nodes {
+                if let Some(d) = beam.vertical_dof[node] {
+                    v[node * k + j] = phi[d];
+                }
+                theta[node * k + j] = rot[node];
+            }
+        }
+        ModeShapeField { x, v, theta, k }
+    }
+
+    /// Number of modes.
+    pub fn modes(&self) -> usize {
+        self.k
+    }
+
+    /// Deck length [m].
+    pub fn deck_length_m(&self) -> f64 {
+        *self.x.last().expect("nodes")
+    }
+
+    /// Writes `ψⱼ(x)`, `dψⱼ/dx` [1/m] and `d²ψⱼ/dx²` [1/m²] for every mode (zero off the deck;
+    /// the curvature is piecewise linear, taken from the element to the right of a node).
+    pub fn values_and_derivatives(
+        &self,
+        x_m: f64,
+        value: &mut [f64],
+        slope: &mut [f64],
+        curvature: &mut [f64],
+    ) {
+        let n = self.x.len();
+        if !(x_m >= self.x[0] && x_m <= self.x[n - 1]) {
+            value.fill(0.0);
+            slope.fill(0.0);
+            curvature.fill(0.0);
+            return;
+        }
+        let e = self.x.partition_point(|&xi| xi <= x_m).clamp(1, n - 1) - 1;
+        let h = self.x[e + 1] - self.x[e];
+        let xi = (x_m - self.x[e]) / h;
+        let s = crate::element::shape_functions(xi, h);
+        let (d1, d2) = crate::element::shape_derivatives(xi, h);
+        let k = self.k;
+        let (a, b) = (e * k, (e + 1) * k);
+        for j in 0..k {
+            let nodal = [
+                self.v[a + j],
+                self.theta[a + j],
+                self.v[b + j],
+                self.theta[b + j],
+            ];
+            value[j] = (0..4).map(|i| s[i] * nodal[i]).sum();
+            slope[j] = (0..4).map(|i| d1[i] * nodal[i]).sum();
+            curvature[j] = (0..4).map(|i| d2[i] * nodal[i]).sum();
+        }
+    }
+
+    /// Writes `ψⱼ(x)` for every mode into `out` (zero off the deck).
+    pub fn values(&self, x_m: f64, out: &mut [f64]) {
+        let n = self.x.len();
+        if !(x_m >= self.x[0] && x_m <= self.x[n - 1]) {
+            out.fill(0.0);
+            return;
+        }
+        let e = self.x.partition_point(|&xi| xi <= x_m).clamp(1, n - 1) - 1;
+        let h = self.x[e + 1] - self.x[e];
+        let s = crate::element::shape_functions((x_m - self.x[e]) / h, h);
+        let k = self.k;
+        let (a, b) = (e * k, (e + 1) * k);
+        for j in 0..k {
+            out[j] = s[0] * self.v[a + j]
+                + s[1] * self.theta[a + j]
+                + s[2] * self.v[b + j]
+                + s[3] * self.theta[b + j];
+        }
+    }
+}

@@ -150,3 +150,22 @@ proptest! {
         }
     }
 }
+
+/// The mode-shape field equals r(x)·φⱼ everywhere, on and between nodes.
+#[test]
+fn mode_shape_field_equals_the_interpolation_row() {
+    let beam = CondensedBeam::new(&continuous_beam().build().unwrap()).unwrap();
+    let modes = Modes::of(&beam).unwrap();
+    let field = fe_beam::ModeShapeField::new(&beam, &modes, 6);
+    let mut psi = vec![0.0; 6];
+    let length = beam.deck_length_m();
+    for i in 0..=97 {
+        let x = length * i as f64 / 97.0;
+        field.values(x, &mut psi);
+        let r = beam.interpolation_row(x).unwrap();
+        for (j, p) in psi.iter().enumerate() {
+            let direct: f64 = r.iter().zip(modes.shape(j)).map(|(a, b)| a * b).sum();
+            assert!((p - direct).abs() < 1e-12, "x = {x}, mode {j}");
+        }
+    }
+}

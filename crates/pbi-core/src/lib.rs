@@ -31,12 +31,15 @@
 pub mod error;
 pub mod exact;
 pub mod frozen;
+pub mod reference;
+pub mod simulate;
 pub mod solve;
 pub mod stepping;
 pub mod system;
 pub mod walk;
 
 pub use error::SolverError;
+pub use simulate::Simulate;
 pub use solve::{EventRecord, Integrator, Response, SolveStats, Solver, SolverOptions};
 pub use system::{BridgeOperators, Channel, CoupledSystem};
 pub use walk::{Footfall, Placement, Walker};

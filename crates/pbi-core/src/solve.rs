@@ -709,7 +709,7 @@ fn substep(dt: f64, max_s: f64) -> f64 {
 }
 
 /// The number of samples `s` with `s / fs < t` (the first sample at or after `t`).
-fn samples_before(t: f64, fs: f64) -> usize {
+pub fn samples_before(t: f64, fs: f64) -> usize {
     let mut s = (t * fs).ceil().max(0.0) as usize;
     while s > 0 && (s - 1) as f64 / fs >= t {
         s -= 1;

@@ -43,6 +43,11 @@ pub struct Walker {
     pub exit_time_s: f64,
     /// What a heel strike does to ẇ.
     pub rule: HeelStrikeRule,
+    /// Pace frequency F_p [Hz] (for the moving-force and moving-oscillator models).
+    pub pace_frequency_hz: f64,
+    /// Walking speed c [m/s] (for the moving-force and moving-oscillator models): the mean
+    /// footfall spacing × F_p (the node spacing × F_p for footfalls on nodes).
+    pub walking_speed_m_per_s: f64,
 }
 
 impl Walker {
@@ -104,6 +109,11 @@ impl Walker {
             ));
         }
         let step = gait.step_time_s();
+        let spacing = if positions.len() > 1 {
+            (positions[positions.len() - 1] - positions[0]) / (positions.len() - 1) as f64
+        } else {
+            gait.step_length_m
+        };
         let footfalls = positions
             .iter()
             .enumerate()
@@ -117,6 +127,8 @@ impl Walker {
             exit_time_s: start_time_s + positions.len() as f64 * step,
             footfalls,
             rule,
+            pace_frequency_hz: gait.pace_frequency_hz,
+            walking_speed_m_per_s: spacing.abs() * gait.pace_frequency_hz,
         })
     }
 

@@ -1,0 +1,275 @@
+//! The moving-force model (MF, Eq. 9 of the paper).
+
+use crate::harmonics::HarmonicSet;
+use crate::modal_bank::ModalBank;
+use fe_beam::{Bridge, ModeShapeField};
+use pbi_core::{
+    BridgeOperators, Channel, Response, Simulate, SolveStats, SolverError, SolverOptions, Walker,
+};
+
+/// Options of the moving-force model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingForceOptions {
+    /// Modes the force is applied to (default 1, the paper's; `None`: all modes, which is the
+    /// nodal force through the interpolation row on the full FE model).
+    pub modes: Option<usize>,
+    /// The harmonics of the walking force (default: the paper's, α = 0.4, φ = 0).
+    pub harmonics: HarmonicSet,
+    /// Steps per output sample over which the load is taken as linear (default 8).
+    pub substeps: usize,
+}
+
+impl Default for MovingForceOptions {
+    fn default() -> Self {
+        MovingForceOptions {
+            modes: Some(1),
+            harmonics: HarmonicSet::paper(),
+            substeps: 8,
+        }
+    }
+}
+
+/// The modal substructure shared by MF and MO: shapes along the deck, ratios, response point.
+pub(crate) struct ModalBridge {
+    pub field: ModeShapeField,
+    pub omega: Vec<f64>,
+    pub zeta: Vec<f64>,
+    pub response_psi: Vec<f64>,
+    pub response_position_m: f64,
+    pub length_m: f64,
+}
+
+impl ModalBridge {
+    pub fn new(
+        bridge: &Bridge,
+        modes: Option<usize>,
+        output: &SolverOptions,
+    ) -> Result<ModalBridge, SolverError> {
+        let ops = BridgeOperators::new(bridge, modes)?;
+        let k = ops.modes;
+        let d = &ops.modal_damping;
+        let scale = (0..k).map(|j| d[(j, j)].abs()).fold(0.0, f64::max);
+        for i in 0..k {
+            for j in 0..k {
+                if i != j && d[(i, j)].abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) {
+                    return Err(SolverError::InvalidParameter {
+                        key: "damping".into(),
+                        value: format!("modal damping coupling D[{i}][{j}] = {:e}", d[(i, j)]),
+                        allowed: "the moving-force and moving-oscillator models need proportional \
+                                  damping (diagonal in modal coordinates)"
+                            .into(),
+                    });
+                }
+            }
+        }
+        let omega: Vec<f64> = ops.omega.iter().copied().collect();
+        let zeta = (0..k).map(|j| d[(j, j)] / (2.0 * omega[j])).collect();
+        let field = ModeShapeField::new(&bridge.beam, &bridge.modes, k);
+        let response_position_m = output.response_position_m.unwrap_or(bridge.midspan_m());
+        let length_m = bridge.beam.deck_length_m();
+        if !(response_position_m.is_finite() && (0.0..=length_m).contains(&response_position_m)) {
+            return Err(SolverError::InvalidParameter {
+                key: "output.response_position_m".into(),
+                value: response_position_m.to_string(),
+                allowed: format!("must lie on the deck, [0, {length_m}] m"),
+            });
+        }
+        let mut response_psi = vec![0.0; k];
+        field.values(response_position_m, &mut response_psi);
+        Ok(ModalBridge {
+            field,
+            omega,
+            zeta,
+            response_psi,
+            response_position_m,
+            length_m,
+        })
+    }
+}
+
+/// Entry, exit [s] and speed [m/s] of a walker crossing at constant speed from x = 0 to x = L.
+pub(crate) fn crossing(
+    walker: &Walker,
+    length_m: f64,
+    index: usize,
+) -> Result<(f64, f64, f64), SolverError> {
+    walker.validate(index)?;
+    let c = walker.walking_speed_m_per_s;
+    if !(c.is_finite() && c > 0.0) {
+        return Err(SolverError::InvalidParameter {
+            key: format!("walkers[{index}].walking_speed_m_per_s"),
+            value: c.to_string(),
+            allowed: "must be a finite number > 0".into(),
+        });
+    }
+    let t0 = walker.entry_time_s();
+    Ok((t0, t0 + length_m / c, c))
+}
+
+/// The moving-force model.
+pub struct MovingForce {
+    modal: ModalBridge,
+    output: SolverOptions,
+    options: MovingForceOptions,
+}
+
+impl MovingForce {
+    /// Prepares the model; `output` supplies the sample rate, free-vibration tail, response
+    /// point, weight and gravity (its integrator is not used).
+    pub fn new(
+        bridge: &Bridge,
+        output: SolverOptions,
+        options: MovingForceOptions,
+    ) -> Result<MovingForce, SolverError> {
+        options.harmonics.validate()?;
+        if options.substeps == 0 {
+            return Err(SolverError::InvalidParameter {
+                key: "mf.substeps".into(),
+                value: "0".into(),
+                allowed: "at least 1".into(),
+            });
+        }
+        Ok(MovingForce {
+            modal: ModalBridge::new(bridge, options.modes, &output)?,
+            output,
+            options,
+        })
+    }
+}
+
+/// Walker i's force on the deck [N] at time t, and its position; `left` takes the limit from
+/// the left at the entry and exit instants.
+pub(crate) struct Load {
+    pub t0: f64,
+    pub t1: f64,
+    pub speed: f64,
+    pub weight_n: f64,
+    pub pace_hz: f64,
+    pub static_on: bool,
+}
+
+impl Load {
+    pub(crate) fn at(&self, harmonics: &HarmonicSet, t: f64, left: bool) -> Option<(f64, f64)> {
+        let on = if left {
+            t > self.t0 && t <= self.t1
+        } else {
+            t >= self.t0 && t < self.t1
+        };
+        if !on {
+            return None;
+        }
+        let tau = t - self.t0;
+        let dynamic = harmonics.value(self.pace_hz, tau);
+        let f = -self.weight_n * (dynamic + if self.static_on { 1.0 } else { 0.0 });
+        Some((f, self.speed * tau))
+    }
+}
+
+impl Simulate for MovingForce {
+    fn model(&self) -> &'static str {
+        "mf"
+    }
+
+    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
+        if walkers.is_empty() {
+            return Err(SolverError::InvalidParameter {
+                key: "walkers".into(),
+                value: "[]".into(),
+                allowed: "give at least one walker".into(),
+            });
+        }
+        let fs = self.output.sample_rate_hz;
+        let dt = 1.0 / fs;
+        let h = dt / self.options.substeps as f64;
+        let m = &self.modal;
+        let k = m.omega.len();
+        let bank = ModalBank::new(&m.omega, &m.zeta, h);
+        let mut loads = Vec::with_capacity(walkers.len());
+        for (i, w) in walkers.iter().enumerate() {
+            let (t0, t1, speed) = crossing(w, m.length_m, i)?;
+            loads.push(Load {
+                t0,
+                t1,
+                speed,
+                weight_n: w.pedestrian.mass_kg * self.output.gravity_m_s2,
+                pace_hz: w.pace_frequency_hz,
+                static_on: self.output.include_weight,
+            });
+        }
+        let end = loads.iter().map(|l| l.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
+        let samples = (end * fs).floor() as usize + 1;
+        let channels = self.output.channels.clone().unwrap_or_else(|| {
+            std::iter::once(Channel::ResponseAccel)
+                .chain((0..walkers.len()).map(Channel::ContactForce))
+                .collect()
+        });
+        let mut data = vec![vec![f64::NAN; samples]; channels.len()];
+        let mut positions = vec![vec![f64::NAN; samples]; walkers.len()];
+        let harmonics = &self.options.harmonics;
+        let mut psi = vec![0.0; k];
+        // Modal load p(t) = Σ_w ψ(x_w(t)) F_w(t).
+        let mut modal_load = |t: f64, left: bool, p: &mut [f64]| {
+            p.fill(0.0);
+            for l in &loads {
+                if let Some((f, x)) = l.at(harmonics, t, left) {
+                    m.field.values(x, &mut psi);
+                    for j in 0..k {
+                        p[j] += psi[j] * f;
+                    }
+                }
+            }
+        };
+        let mut breaks: Vec<f64> = loads.iter().flat_map(|l| [l.t0, l.t1]).collect();
+        breaks.sort_by(f64::total_cmp);
+        let (mut q, mut v) = (vec![0.0; k], vec![0.0; k]);
+        let (mut p0, mut p1) = (vec![0.0; k], vec![0.0; k]);
+        let mut t = 0.0;
+        for s in 0..samples {
+            let ts = s as f64 / fs;
+            // Advance t → ts in substeps no longer than h, split at entries and exits.
+            while t < ts {
+                let mut next = (t + h).min(ts);
+                if let Some(&b) = breaks.iter().find(|&&b| b > t && b < next) {
+                    next = b;
+                }
+                if ts - next < 1e-9 * h {
+                    next = ts;
+                }
+                modal_load(t, false, &mut p0);
+                modal_load(next, true, &mut p1);
+                bank.step(&mut q, &mut v, &p0, &p1, next - t);
+                t = next;
+            }
+            modal_load(ts, false, &mut p0);
+            for (c, ch) in channels.iter().enumerate() {
+                data[c][s] = match *ch {
+                    Channel::ResponseAccel => (0..k)
+                        .map(|j| m.response_psi[j] * bank.accel(j, q[j], v[j], p0[j]))
+                        .sum(),
+                    Channel::ResponseDisplacement => (0..k).map(|j| m.response_psi[j] * q[j]).sum(),
+                    Channel::ContactForce(w) => loads
+                        .get(w)
+                        .and_then(|l| l.at(harmonics, ts, false))
+                        .map_or(0.0, |(f, _)| f),
+                    Channel::BodyAccel(_) => f64::NAN,
+                };
+            }
+            for (w, l) in loads.iter().enumerate() {
+                if let Some((_, x)) = l.at(harmonics, ts, false) {
+                    positions[w][s] = x;
+                }
+            }
+        }
+        Ok(Response {
+            sample_rate_hz: fs,
+            samples,
+            channels,
+            data,
+            contact_position_m: positions,
+            on_deck_s: loads.iter().map(|l| (l.t0, l.t1)).collect(),
+            response_position_m: m.response_position_m,
+            events: Vec::new(),
+            stats: SolveStats::default(),
+        })
+    }
+}

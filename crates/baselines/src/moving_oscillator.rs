@@ -1,0 +1,394 @@
+//! The moving-oscillator model (MO): the walker's mass-spring-damper riding x = c t.
+//!
+//! In the bridge's modal coordinates (y = Φη, k modes, proportional damping) with
+//! `ψ_p(t) = φ(x_p(t))` and `F_p = k_p w_p + c_p ẇ_p`:
+//!
+//! ```text
+//! η̈ + D η̇ + Ω² η = Σ_p ψ_p (F_p + F_deck,p(t))
+//! m_p (ẅ_p + ÿ_c,p) + F_p = F_body,p(t),   ÿ_c = ψᵀη̈ + 2c ψ'ᵀη̇ + c² ψ''ᵀη
+//! ```
+//!
+//! with w_p the body's displacement relative to the moving contact point, whose acceleration
+//! `ÿ_c` includes the convective terms of the moving contact (ψ' and ψ'' are the slope and
+//! curvature of the mode shapes at x_p).
+//!
+//! The contact row changes every step, so the system is integrated by Newmark-β (average
+//! acceleration by default) with equilibrium at the end of each step. Its effective matrix is
+//! diagonal but for the walkers' rows and columns (an arrowhead), solved by a Schur complement on
+//! the walkers in O(k·P² + P³) per step: nothing is refactorised or exponentiated per step.
+//! After the last walker leaves, the free vibration is propagated exactly.
+
+use crate::harmonics::HarmonicSet;
+use crate::modal_bank::ModalBank;
+use crate::moving_force::{Load, ModalBridge, crossing};
+use fe_beam::Bridge;
+use nalgebra::{DMatrix, DVector};
+use pbi_core::{Channel, Response, Simulate, SolveStats, SolverError, SolverOptions, Walker};
+
+/// Where the harmonic walking force acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceApplication {
+    /// On the deck at the contact point (default).
+    #[default]
+    Deck,
+    /// Between body and deck: the deck gets F, the body −F.
+    BetweenBodyAndDeck,
+}
+
+/// Options of the moving-oscillator model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingOscillatorOptions {
+    /// Modes kept (default: all).
+    pub modes: Option<usize>,
+    /// The harmonics of the walking force (default: the paper's, α = 0.4, φ = 0).
+    pub harmonics: HarmonicSet,
+    /// Where the force acts (default: on the deck).
+    pub application: ForceApplication,
+    /// Newmark steps per output sample (default 8).
+    pub substeps: usize,
+    /// Newmark β (default 1/4).
+    pub beta: f64,
+    /// Newmark γ (default 1/2).
+    pub gamma: f64,
+}
+
+impl Default for MovingOscillatorOptions {
+    fn default() -> Self {
+        MovingOscillatorOptions {
+            modes: None,
+            harmonics: HarmonicSet::paper(),
+            application: ForceApplication::Deck,
+            substeps: 8,
+            beta: 0.25,
+            gamma: 0.5,
+        }
+    }
+}
+
+/// The moving-oscillator model.
+pub struct MovingOscillator {
+    modal: ModalBridge,
+    output: SolverOptions,
+    options: MovingOscillatorOptions,
+}
+
+impl MovingOscillator {
+    /// Prepares the model; `output` supplies the sample rate, tail, response point, weight and
+    /// gravity (its integrator is not used).
+    pub fn new(
+        bridge: &Bridge,
+        output: SolverOptions,
+        options: MovingOscillatorOptions,
+    ) -> Result<MovingOscillator, SolverError> {
+        options.harmonics.validate()?;
+        let bad = |key: &str, v: String, allowed: &str| SolverError::InvalidParameter {
+            key: key.into(),
+            value: v,
+            allowed: allowed.into(),
+        };
+        if options.substeps == 0 {
+            return Err(bad("mo.substeps", "0".into(), "at least 1"));
+        }
+        let (b, g) = (options.beta, options.gamma);
+        if !(g >= 0.5 && b >= 0.25 * (0.5 + g).powi(2) - 1e-15 && b <= 0.5) {
+            return Err(bad(
+                "mo.beta",
+                b.to_string(),
+                "unconditional stability needs γ ≥ 1/2 and (γ + 1/2)²/4 ≤ β ≤ 1/2",
+            ));
+        }
+        Ok(MovingOscillator {
+            modal: ModalBridge::new(bridge, options.modes, &output)?,
+            output,
+            options,
+        })
+    }
+}
+
+/// One walker's state and constants.
+struct Rider {
+    load: Load,
+    m: f64,
+    c: f64,
+    k: f64,
+    w: f64,
+    v: f64,
+    a: f64,
+    on: bool,
+    done: bool,
+    psi: Vec<f64>,
+    /// c ψ'(x) [1/s].
+    psi_dot: Vec<f64>,
+    /// c² ψ''(x) [1/s²].
+    psi_ddot: Vec<f64>,
+}
+
+impl Rider {
+    /// Contact acceleration ÿ_c = ψ·η̈ + 2ψ̇·η̇ + ψ̈·η.
+    fn contact_accel(&self, eta: &[f64], etad: &[f64], etadd: &[f64]) -> f64 {
+        (0..eta.len())
+            .map(|j| {
+                self.psi[j] * etadd[j] + 2.0 * self.psi_dot[j] * etad[j] + self.psi_ddot[j] * eta[j]
+            })
+            .sum()
+    }
+
+    fn update_shapes(&mut self, field: &fe_beam::ModeShapeField, x: f64) {
+        field.values_and_derivatives(x, &mut self.psi, &mut self.psi_dot, &mut self.psi_ddot);
+        let c = self.load.speed;
+        for j in 0..self.psi.len() {
+            self.psi_dot[j] *= c;
+            self.psi_ddot[j] *= c * c;
+        }
+    }
+}
+
+impl Simulate for MovingOscillator {
+    fn model(&self) -> &'static str {
+        "mo"
+    }
+
+    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
+        if walkers.is_empty() {
+            return Err(SolverError::InvalidParameter {
+                key: "walkers".into(),
+                value: "[]".into(),
+                allowed: "give at least one walker".into(),
+            });
+        }
+        let fs = self.output.sample_rate_hz;
+        let dt = 1.0 / fs;
+        let h_nominal = dt / self.options.substeps as f64;
+        let md = &self.modal;
+        let k = md.omega.len();
+        let g = self.output.gravity_m_s2;
+        let mut riders = Vec::with_capacity(walkers.len());
+        for (i, w) in walkers.iter().enumerate() {
+            let (t0, t1, speed) = crossing(w, md.length_m, i)?;
+            let p = &w.pedestrian;
+            riders.push(Rider {
+                load: Load {
+                    t0,
+                    t1,
+                    speed,
+                    weight_n: p.mass_kg * g,
+                    pace_hz: w.pace_frequency_hz,
+                    static_on: false,
+                },
+                m: p.mass_kg,
+                c: p.damping_n_s_per_m,
+                k: p.stiffness_n_per_m,
+                w: 0.0,
+                v: 0.0,
+                a: 0.0,
+                on: false,
+                done: false,
+                psi: vec![0.0; k],
+                psi_dot: vec![0.0; k],
+                psi_ddot: vec![0.0; k],
+            });
+        }
+        let end =
+            riders.iter().map(|r| r.load.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
+        let samples = (end * fs).floor() as usize + 1;
+        let channels = self.output.channels.clone().unwrap_or_else(|| {
+            let mut c = vec![Channel::ResponseAccel];
+            for w in 0..walkers.len() {
+                c.push(Channel::ContactForce(w));
+                c.push(Channel::BodyAccel(w));
+            }
+            c
+        });
+        let mut data = vec![vec![f64::NAN; samples]; channels.len()];
+        let mut positions = vec![vec![f64::NAN; samples]; walkers.len()];
+        let harmonics = self.options.harmonics.clone();
+        let application = self.options.application;
+        let weight = self.output.include_weight;
+        // (F on the deck, F on the body) of rider r at time t (dynamic part, plus the weight on
+        // the body when asked).
+        let forces = |r: &Rider, t: f64| -> (f64, f64) {
+            let f = r
+                .load
+                .at(&harmonics, t, false)
+                .or_else(|| r.load.at(&harmonics, t, true))
+                .map_or(0.0, |(f, _)| f);
+            let w = if weight { -r.m * g } else { 0.0 };
+            match application {
+                ForceApplication::Deck => (f, w),
+                ForceApplication::BetweenBodyAndDeck => (f, w - f),
+            }
+        };
+        let (beta, gamma) = (self.options.beta, self.options.gamma);
+        let (mut eta, mut etad, mut etadd) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
+        let bank = ModalBank::new(&md.omega, &md.zeta, h_nominal);
+        let zeros = vec![0.0; k];
+        let mut breaks: Vec<f64> = riders.iter().flat_map(|r| [r.load.t0, r.load.t1]).collect();
+        breaks.sort_by(f64::total_cmp);
+        let d: Vec<f64> = (0..k).map(|j| 2.0 * md.zeta[j] * md.omega[j]).collect();
+        let w2: Vec<f64> = md.omega.iter().map(|w| w * w).collect();
+        let mut t = 0.0;
+        // Scratch for the Newmark step.
+        let (mut p_eta, mut q_eta, mut r) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
+        let mut delta = vec![0.0; k];
+        for s in 0..samples {
+            let ts = s as f64 / fs;
+            while t < ts {
+                let mut next = (t + h_nominal).min(ts);
+                if let Some(&b) = breaks.iter().find(|&&b| b > t && b < next) {
+                    next = b;
+                }
+                if ts - next < 1e-9 * h_nominal {
+                    next = ts;
+                }
+                let h = next - t;
+                // Walkers that enter at t start at rest relative to the deck.
+                for rd in riders.iter_mut() {
+                    if !rd.on && !rd.done && t >= rd.load.t0 && t < rd.load.t1 {
+                        rd.on = true;
+                        rd.w = if weight { -rd.m * g / rd.k } else { 0.0 };
+                        rd.v = 0.0;
+                        rd.update_shapes(&md.field, 0.0);
+                        let yc = rd.contact_accel(&eta, &etad, &etadd);
+                        let (_, fb) = forces(rd, t);
+                        rd.a = (fb - rd.k * rd.w - rd.c * rd.v) / rd.m - yc;
+                    }
+                }
+                let active: Vec<usize> = (0..riders.len()).filter(|&i| riders[i].on).collect();
+                if active.is_empty() {
+                    bank.step(&mut eta, &mut etad, &zeros, &zeros, h);
+                    for j in 0..k {
+                        etadd[j] = bank.accel(j, eta[j], etad[j], 0.0);
+                    }
+                    t = next;
+                    continue;
+                }
+                let a0 = 1.0 / (beta * h * h);
+                let a1 = gamma / (beta * h);
+                let a2 = 1.0 / (beta * h);
+                let a3 = 1.0 / (2.0 * beta) - 1.0;
+                for j in 0..k {
+                    p_eta[j] = -(a0 * eta[j] + a2 * etad[j] + a3 * etadd[j]);
+                    q_eta[j] = etad[j] + h * (1.0 - gamma) * etadd[j] + h * gamma * p_eta[j];
+                    delta[j] = a0 + a1 * d[j] + w2[j];
+                    r[j] = -p_eta[j] - d[j] * q_eta[j];
+                }
+                let np = active.len();
+                let mut pw = vec![0.0; np];
+                let mut qw = vec![0.0; np];
+                let mut fbody = vec![0.0; np];
+                let mut betas = vec![0.0; np];
+                for (i, &ri) in active.iter().enumerate() {
+                    let rd = &mut riders[ri];
+                    let x = (rd.load.speed * (next - rd.load.t0)).min(md.length_m);
+                    rd.update_shapes(&md.field, x);
+                    let (fdeck, fb) = forces(rd, next);
+                    pw[i] = -(a0 * rd.w + a2 * rd.v + a3 * rd.a);
+                    qw[i] = rd.v + h * (1.0 - gamma) * rd.a + h * gamma * pw[i];
+                    betas[i] = rd.k + a1 * rd.c;
+                    fbody[i] = fb;
+                    for j in 0..k {
+                        r[j] += rd.psi[j] * (fdeck + rd.c * qw[i]);
+                    }
+                }
+                // Walker row p: (m a₀ + β) w₁ + ρ·η₁ = r_w with ρ = m (a₀ψ + 2a₁ψ̇ + ψ̈), from
+                // m (ẅ₁ + ψ·η̈₁ + 2ψ̇·η̇₁ + ψ̈·η₁) + k w₁ + c ẇ₁ = F_body.
+                // Schur complement on the walkers: S w₁ = rhs.
+                let mut smat = DMatrix::<f64>::zeros(np, np);
+                let mut rhs = DVector::<f64>::zeros(np);
+                let mut rho = vec![0.0; k];
+                for (i, &ri) in active.iter().enumerate() {
+                    let rd = &riders[ri];
+                    let mut rho_dinv_r = 0.0;
+                    let mut known = 0.0;
+                    for j in 0..k {
+                        rho[j] =
+                            rd.m * (a0 * rd.psi[j] + 2.0 * a1 * rd.psi_dot[j] + rd.psi_ddot[j]);
+                        rho_dinv_r += rho[j] * r[j] / delta[j];
+                        known += rd.psi[j] * p_eta[j] + 2.0 * rd.psi_dot[j] * q_eta[j];
+                    }
+                    smat[(i, i)] += rd.m * a0 + betas[i];
+                    for (l, &rl) in active.iter().enumerate() {
+                        let other = &riders[rl];
+                        let dot: f64 = (0..k).map(|j| rho[j] * other.psi[j] / delta[j]).sum();
+                        smat[(i, l)] += dot * betas[l];
+                    }
+                    let rw = fbody[i] - rd.m * pw[i] - rd.m * known - rd.c * qw[i];
+                    rhs[i] = rw - rho_dinv_r;
+                }
+                let w1 = smat
+                    .lu()
+                    .solve(&rhs)
+                    .ok_or_else(|| SolverError::Numerical("singular MO step".into()))?;
+                for j in 0..k {
+                    let mut coupling = r[j];
+                    for (i, &ri) in active.iter().enumerate() {
+                        coupling += riders[ri].psi[j] * betas[i] * w1[i];
+                    }
+                    eta[j] = coupling / delta[j];
+                    etadd[j] = a0 * eta[j] + p_eta[j];
+                    etad[j] = q_eta[j] + a1 * eta[j];
+                }
+                for (i, &ri) in active.iter().enumerate() {
+                    let rd = &mut riders[ri];
+                    rd.w = w1[i];
+                    rd.a = a0 * rd.w + pw[i];
+                    rd.v = qw[i] + a1 * rd.w;
+                }
+                t = next;
+                // Walkers that leave at t: the deck's acceleration no longer includes them.
+                let mut left = false;
+                for rd in riders.iter_mut() {
+                    if rd.on && t >= rd.load.t1 {
+                        rd.on = false;
+                        rd.done = true;
+                        left = true;
+                    }
+                }
+                if left {
+                    for j in 0..k {
+                        etadd[j] = -d[j] * etad[j] - w2[j] * eta[j];
+                    }
+                    for rd in riders.iter().filter(|rd| rd.on) {
+                        let (fdeck, _) = forces(rd, t);
+                        for j in 0..k {
+                            etadd[j] += rd.psi[j] * (rd.k * rd.w + rd.c * rd.v + fdeck);
+                        }
+                    }
+                }
+            }
+            for (c, ch) in channels.iter().enumerate() {
+                data[c][s] = match *ch {
+                    Channel::ResponseAccel => (0..k).map(|j| md.response_psi[j] * etadd[j]).sum(),
+                    Channel::ResponseDisplacement => {
+                        (0..k).map(|j| md.response_psi[j] * eta[j]).sum()
+                    }
+                    Channel::ContactForce(w) => match riders.get(w) {
+                        Some(rd) if rd.on => rd.k * rd.w + rd.c * rd.v + forces(rd, ts).0,
+                        _ => 0.0,
+                    },
+                    Channel::BodyAccel(w) => match riders.get(w) {
+                        Some(rd) if rd.on => rd.a + rd.contact_accel(&eta, &etad, &etadd),
+                        _ => f64::NAN,
+                    },
+                };
+            }
+            for (w, rd) in riders.iter().enumerate() {
+                if rd.on {
+                    positions[w][s] = rd.load.speed * (ts - rd.load.t0);
+                }
+            }
+        }
+        Ok(Response {
+            sample_rate_hz: fs,
+            samples,
+            channels,
+            data,
+            contact_position_m: positions,
+            on_deck_s: riders.iter().map(|r| (r.load.t0, r.load.t1)).collect(),
+            response_position_m: md.response_position_m,
+            events: Vec::new(),
+            stats: SolveStats::default(),
+        })
+    }
+}
