@@ -1,8 +1,9 @@
 //! One PBI crossing of the default scenario, and the cost per sample against DOFs and modes.
 
+use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pbi_benches::{default_walker, paper_beam};
-use pbi_core::{Channel, Integrator, Solver, SolverOptions};
+use pbi_core::{Channel, Integrator, Simulate, Solver, SolverOptions};
 use std::hint::black_box;
 
 fn only_accel() -> SolverOptions {
@@ -89,5 +90,42 @@ fn scaling(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, crossing, scaling);
+/// One moving-force and one moving-oscillator crossing of the default scenario.
+fn baselines(c: &mut Criterion) {
+    let bridge = paper_beam(21);
+    let walkers = [default_walker(&bridge)];
+    let mut g = c.benchmark_group("baselines_default");
+    g.bench_function("mf_one_mode", |b| {
+        b.iter(|| {
+            let mut m =
+                MovingForce::new(&bridge, only_accel(), MovingForceOptions::default()).unwrap();
+            black_box(m.simulate(black_box(&walkers)).unwrap())
+        })
+    });
+    g.bench_function("mf_all_modes", |b| {
+        b.iter(|| {
+            let mut m = MovingForce::new(
+                &bridge,
+                only_accel(),
+                MovingForceOptions {
+                    modes: None,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            black_box(m.simulate(black_box(&walkers)).unwrap())
+        })
+    });
+    g.bench_function("mo_all_modes", |b| {
+        b.iter(|| {
+            let mut m =
+                MovingOscillator::new(&bridge, only_accel(), MovingOscillatorOptions::default())
+                    .unwrap();
+            black_box(m.simulate(black_box(&walkers)).unwrap())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, crossing, scaling, baselines);
 criterion_main!(benches);

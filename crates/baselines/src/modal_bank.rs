@@ -73,7 +73,9 @@ impl ModalBank {
     /// cached matrices when `h` is the nominal step.
     pub fn step(&self, q: &mut [f64], v: &mut [f64], p0: &[f64], p1: &[f64], h: f64) {
         let own: Vec<Step>;
-        let steps = if (h - self.h).abs() <= 1e-12 * self.h {
+        // Steps that differ from the nominal one only by the rounding of the time grid (a
+        // jitter of ~1e-15 s) reuse the cached matrices.
+        let steps = if (h - self.h).abs() <= 1e-9 * self.h {
             &self.steps
         } else {
             own = self

@@ -15,7 +15,8 @@ pub struct MovingForceOptions {
     pub modes: Option<usize>,
     /// The harmonics of the walking force (default: the paper's, α = 0.4, φ = 0).
     pub harmonics: HarmonicSet,
-    /// Steps per output sample over which the load is taken as linear (default 8).
+    /// Steps per output sample over which the load is taken as linear (default 2: at 1024 Hz the
+    /// interpolation error of a 2 Hz load is (ωh)²/8 ≈ 4e-6 of its amplitude).
     pub substeps: usize,
 }
 
@@ -224,23 +225,29 @@ impl Simulate for MovingForce {
         let (mut q, mut v) = (vec![0.0; k], vec![0.0; k]);
         let (mut p0, mut p1) = (vec![0.0; k], vec![0.0; k]);
         let mut t = 0.0;
+        modal_load(0.0, false, &mut p0);
         for s in 0..samples {
             let ts = s as f64 / fs;
-            // Advance t → ts in substeps no longer than h, split at entries and exits.
+            // Advance t → ts in substeps no longer than h, split at entries and exits; p0 holds
+            // the load just after t.
             while t < ts {
                 let mut next = (t + h).min(ts);
+                let at_break = breaks.iter().any(|&b| b > t && b <= next);
                 if let Some(&b) = breaks.iter().find(|&&b| b > t && b < next) {
                     next = b;
                 }
                 if ts - next < 1e-9 * h {
                     next = ts;
                 }
-                modal_load(t, false, &mut p0);
                 modal_load(next, true, &mut p1);
                 bank.step(&mut q, &mut v, &p0, &p1, next - t);
+                if at_break {
+                    modal_load(next, false, &mut p0);
+                } else {
+                    std::mem::swap(&mut p0, &mut p1);
+                }
                 t = next;
             }
-            modal_load(ts, false, &mut p0);
             for (c, ch) in channels.iter().enumerate() {
                 data[c][s] = match *ch {
                     Channel::ResponseAccel => (0..k)

@@ -231,6 +231,10 @@ impl Simulate for MovingOscillator {
         // Scratch for the Newmark step.
         let (mut p_eta, mut q_eta, mut r) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
         let mut delta = vec![0.0; k];
+        let mut rho = vec![0.0; k];
+        let mut active: Vec<usize> = Vec::with_capacity(riders.len());
+        let (mut pw, mut qw, mut fbody, mut betas) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for s in 0..samples {
             let ts = s as f64 / fs;
             while t < ts {
@@ -254,7 +258,8 @@ impl Simulate for MovingOscillator {
                         rd.a = (fb - rd.k * rd.w - rd.c * rd.v) / rd.m - yc;
                     }
                 }
-                let active: Vec<usize> = (0..riders.len()).filter(|&i| riders[i].on).collect();
+                active.clear();
+                active.extend((0..riders.len()).filter(|&i| riders[i].on));
                 if active.is_empty() {
                     bank.step(&mut eta, &mut etad, &zeros, &zeros, h);
                     for j in 0..k {
@@ -274,10 +279,10 @@ impl Simulate for MovingOscillator {
                     r[j] = -p_eta[j] - d[j] * q_eta[j];
                 }
                 let np = active.len();
-                let mut pw = vec![0.0; np];
-                let mut qw = vec![0.0; np];
-                let mut fbody = vec![0.0; np];
-                let mut betas = vec![0.0; np];
+                for v in [&mut pw, &mut qw, &mut fbody, &mut betas] {
+                    v.clear();
+                    v.resize(np, 0.0);
+                }
                 for (i, &ri) in active.iter().enumerate() {
                     let rd = &mut riders[ri];
                     let x = (rd.load.speed * (next - rd.load.t0)).min(md.length_m);
@@ -296,7 +301,6 @@ impl Simulate for MovingOscillator {
                 // Schur complement on the walkers: S w₁ = rhs.
                 let mut smat = DMatrix::<f64>::zeros(np, np);
                 let mut rhs = DVector::<f64>::zeros(np);
-                let mut rho = vec![0.0; k];
                 for (i, &ri) in active.iter().enumerate() {
                     let rd = &riders[ri];
                     let mut rho_dinv_r = 0.0;

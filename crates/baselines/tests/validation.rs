@@ -499,3 +499,29 @@ fn bad_options_are_rejected() {
             .contains("response_position_m")
     );
 }
+
+/// The default MO step (8 Newmark steps per 1/1024 s sample) against 64 steps per sample on the
+/// paper's scenario: the difference (≈ the default's error, Newmark being second order) is
+/// below 1e-4 of the peak acceleration, and halves or better from 8 to 16 steps.
+#[test]
+fn moving_oscillator_default_step_is_accurate() {
+    let bridge = BridgeSpec::paper_beam().build().unwrap();
+    let walker = rider(Pedestrian::SA, 0.697 * 1.9, 1.9, 14.64);
+    let run = |substeps| {
+        let mut mo = MovingOscillator::new(
+            &bridge,
+            out(vec![Channel::ResponseAccel], 1.0, false),
+            MovingOscillatorOptions {
+                substeps,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        mo.simulate(std::slice::from_ref(&walker)).unwrap().data[0].clone()
+    };
+    let (coarse, mid, fine) = (run(8), run(16), run(64));
+    let e8 = max_diff(&coarse, &fine) / peak(&fine);
+    let e16 = max_diff(&mid, &fine) / peak(&fine);
+    assert!(e8 < 1e-4, "default step: {e8:e}");
+    assert!(e16 < 0.5 * e8, "convergence: {e8:e} → {e16:e}");
+}

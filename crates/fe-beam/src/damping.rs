@@ -118,6 +118,7 @@ impl Damping {
                     }
                 }
                 let C = &scaled * MPhi.transpose();
+                crate::simd::clear_upper_state();
                 Mat::from_fn(n, n, |i, j| 0.5 * (C[(i, j)] + C[(j, i)]))
             }
         })

@@ -36,6 +36,7 @@ pub mod element;
 pub mod error;
 pub mod modal;
 pub mod model;
+pub mod simd;
 pub mod spec;
 
 pub use bridge::{Bridge, BridgeSpec, Measured, Tuning, UpdateParameter, UpdateReport, update};

@@ -80,6 +80,7 @@ impl Modes {
                 shapes[(i, j)] *= sign;
             }
         }
+        crate::simd::clear_upper_state();
         Ok(Modes { omega, shapes })
     }
 

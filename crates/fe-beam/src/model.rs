@@ -144,6 +144,7 @@ impl FullModel {
             .map_err(|e| BeamError::Numerical(format!("stiffness not positive definite: {e:?}")))?;
         let f = Mat::from_fn(load.len(), 1, |i, _| load[i]);
         let u = llt.solve(&f);
+        crate::simd::clear_upper_state();
         Ok((0..load.len()).map(|i| u[(i, 0)]).collect())
     }
 }
@@ -286,6 +287,7 @@ impl FullModel {
             rotation_row[self.dofs[i].node] = Some(k);
         }
         let dof_nodes: Vec<usize> = v.iter().map(|&i| self.dofs[i].node).collect();
+        crate::simd::clear_upper_state();
         Ok(CondensedBeam {
             beam: self.beam.clone(),
             dof_positions_m: dof_nodes

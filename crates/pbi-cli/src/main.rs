@@ -46,7 +46,7 @@ enum Command {
     Run {
         /// Scenario file (TOML).
         scenario: Option<PathBuf>,
-        /// Models to run, comma separated: pbi (more to come).
+        /// Models to run, comma separated: pbi, mf, mo, or all.
         #[arg(long, default_value = "pbi")]
         model: String,
         /// Print JSON.
@@ -248,12 +248,7 @@ fn cmd_modes(
 }
 
 fn cmd_run(path: Option<PathBuf>, models: &str, json: bool, out: Option<PathBuf>) -> Result<()> {
-    let models: Vec<&str> = models.split(',').map(str::trim).collect();
-    for m in &models {
-        if *m != "pbi" {
-            bail!("`--model` = \"{m}\": the models are: pbi");
-        }
-    }
+    let models = pbi_cli::scenario::parse_models(models)?;
     let scenario = load_scenario(path.as_deref())?;
     if let Some(dir) = &out {
         std::fs::create_dir_all(dir)
@@ -261,8 +256,7 @@ fn cmd_run(path: Option<PathBuf>, models: &str, json: bool, out: Option<PathBuf>
     }
     let mut summaries = Vec::new();
     for model in models {
-        let mut solver = Solver::new(&scenario.bridge, scenario.options.clone())?;
-        let response = solver.run(&scenario.walkers)?;
+        let response = scenario.model(model)?.simulate(&scenario.walkers)?;
         if let Some(dir) = &out {
             write_csv(&dir.join(format!("{model}.csv")), &response)?;
         }

@@ -119,6 +119,86 @@ pub struct SolverRaw {
     pub modes: Option<usize>,
 }
 
+/// `[mf]` and `[mo]`: options of the baseline models.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaselineRaw {
+    /// Modes kept (MF default 1, MO default all).
+    pub modes: Option<usize>,
+    /// Use every mode of the bridge (the nodal force on the full FE model).
+    #[serde(default)]
+    pub all_modes: bool,
+    /// Harmonic preset: `paper` (0.4; default) or `design` (0.4, 0.1, 0.1).
+    pub harmonics: Option<String>,
+    /// Harmonics given one by one, instead of a preset.
+    pub custom_harmonics: Option<Vec<baselines::Harmonic>>,
+    /// Steps per output sample.
+    pub substeps: Option<usize>,
+    /// MO only: where the harmonic force acts, `deck` (default) or `between_body_and_deck`.
+    pub application: Option<baselines::ForceApplication>,
+}
+
+impl BaselineRaw {
+    fn harmonics(&self, section: &str) -> Result<baselines::HarmonicSet> {
+        match (&self.harmonics, &self.custom_harmonics) {
+            (Some(_), Some(_)) => {
+                bail!("`{section}`: give `harmonics` or `custom_harmonics`, not both")
+            }
+            (Some(name), None) => baselines::HarmonicSet::preset(name)
+                .map_err(|e| anyhow!("{}", prefix_key(&e.to_string(), &format!("{section}.")))),
+            (None, Some(list)) => {
+                let set = baselines::HarmonicSet(list.clone());
+                set.validate().map_err(|e| {
+                    anyhow!(
+                        "{}",
+                        prefix_key(
+                            &e.to_string().replacen("harmonics", "custom_harmonics", 1),
+                            &format!("{section}.")
+                        )
+                    )
+                })?;
+                Ok(set)
+            }
+            (None, None) => Ok(baselines::HarmonicSet::paper()),
+        }
+    }
+
+    fn modes(&self, section: &str, default: Option<usize>) -> Result<Option<usize>> {
+        match (self.modes, self.all_modes) {
+            (Some(_), true) => bail!("`{section}`: give `modes` or `all_modes = true`, not both"),
+            (Some(0), false) => bail!("`{section}.modes` = 0: keep at least one mode"),
+            (Some(k), false) => Ok(Some(k)),
+            (None, true) => Ok(None),
+            (None, false) => Ok(default),
+        }
+    }
+
+    /// The moving-force options.
+    pub fn moving_force(&self) -> Result<baselines::MovingForceOptions> {
+        if self.application.is_some() {
+            bail!("`mf.application`: only the moving-oscillator model has a force application");
+        }
+        let d = baselines::MovingForceOptions::default();
+        Ok(baselines::MovingForceOptions {
+            modes: self.modes("mf", d.modes)?,
+            harmonics: self.harmonics("mf")?,
+            substeps: self.substeps.unwrap_or(d.substeps),
+        })
+    }
+
+    /// The moving-oscillator options.
+    pub fn moving_oscillator(&self) -> Result<baselines::MovingOscillatorOptions> {
+        let d = baselines::MovingOscillatorOptions::default();
+        Ok(baselines::MovingOscillatorOptions {
+            modes: self.modes("mo", d.modes)?,
+            harmonics: self.harmonics("mo")?,
+            application: self.application.unwrap_or_default(),
+            substeps: self.substeps.unwrap_or(d.substeps),
+            ..d
+        })
+    }
+}
+
 /// A scenario file as written.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -141,6 +221,12 @@ pub struct ScenarioFile {
     /// The solver.
     #[serde(default)]
     pub solver: SolverRaw,
+    /// The moving-force model.
+    #[serde(default)]
+    pub mf: BaselineRaw,
+    /// The moving-oscillator model.
+    #[serde(default)]
+    pub mo: BaselineRaw,
 }
 
 /// A checked scenario, ready to run.
@@ -156,6 +242,49 @@ pub struct Scenario {
     pub gait: Gait,
     /// Solver options.
     pub options: SolverOptions,
+    /// Moving-force options.
+    pub mf: baselines::MovingForceOptions,
+    /// Moving-oscillator options.
+    pub mo: baselines::MovingOscillatorOptions,
+}
+
+/// The models `pbi run --model` and sweeps know.
+pub const MODELS: [&str; 3] = ["pbi", "mf", "mo"];
+
+/// Parses a comma-separated model list (`all` for every model).
+pub fn parse_models(list: &str) -> Result<Vec<&'static str>> {
+    let mut out = Vec::new();
+    for m in list.split(',').map(str::trim) {
+        if m == "all" {
+            out.extend(MODELS);
+        } else if let Some(known) = MODELS.iter().find(|k| **k == m) {
+            out.push(*known);
+        } else {
+            bail!("`--model` = \"{m}\": the models are pbi, mf, mo (or all)");
+        }
+    }
+    out.dedup();
+    Ok(out)
+}
+
+impl Scenario {
+    /// The model of this name, ready to simulate.
+    pub fn model(&self, name: &str) -> Result<Box<dyn pbi_core::Simulate>> {
+        Ok(match name {
+            "pbi" => Box::new(pbi_core::Solver::new(&self.bridge, self.options.clone())?),
+            "mf" => Box::new(baselines::MovingForce::new(
+                &self.bridge,
+                self.options.clone(),
+                self.mf.clone(),
+            )?),
+            "mo" => Box::new(baselines::MovingOscillator::new(
+                &self.bridge,
+                self.options.clone(),
+                self.mo.clone(),
+            )?),
+            other => bail!("unknown model `{other}`: the models are pbi, mf, mo"),
+        })
+    }
 }
 
 /// Reads a TOML file into `T`, naming the file in every error.
@@ -209,7 +338,14 @@ impl ScenarioFile {
             modes: self.solver.modes,
             ..defaults
         };
+        let mf = self.mf.moving_force().map_err(|e| anyhow!("{here}{e}"))?;
+        let mo = self
+            .mo
+            .moving_oscillator()
+            .map_err(|e| anyhow!("{here}{e}"))?;
         Ok(Scenario {
+            mf,
+            mo,
             name: if self.name.is_empty() {
                 "default: paper beam, subject SA, F_p = 1.9 Hz".into()
             } else {

@@ -72,6 +72,70 @@ fn default_run_matches_the_golden_file() {
 }
 
 #[test]
+fn all_models_run_and_write_aligned_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = ok_json(&[
+        "run",
+        "--json",
+        "--model",
+        "all",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    let models: Vec<&str> = v["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["model"].as_str().unwrap())
+        .collect();
+    assert_eq!(models, ["pbi", "mf", "mo"]);
+    let header = |m: &str| {
+        std::fs::read_to_string(dir.path().join(format!("{m}.csv")))
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(header("pbi"), header("mf"));
+    assert_eq!(header("pbi"), header("mo"));
+    // Same time grid: row i is t = i/1024 s in every file.
+    let row = |m: &str, i: usize| {
+        std::fs::read_to_string(dir.path().join(format!("{m}.csv")))
+            .unwrap()
+            .lines()
+            .nth(i + 1)
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(row("pbi", 5000), row("mo", 5000));
+}
+
+#[test]
+fn baseline_options_are_read_and_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = scenario(
+        &dir,
+        "s.toml",
+        "[mf]\nharmonics = \"design\"\nall_modes = true\n[mo]\napplication = \"between_body_and_deck\"\nmodes = 3\n[output]\nfree_vibration_s = 1.0\n",
+    );
+    let v = ok_json(&["run", "--json", "--model", "mf,mo", &s]);
+    assert_eq!(v["models"].as_array().unwrap().len(), 2);
+    let s = scenario(&dir, "s.toml", "[mf]\nharmonics = \"eurocode\"\n");
+    fails_with(
+        &["run", "--model", "mf", &s],
+        &["s.toml", "mf.harmonics", "eurocode", "design"],
+    );
+    let s = scenario(&dir, "s.toml", "[mo]\nmodes = 0\n");
+    fails_with(&["run", "--model", "mo", &s], &["mo.modes"]);
+    let s = scenario(&dir, "s.toml", "[mf]\napplication = \"deck\"\n");
+    fails_with(&["run", &s], &["mf.application"]);
+}
+
+#[test]
 fn run_writes_the_csv_asked_for() {
     let dir = tempfile::tempdir().unwrap();
     let out = pbi(&["run", "--out", dir.path().to_str().unwrap()]);
@@ -184,7 +248,7 @@ fn bad_input_is_a_clear_error_never_a_panic() {
         let s = scenario(&dir, "s.toml", text);
         fails_with(&["run", &s], &needles);
     }
-    fails_with(&["run", "--model", "xyz"], &["xyz", "pbi"]);
+    fails_with(&["run", "--model", "xyz"], &["xyz", "pbi, mf, mo"]);
     fails_with(&["run", "/no/such/file.toml"], &["/no/such/file.toml"]);
     let fixture =
         std::fs::read_to_string(workspace().join("fixtures/bridges/paper-beam.toml")).unwrap();

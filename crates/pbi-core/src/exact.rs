@@ -64,6 +64,7 @@ impl Modal {
                 residual = residual.max(e.norm());
             }
         }
+        fe_beam::simd::clear_upper_state();
         if !(residual <= EIGEN_TOLERANCE) {
             return None;
         }

@@ -1,0 +1,28 @@
+//! Runs one moving-force and one moving-oscillator crossing (for profilers).
+use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
+use pbi_benches::{default_walker, paper_beam};
+use pbi_core::{Channel, Simulate, SolverOptions};
+
+fn main() {
+    let bridge = paper_beam(21);
+    let walkers = [default_walker(&bridge)];
+    let o = SolverOptions {
+        channels: Some(vec![Channel::ResponseAccel]),
+        ..SolverOptions::default()
+    };
+    let which = std::env::args().nth(1).unwrap_or_default();
+    for _ in 0..5 {
+        let r = if which == "mo" {
+            MovingOscillator::new(&bridge, o.clone(), MovingOscillatorOptions::default())
+                .unwrap()
+                .simulate(&walkers)
+                .unwrap()
+        } else {
+            MovingForce::new(&bridge, o.clone(), MovingForceOptions::default())
+                .unwrap()
+                .simulate(&walkers)
+                .unwrap()
+        };
+        println!("{}", r.data[0][1000]);
+    }
+}
