@@ -2,7 +2,7 @@
 
 use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use pbi_benches::{default_walker, paper_beam};
+use pbi_benches::{default_walker, fixed_step_walker, paper_beam};
 use pbi_core::{Channel, Integrator, Simulate, Solver, SolverOptions};
 use std::hint::black_box;
 
@@ -55,12 +55,12 @@ fn crossing(c: &mut Criterion) {
 }
 
 /// Warm cost per output sample against the number of DOFs (all modes kept) and against the
-/// number of modes kept on the 160-DOF beam.
+/// number of modes kept on the 160-DOF beam, for the same walk (20 footfalls every 0.7 m).
 fn scaling(c: &mut Criterion) {
     let mut g = c.benchmark_group("per_sample_vs_dofs");
     for dofs in [10, 20, 40, 80, 160] {
         let bridge = paper_beam(dofs + 1);
-        let walkers = [default_walker(&bridge)];
+        let walkers = [fixed_step_walker(&bridge)];
         let mut solver = Solver::new(&bridge, only_accel()).unwrap();
         let samples = solver.run(&walkers).unwrap().samples;
         g.throughput(Throughput::Elements(samples as u64));
@@ -72,7 +72,7 @@ fn scaling(c: &mut Criterion) {
     let mut g = c.benchmark_group("per_sample_vs_modes_160_dofs");
     let bridge = paper_beam(161);
     for modes in [5, 10, 20, 40, 80, 160] {
-        let walkers = [default_walker(&bridge)];
+        let walkers = [fixed_step_walker(&bridge)];
         let mut solver = Solver::new(
             &bridge,
             SolverOptions {

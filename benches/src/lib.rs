@@ -13,6 +13,16 @@ pub fn paper_beam(elements: usize) -> Bridge {
 
 /// The default walker: subject SA at 1.9 Hz on every interior node.
 pub fn default_walker(bridge: &Bridge) -> Walker {
+    walker(bridge, &Placement::Nodes)
+}
+
+/// Subject SA at 1.9 Hz stepping every 0.7 m from x = 0.7 m (20 footfalls on any mesh): the
+/// same walk whatever the number of DOFs.
+pub fn fixed_step_walker(bridge: &Bridge) -> Walker {
+    walker(bridge, &Placement::StepLength)
+}
+
+fn walker(bridge: &Bridge, placement: &Placement) -> Walker {
     Walker::crossing(
         bridge,
         Pedestrian::SA,
@@ -20,7 +30,7 @@ pub fn default_walker(bridge: &Bridge) -> Walker {
             pace_frequency_hz: 1.9,
             step_length_m: 0.7,
         },
-        &Placement::Nodes,
+        placement,
         0.0,
         HeelStrikeRule::Set,
     )

@@ -3,6 +3,9 @@
 //! Signal metrics on plain slices and a sample rate; nothing here knows about bridges.
 //!
 //! * [`peak`], [`rms`], [`running_rms`], [`max_running_rms`];
+//! * [`error`]: NRMSE and IRE of a simulated record against a measured one (Eqs. 10–11);
+//! * [`spectral`]: Welch PSD, STFT spectrogram, dominant-frequency track;
+//! * [`align`]: alignment by cross-correlation, resampling;
 //! * [`ComfortClass`]: the comfort classes of the French footbridge guide (Sétra 2006) for
 //!   vertical acceleration, and the EN 1990 Annex A2 vertical limit [`EN1990_VERTICAL_LIMIT_M_S2`].
 //!
@@ -12,6 +15,10 @@
 //! ```
 
 use serde::Serialize;
+
+pub mod align;
+pub mod error;
+pub mod spectral;
 
 /// Largest absolute value, and its index (`(0.0, 0)` for an empty slice).
 pub fn peak_with_index(x: &[f64]) -> (f64, usize) {

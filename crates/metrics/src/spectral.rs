@@ -1,0 +1,222 @@
+//! Power spectral density (Welch), STFT spectrogram and the dominant-frequency track.
+
+use realfft::RealFftPlanner;
+use serde::Serialize;
+
+/// Window functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Window {
+    /// Hann (default).
+    #[default]
+    Hann,
+    /// Rectangular (no window).
+    Rectangular,
+}
+
+impl Window {
+    fn coefficients(self, n: usize) -> Vec<f64> {
+        match self {
+            Window::Rectangular => vec![1.0; n],
+            // Periodic Hann, so that 50 % overlapped windows sum to a constant.
+            Window::Hann => (0..n)
+                .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())
+                .collect(),
+        }
+    }
+}
+
+/// Segmenting of a record for Welch's method and the STFT.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segments {
+    /// Samples per segment.
+    pub length: usize,
+    /// Samples shared by consecutive segments (< length).
+    pub overlap: usize,
+    /// FFT length ≥ length (zero padding; default = length).
+    pub fft_length: usize,
+    /// Window.
+    pub window: Window,
+}
+
+impl Segments {
+    /// Segments of `length` samples, 50 % overlap, Hann, no padding.
+    pub fn hann(length: usize) -> Segments {
+        Segments { length, overlap: length / 2, fft_length: length, window: Window::Hann }
+    }
+
+    fn check(&self, len: usize) -> Result<(), String> {
+        if self.length < 2 || self.overlap >= self.length || self.fft_length < self.length {
+            return Err(format!(
+                "segments of {} samples with overlap {} and FFT length {}: need length ≥ 2, \
+                 overlap < length and FFT length ≥ length",
+                self.length, self.overlap, self.fft_length
+            ));
+        }
+        if len < self.length {
+            return Err(format!("the record ({len} samples) is shorter than one segment ({})", self.length));
+        }
+        Ok(())
+    }
+}
+
+/// One-sided power spectrum of each segment, scaled as a density [unit²/Hz], and the segment
+/// start indices. With w the window, `P(f_k) = c |X_k|² / (fs Σw²)`, c = 2 except at DC and
+/// Nyquist, so that `Σ_k P_k Δf` is the mean square of the windowed segment (Parseval).
+fn segment_spectra(x: &[f64], fs: f64, seg: &Segments) -> Result<(Vec<usize>, Vec<Vec<f64>>), String> {
+    seg.check(x.len())?;
+    let w = seg.window.coefficients(seg.length);
+    let norm: f64 = w.iter().map(|v| v * v).sum::<f64>() * fs;
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(seg.fft_length);
+    let mut input = fft.make_input_vec();
+    let mut output = fft.make_output_vec();
+    let mut scratch = fft.make_scratch_vec();
+    let step = seg.length - seg.overlap;
+    let starts: Vec<usize> = (0..=(x.len() - seg.length) / step).map(|k| k * step).collect();
+    let mut spectra = Vec::with_capacity(starts.len());
+    let bins = seg.fft_length / 2 + 1;
+    for &s in &starts {
+        input.fill(0.0);
+        for i in 0..seg.length {
+            input[i] = x[s + i] * w[i];
+        }
+        fft.process_with_scratch(&mut input, &mut output, &mut scratch)
+            .map_err(|e| format!("FFT failed: {e}"))?;
+        let p: Vec<f64> = (0..bins)
+            .map(|k| {
+                let c = if k == 0 || (seg.fft_length % 2 == 0 && k == bins - 1) { 1.0 } else { 2.0 };
+                c * output[k].norm_sqr() / norm
+            })
+            .collect();
+        spectra.push(p);
+    }
+    Ok((starts, spectra))
+}
+
+/// A one-sided power spectral density.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Psd {
+    /// Frequencies [Hz].
+    pub frequencies_hz: Vec<f64>,
+    /// Density [unit²/Hz].
+    pub density: Vec<f64>,
+}
+
+/// Welch's PSD: the average of the segments' windowed periodograms.
+pub fn welch_psd(x: &[f64], fs: f64, seg: &Segments) -> Result<Psd, String> {
+    let (_, spectra) = segment_spectra(x, fs, seg)?;
+    let bins = spectra[0].len();
+    let density = (0..bins)
+        .map(|k| spectra.iter().map(|p| p[k]).sum::<f64>() / spectra.len() as f64)
+        .collect();
+    Ok(Psd {
+        frequencies_hz: (0..bins).map(|k| k as f64 * fs / seg.fft_length as f64).collect(),
+        density,
+    })
+}
+
+/// A short-time Fourier transform power map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Spectrogram {
+    /// Centre time of each segment [s].
+    pub times_s: Vec<f64>,
+    /// Frequencies [Hz].
+    pub frequencies_hz: Vec<f64>,
+    /// Power density [unit²/Hz], `power[time][frequency]`.
+    pub power: Vec<Vec<f64>>,
+}
+
+/// The STFT spectrogram of `x` sampled at `fs` [Hz].
+pub fn spectrogram(x: &[f64], fs: f64, seg: &Segments) -> Result<Spectrogram, String> {
+    let (starts, power) = segment_spectra(x, fs, seg)?;
+    Ok(Spectrogram {
+        times_s: starts.iter().map(|s| (*s as f64 + 0.5 * seg.length as f64) / fs).collect(),
+        frequencies_hz: (0..power[0].len()).map(|k| k as f64 * fs / seg.fft_length as f64).collect(),
+        power,
+    })
+}
+
+/// The frequency of largest power in `[lo, hi]` Hz at each time, refined between bins by the
+/// parabola through the peak bin and its neighbours (of the log power, exact for a Gaussian
+/// peak). NaN where the band holds no bin.
+pub fn dominant_frequency_track(s: &Spectrogram, lo_hz: f64, hi_hz: f64) -> Vec<f64> {
+    let df = if s.frequencies_hz.len() > 1 { s.frequencies_hz[1] - s.frequencies_hz[0] } else { 0.0 };
+    let band: Vec<usize> = (0..s.frequencies_hz.len())
+        .filter(|&k| s.frequencies_hz[k] >= lo_hz && s.frequencies_hz[k] <= hi_hz)
+        .collect();
+    s.power
+        .iter()
+        .map(|p| {
+            let Some(&k) = band.iter().max_by(|a, b| p[**a].total_cmp(&p[**b])) else {
+                return f64::NAN;
+            };
+            if k == 0 || k + 1 >= p.len() || p[k - 1] <= 0.0 || p[k + 1] <= 0.0 || p[k] <= 0.0 {
+                return s.frequencies_hz[k];
+            }
+            let (a, b, c) = (p[k - 1].ln(), p[k].ln(), p[k + 1].ln());
+            let den = a - 2.0 * b + c;
+            let delta = if den < 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+            s.frequencies_hz[k] + delta.clamp(-0.5, 0.5) * df
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Parseval: with one rectangular segment over the whole record, Σ P Δf = mean(x²) exactly;
+    /// Welch with Hann segments on a stationary signal stays within a few per cent.
+    #[test]
+    fn psd_integrates_to_the_mean_square() {
+        let fs = 256.0;
+        let mut seed = 12345u64;
+        let x: Vec<f64> = (0..4096)
+            .map(|i| {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5 + (2.0 * PI * 10.0 * i as f64 / fs).sin()
+            })
+            .collect();
+        let ms = x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64;
+        let one = Segments { length: x.len(), overlap: 0, fft_length: x.len(), window: Window::Rectangular };
+        let p = welch_psd(&x, fs, &one).unwrap();
+        let df = p.frequencies_hz[1];
+        let total: f64 = p.density.iter().sum::<f64>() * df;
+        assert!((total / ms - 1.0).abs() < 1e-12, "{total} vs {ms}");
+        let p = welch_psd(&x, fs, &Segments::hann(512)).unwrap();
+        let total: f64 = p.density.iter().sum::<f64>() * p.frequencies_hz[1];
+        assert!((total / ms - 1.0).abs() < 0.03, "{total} vs {ms}");
+        // The sine stands at 10 Hz.
+        let k = (0..p.density.len()).max_by(|a, b| p.density[*a].total_cmp(&p.density[*b])).unwrap();
+        assert!((p.frequencies_hz[k] - 10.0).abs() <= 0.5);
+    }
+
+    /// A linear chirp f(t) = f0 + r t: the dominant-frequency track follows its instantaneous
+    /// frequency at each segment centre within one bin.
+    #[test]
+    fn chirp_track_follows_the_instantaneous_frequency() {
+        let (fs, f0, r) = (1024.0, 1.5, 0.05);
+        let x: Vec<f64> = (0..(30.0 * fs) as usize)
+            .map(|i| {
+                let t = i as f64 / fs;
+                (2.0 * PI * (f0 * t + 0.5 * r * t * t)).sin()
+            })
+            .collect();
+        let seg = Segments { length: 4096, overlap: 3072, fft_length: 16384, window: Window::Hann };
+        let s = spectrogram(&x, fs, &seg).unwrap();
+        let track = dominant_frequency_track(&s, 1.0, 4.0);
+        let bin = fs / seg.fft_length as f64;
+        for (t, f) in s.times_s.iter().zip(&track) {
+            let expected = f0 + r * t;
+            assert!((f - expected).abs() < bin, "t = {t}: {f} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn bad_segments_are_reported() {
+        assert!(welch_psd(&[1.0; 10], 1.0, &Segments::hann(16)).unwrap_err().contains("shorter"));
+        let bad = Segments { length: 8, overlap: 8, fft_length: 8, window: Window::Hann };
+        assert!(welch_psd(&[1.0; 10], 1.0, &bad).unwrap_err().contains("overlap"));
+    }
+}
