@@ -51,12 +51,20 @@ mod tests {
     /// A record and its copy delayed by 137 samples: the lag is recovered to the sample.
     #[test]
     fn alignment_recovers_a_known_lag() {
-        let x: Vec<f64> = (0..3000).map(|i| ((i as f64) * 0.013).sin() * (-(i as f64 - 1500.0).powi(2) / 2e5).exp()).collect();
+        let x: Vec<f64> = (0..3000)
+            .map(|i| ((i as f64) * 0.013).sin() * (-(i as f64 - 1500.0).powi(2) / 2e5).exp())
+            .collect();
         for lag in [-211isize, 0, 137] {
-            let b: Vec<f64> = (0..3000).map(|i| {
-                let j = i as isize + lag;
-                if (0..3000).contains(&j) { x[j as usize] } else { 0.0 }
-            }).collect();
+            let b: Vec<f64> = (0..3000)
+                .map(|i| {
+                    let j = i as isize + lag;
+                    if (0..3000).contains(&j) {
+                        x[j as usize]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
             // b[i] = x[i + lag]: x matches b delayed by lag.
             assert_eq!(best_lag(&x, &b, 400), Some(lag));
         }

@@ -81,7 +81,9 @@ mod tests {
 
     /// `n` samples of a sine with 1000 samples per period.
     fn sine(n: usize, a: f64, phase: f64) -> Vec<f64> {
-        (0..n).map(|i| a * (2.0 * PI * i as f64 / 1000.0 + phase).sin()).collect()
+        (0..n)
+            .map(|i| a * (2.0 * PI * i as f64 / 1000.0 + phase).sin())
+            .collect()
     }
 
     /// A sine against the same sine scaled by (1 + ε): NRMSE = ε·RMS/peak = ε/√2 × 100 %, and the
@@ -96,7 +98,11 @@ mod tests {
         assert!((e.mean_percent - 10.0).abs() < 1e-9 && (e.p95_percent - 10.0).abs() < 1e-9);
         // |sin| < 0.05 on a share 2·asin(0.05)/π of the period (to the sampling: 1000 a period).
         let expected = 2.0 * 0.05f64.asin() / PI;
-        assert!((e.excluded_fraction - expected).abs() < 2e-3, "{}", e.excluded_fraction);
+        assert!(
+            (e.excluded_fraction - expected).abs() < 2e-3,
+            "{}",
+            e.excluded_fraction
+        );
     }
 
     /// A sine against a phase-shifted copy: NRMSE = |2 sin(δ/2)|/√2 × 100 %.
@@ -105,7 +111,10 @@ mod tests {
         let d = 0.3;
         let (x, y) = (sine(10_000, 1.0, 0.0), sine(10_000, 1.0, d));
         let n = nrmse_percent(&x, &y).unwrap();
-        assert!((n - (2.0 * (d / 2.0).sin()).abs() / 2f64.sqrt() * 100.0).abs() < 1e-6, "{n}");
+        assert!(
+            (n - (2.0 * (d / 2.0).sin()).abs() / 2f64.sqrt() * 100.0).abs() < 1e-6,
+            "{n}"
+        );
     }
 
     #[test]

@@ -41,7 +41,12 @@ pub struct Segments {
 impl Segments {
     /// Segments of `length` samples, 50 % overlap, Hann, no padding.
     pub fn hann(length: usize) -> Segments {
-        Segments { length, overlap: length / 2, fft_length: length, window: Window::Hann }
+        Segments {
+            length,
+            overlap: length / 2,
+            fft_length: length,
+            window: Window::Hann,
+        }
     }
 
     fn check(&self, len: usize) -> Result<(), String> {
@@ -53,7 +58,10 @@ impl Segments {
             ));
         }
         if len < self.length {
-            return Err(format!("the record ({len} samples) is shorter than one segment ({})", self.length));
+            return Err(format!(
+                "the record ({len} samples) is shorter than one segment ({})",
+                self.length
+            ));
         }
         Ok(())
     }
@@ -62,7 +70,11 @@ impl Segments {
 /// One-sided power spectrum of each segment, scaled as a density [unit²/Hz], and the segment
 /// start indices. With w the window, `P(f_k) = c |X_k|² / (fs Σw²)`, c = 2 except at DC and
 /// Nyquist, so that `Σ_k P_k Δf` is the mean square of the windowed segment (Parseval).
-fn segment_spectra(x: &[f64], fs: f64, seg: &Segments) -> Result<(Vec<usize>, Vec<Vec<f64>>), String> {
+fn segment_spectra(
+    x: &[f64],
+    fs: f64,
+    seg: &Segments,
+) -> Result<(Vec<usize>, Vec<Vec<f64>>), String> {
     seg.check(x.len())?;
     let w = seg.window.coefficients(seg.length);
     let norm: f64 = w.iter().map(|v| v * v).sum::<f64>() * fs;
@@ -72,7 +84,9 @@ fn segment_spectra(x: &[f64], fs: f64, seg: &Segments) -> Result<(Vec<usize>, Ve
     let mut output = fft.make_output_vec();
     let mut scratch = fft.make_scratch_vec();
     let step = seg.length - seg.overlap;
-    let starts: Vec<usize> = (0..=(x.len() - seg.length) / step).map(|k| k * step).collect();
+    let starts: Vec<usize> = (0..=(x.len() - seg.length) / step)
+        .map(|k| k * step)
+        .collect();
     let mut spectra = Vec::with_capacity(starts.len());
     let bins = seg.fft_length / 2 + 1;
     for &s in &starts {
@@ -84,7 +98,11 @@ fn segment_spectra(x: &[f64], fs: f64, seg: &Segments) -> Result<(Vec<usize>, Ve
             .map_err(|e| format!("FFT failed: {e}"))?;
         let p: Vec<f64> = (0..bins)
             .map(|k| {
-                let c = if k == 0 || (seg.fft_length % 2 == 0 && k == bins - 1) { 1.0 } else { 2.0 };
+                let c = if k == 0 || (seg.fft_length.is_multiple_of(2) && k == bins - 1) {
+                    1.0
+                } else {
+                    2.0
+                };
                 c * output[k].norm_sqr() / norm
             })
             .collect();
@@ -110,7 +128,9 @@ pub fn welch_psd(x: &[f64], fs: f64, seg: &Segments) -> Result<Psd, String> {
         .map(|k| spectra.iter().map(|p| p[k]).sum::<f64>() / spectra.len() as f64)
         .collect();
     Ok(Psd {
-        frequencies_hz: (0..bins).map(|k| k as f64 * fs / seg.fft_length as f64).collect(),
+        frequencies_hz: (0..bins)
+            .map(|k| k as f64 * fs / seg.fft_length as f64)
+            .collect(),
         density,
     })
 }
@@ -130,8 +150,13 @@ pub struct Spectrogram {
 pub fn spectrogram(x: &[f64], fs: f64, seg: &Segments) -> Result<Spectrogram, String> {
     let (starts, power) = segment_spectra(x, fs, seg)?;
     Ok(Spectrogram {
-        times_s: starts.iter().map(|s| (*s as f64 + 0.5 * seg.length as f64) / fs).collect(),
-        frequencies_hz: (0..power[0].len()).map(|k| k as f64 * fs / seg.fft_length as f64).collect(),
+        times_s: starts
+            .iter()
+            .map(|s| (*s as f64 + 0.5 * seg.length as f64) / fs)
+            .collect(),
+        frequencies_hz: (0..power[0].len())
+            .map(|k| k as f64 * fs / seg.fft_length as f64)
+            .collect(),
         power,
     })
 }
@@ -140,7 +165,11 @@ pub fn spectrogram(x: &[f64], fs: f64, seg: &Segments) -> Result<Spectrogram, St
 /// parabola through the peak bin and its neighbours (of the log power, exact for a Gaussian
 /// peak). NaN where the band holds no bin.
 pub fn dominant_frequency_track(s: &Spectrogram, lo_hz: f64, hi_hz: f64) -> Vec<f64> {
-    let df = if s.frequencies_hz.len() > 1 { s.frequencies_hz[1] - s.frequencies_hz[0] } else { 0.0 };
+    let df = if s.frequencies_hz.len() > 1 {
+        s.frequencies_hz[1] - s.frequencies_hz[0]
+    } else {
+        0.0
+    };
     let band: Vec<usize> = (0..s.frequencies_hz.len())
         .filter(|&k| s.frequencies_hz[k] >= lo_hz && s.frequencies_hz[k] <= hi_hz)
         .collect();
@@ -174,12 +203,20 @@ mod tests {
         let mut seed = 12345u64;
         let x: Vec<f64> = (0..4096)
             .map(|i| {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5 + (2.0 * PI * 10.0 * i as f64 / fs).sin()
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+                    + (2.0 * PI * 10.0 * i as f64 / fs).sin()
             })
             .collect();
         let ms = x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64;
-        let one = Segments { length: x.len(), overlap: 0, fft_length: x.len(), window: Window::Rectangular };
+        let one = Segments {
+            length: x.len(),
+            overlap: 0,
+            fft_length: x.len(),
+            window: Window::Rectangular,
+        };
         let p = welch_psd(&x, fs, &one).unwrap();
         let df = p.frequencies_hz[1];
         let total: f64 = p.density.iter().sum::<f64>() * df;
@@ -188,7 +225,9 @@ mod tests {
         let total: f64 = p.density.iter().sum::<f64>() * p.frequencies_hz[1];
         assert!((total / ms - 1.0).abs() < 0.03, "{total} vs {ms}");
         // The sine stands at 10 Hz.
-        let k = (0..p.density.len()).max_by(|a, b| p.density[*a].total_cmp(&p.density[*b])).unwrap();
+        let k = (0..p.density.len())
+            .max_by(|a, b| p.density[*a].total_cmp(&p.density[*b]))
+            .unwrap();
         assert!((p.frequencies_hz[k] - 10.0).abs() <= 0.5);
     }
 
@@ -203,7 +242,12 @@ mod tests {
                 (2.0 * PI * (f0 * t + 0.5 * r * t * t)).sin()
             })
             .collect();
-        let seg = Segments { length: 4096, overlap: 3072, fft_length: 16384, window: Window::Hann };
+        let seg = Segments {
+            length: 4096,
+            overlap: 3072,
+            fft_length: 16384,
+            window: Window::Hann,
+        };
         let s = spectrogram(&x, fs, &seg).unwrap();
         let track = dominant_frequency_track(&s, 1.0, 4.0);
         let bin = fs / seg.fft_length as f64;
@@ -215,8 +259,21 @@ mod tests {
 
     #[test]
     fn bad_segments_are_reported() {
-        assert!(welch_psd(&[1.0; 10], 1.0, &Segments::hann(16)).unwrap_err().contains("shorter"));
-        let bad = Segments { length: 8, overlap: 8, fft_length: 8, window: Window::Hann };
-        assert!(welch_psd(&[1.0; 10], 1.0, &bad).unwrap_err().contains("overlap"));
+        assert!(
+            welch_psd(&[1.0; 10], 1.0, &Segments::hann(16))
+                .unwrap_err()
+                .contains("shorter")
+        );
+        let bad = Segments {
+            length: 8,
+            overlap: 8,
+            fft_length: 8,
+            window: Window::Hann,
+        };
+        assert!(
+            welch_psd(&[1.0; 10], 1.0, &bad)
+                .unwrap_err()
+                .contains("overlap")
+        );
     }
 }

@@ -4,6 +4,7 @@ use anyhow::{Result, anyhow, bail};
 use clap::{Parser, Subcommand};
 use fe_beam::{BridgeSpec, Normalisation, UpdateParameter};
 use pbi_cli::output::write_csv;
+use pbi_cli::plot::Series;
 use pbi_cli::scenario::{load_bridge, load_scenario};
 use pbi_cli::summary::RunSummary;
 use pbi_core::frozen::frozen_modes;
@@ -55,6 +56,58 @@ enum Command {
         /// Write `DIR/<model>.csv`.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the response-point time histories to `DIR/run.svg` and `DIR/run.png`.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Compare models with a measured response-point acceleration (CSV `time_s,accel_m_s2`):
+    /// alignment by cross-correlation, then IRE and NRMSE per model (Eqs. 10–11).
+    Compare {
+        /// Measured record.
+        measured: PathBuf,
+        /// Scenario file (TOML); the built-in default when omitted.
+        scenario: Option<PathBuf>,
+        /// Models, comma separated: pbi, mf, mo, or all.
+        #[arg(long, default_value = "pbi,mf,mo")]
+        models: String,
+        /// IRE leaves out samples where |measured| < this share of its peak.
+        #[arg(long, default_value_t = 0.1)]
+        ire_threshold: f64,
+        /// Largest shift searched when aligning [s].
+        #[arg(long, default_value_t = 5.0)]
+        max_lag_s: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write `DIR/compare.svg` and `DIR/compare.png`.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Spectrogram and dominant-frequency track of a signal (CSV `time_s,accel_m_s2`).
+    Spectrogram {
+        /// The signal.
+        signal: PathBuf,
+        /// Band of the dominant-frequency track, `LO:HI` [Hz].
+        #[arg(long, default_value = "1:4")]
+        band: String,
+        /// Window length [s].
+        #[arg(long, default_value_t = 4.0)]
+        window_s: f64,
+        /// Overlap of consecutive windows [share, 0 ≤ overlap < 1].
+        #[arg(long, default_value_t = 0.9)]
+        overlap: f64,
+        /// Zero padding: the FFT is this many times the window (≥ 1).
+        #[arg(long, default_value_t = 4)]
+        zero_pad: usize,
+        /// Reference frequency drawn on the plot [Hz] (default: the paper beam's 2.15 Hz).
+        #[arg(long, default_value_t = 2.15)]
+        reference_hz: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write the figure to this .svg or .png file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
 }
 
@@ -79,7 +132,44 @@ fn run(cli: Cli) -> Result<()> {
             model,
             json,
             out,
-        } => cmd_run(scenario, &model, json, out),
+            plot,
+        } => cmd_run(scenario, &model, json, out, plot),
+        Command::Compare {
+            measured,
+            scenario,
+            models,
+            ire_threshold,
+            max_lag_s,
+            json,
+            plot,
+        } => cmd_compare(
+            &measured,
+            scenario,
+            &models,
+            ire_threshold,
+            max_lag_s,
+            json,
+            plot,
+        ),
+        Command::Spectrogram {
+            signal,
+            band,
+            window_s,
+            overlap,
+            zero_pad,
+            reference_hz,
+            json,
+            plot,
+        } => cmd_spectrogram(
+            &signal,
+            &band,
+            window_s,
+            overlap,
+            zero_pad,
+            reference_hz,
+            json,
+            plot,
+        ),
     }
 }
 
@@ -247,7 +337,13 @@ fn cmd_modes(
     Ok(())
 }
 
-fn cmd_run(path: Option<PathBuf>, models: &str, json: bool, out: Option<PathBuf>) -> Result<()> {
+fn cmd_run(
+    path: Option<PathBuf>,
+    models: &str,
+    json: bool,
+    out: Option<PathBuf>,
+    plot: Option<PathBuf>,
+) -> Result<()> {
     let models = pbi_cli::scenario::parse_models(models)?;
     let scenario = load_scenario(path.as_deref())?;
     if let Some(dir) = &out {
@@ -255,12 +351,43 @@ fn cmd_run(path: Option<PathBuf>, models: &str, json: bool, out: Option<PathBuf>
             .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
     }
     let mut summaries = Vec::new();
+    let mut responses = Vec::new();
     for model in models {
         let response = scenario.model(model)?.simulate(&scenario.walkers)?;
         if let Some(dir) = &out {
             write_csv(&dir.join(format!("{model}.csv")), &response)?;
         }
         summaries.push(RunSummary::of(model, &response));
+        responses.push((model, response));
+    }
+    if let Some(dir) = &plot {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        let series: Vec<Series> = responses
+            .iter()
+            .map(|(m, r)| Series {
+                label: m.to_uppercase(),
+                values: r
+                    .channel(pbi_core::Channel::ResponseAccel)
+                    .expect("always computed"),
+                sample_rate_hz: r.sample_rate_hz,
+                start_s: 0.0,
+            })
+            .collect();
+        let (entry, exit) = responses[0].1.on_deck_s[0];
+        let title = format!(
+            "{} — acceleration at x = {:.2} m",
+            scenario.name, responses[0].1.response_position_m
+        );
+        for ext in ["svg", "png"] {
+            pbi_cli::plot::time_history(
+                &dir.join(format!("run.{ext}")),
+                &title,
+                "acceleration [m/s²]",
+                &series,
+                &[entry, exit],
+            )?;
+        }
     }
     let gait = scenario.gait;
     if json {
@@ -303,6 +430,234 @@ fn cmd_run(path: Option<PathBuf>, models: &str, json: bool, out: Option<PathBuf>
             "      on the bridge {:.3}–{:.3} s, {} samples over {:.3} s",
             s.t_entry_s, s.t_exit_s, s.samples, s.duration_s
         );
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cmd_compare(
+    measured_path: &std::path::Path,
+    scenario_path: Option<PathBuf>,
+    models: &str,
+    ire_threshold: f64,
+    max_lag_s: f64,
+    json: bool,
+    plot: Option<PathBuf>,
+) -> Result<()> {
+    if !(0.0..1.0).contains(&ire_threshold) {
+        bail!("`--ire-threshold` = {ire_threshold}: must lie in [0, 1)");
+    }
+    if !(max_lag_s.is_finite() && max_lag_s >= 0.0) {
+        bail!("`--max-lag-s` = {max_lag_s}: must be a finite number ≥ 0");
+    }
+    let models = pbi_cli::scenario::parse_models(models)?;
+    let measured = pbi_cli::measured::read_record(measured_path, "accel_m_s2", 64)?;
+    let scenario = load_scenario(scenario_path.as_deref())?;
+    let fs = measured.sample_rate_hz;
+    let mut notes = Vec::new();
+    if (fs - scenario.options.sample_rate_hz).abs() > 1e-6 * fs {
+        notes.push(format!(
+            "the models were sampled at {} Hz and linearly resampled to the measured {fs:.6} Hz",
+            scenario.options.sample_rate_hz
+        ));
+    }
+    let mut simulated = Vec::new();
+    for m in &models {
+        let r = scenario.model(m)?.simulate(&scenario.walkers)?;
+        let a = r
+            .channel(pbi_core::Channel::ResponseAccel)
+            .expect("always computed");
+        simulated.push((
+            *m,
+            metrics::align::resample_linear(a, r.sample_rate_hz, fs),
+            r.on_deck_s[0],
+        ));
+    }
+    // Align the measured record on the first model: measured[i] ↔ simulated[i − lag].
+    let max_lag = (max_lag_s * fs).round() as usize;
+    let lag = metrics::align::best_lag(&measured.values, &simulated[0].1, max_lag).unwrap_or(0);
+    let mut rows = Vec::new();
+    let mut series = vec![Series {
+        label: "measured".into(),
+        values: &measured.values,
+        sample_rate_hz: fs,
+        start_s: 0.0,
+    }];
+    let mut shifted_all = Vec::new();
+    for (m, sim, _) in &simulated {
+        // The simulated record on the measured grid (NaN outside it).
+        let shifted: Vec<f64> = (0..measured.values.len())
+            .map(|i| {
+                let j = i as isize - lag;
+                if j >= 0 && (j as usize) < sim.len() {
+                    sim[j as usize]
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect();
+        let both: Vec<usize> = (0..shifted.len())
+            .filter(|&i| shifted[i].is_finite())
+            .collect();
+        let e: Vec<f64> = both.iter().map(|&i| measured.values[i]).collect();
+        let s_: Vec<f64> = both.iter().map(|&i| shifted[i]).collect();
+        let nrmse = metrics::error::nrmse_percent(&e, &s_);
+        let ire = metrics::error::ire(&e, &s_, ire_threshold);
+        rows.push(json!({
+            "model": m,
+            "nrmse_percent": nrmse,
+            "ire_mean_percent": ire.as_ref().map(|i| i.mean_percent),
+            "ire_median_percent": ire.as_ref().map(|i| i.median_percent),
+            "ire_p95_percent": ire.as_ref().map(|i| i.p95_percent),
+            "ire_excluded_fraction": ire.as_ref().map(|i| i.excluded_fraction),
+            "compared_samples": both.len(),
+            "peak_measured_m_s2": metrics::peak(&e),
+            "peak_model_m_s2": metrics::peak(&s_),
+        }));
+        shifted_all.push((m.to_uppercase(), shifted));
+    }
+    if let Some(dir) = &plot {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        for (label, v) in &shifted_all {
+            series.push(Series {
+                label: label.clone(),
+                values: v,
+                sample_rate_hz: fs,
+                start_s: 0.0,
+            });
+        }
+        let (entry, exit) = simulated[0].2;
+        let marks = [entry + lag as f64 / fs, exit + lag as f64 / fs];
+        for ext in ["svg", "png"] {
+            pbi_cli::plot::time_history(
+                &dir.join(format!("compare.{ext}")),
+                "measured and predicted midspan acceleration",
+                "acceleration [m/s²]",
+                &series,
+                &marks,
+            )?;
+        }
+    }
+    let out = json!({
+        "measured": measured_path.display().to_string(),
+        "sample_rate_hz": fs,
+        "lag_s": lag as f64 / fs,
+        "ire_threshold_of_peak": ire_threshold,
+        "notes": notes,
+        "models": rows,
+    });
+    if json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "measured `{}`: {} samples at {fs:.3} Hz; aligned with a lag of {:.4} s",
+        measured_path.display(),
+        measured.values.len(),
+        lag as f64 / fs
+    );
+    for n in &notes {
+        println!("note: {n}");
+    }
+    for r in rows {
+        println!(
+            "{:>4}: NRMSE {:>7.2} %, IRE mean {:>7.2} % (median {:.2} %, 95th pct {:.2} %; {:.1} % of samples below the threshold left out)",
+            r["model"].as_str().unwrap_or(""),
+            r["nrmse_percent"].as_f64().unwrap_or(f64::NAN),
+            r["ire_mean_percent"].as_f64().unwrap_or(f64::NAN),
+            r["ire_median_percent"].as_f64().unwrap_or(f64::NAN),
+            r["ire_p95_percent"].as_f64().unwrap_or(f64::NAN),
+            100.0 * r["ire_excluded_fraction"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cmd_spectrogram(
+    path: &std::path::Path,
+    band: &str,
+    window_s: f64,
+    overlap: f64,
+    zero_pad: usize,
+    reference_hz: f64,
+    json: bool,
+    plot: Option<PathBuf>,
+) -> Result<()> {
+    let (lo, hi) = band
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+        .filter(|(a, b)| a.is_finite() && b.is_finite() && *a >= 0.0 && b > a)
+        .ok_or_else(|| {
+            anyhow!("`--band` = \"{band}\": give LO:HI in Hz with 0 ≤ LO < HI, e.g. 1:4")
+        })?;
+    if !(window_s.is_finite() && window_s > 0.0) {
+        bail!("`--window-s` = {window_s}: must be a finite number > 0");
+    }
+    if !(0.0..1.0).contains(&overlap) {
+        bail!("`--overlap` = {overlap}: must lie in [0, 1)");
+    }
+    if zero_pad == 0 {
+        bail!("`--zero-pad` = 0: must be at least 1");
+    }
+    let rec = pbi_cli::measured::read_record(path, "accel_m_s2", 16)?;
+    let fs = rec.sample_rate_hz;
+    if hi > fs / 2.0 {
+        bail!(
+            "`--band` = \"{band}\": the upper limit exceeds the Nyquist frequency {:.3} Hz",
+            fs / 2.0
+        );
+    }
+    let length = (window_s * fs).round() as usize;
+    let seg = metrics::spectral::Segments {
+        length,
+        overlap: ((overlap * length as f64).round() as usize).min(length - 1),
+        fft_length: length * zero_pad,
+        window: metrics::spectral::Window::Hann,
+    };
+    let s = metrics::spectral::spectrogram(&rec.values, fs, &seg)
+        .map_err(|e| anyhow!("`{}`: {e}", path.display()))?;
+    let track = metrics::spectral::dominant_frequency_track(&s, lo, hi);
+    let times: Vec<f64> = s.times_s.iter().map(|t| t + rec.start_s).collect();
+    if let Some(file) = &plot {
+        let shifted = metrics::spectral::Spectrogram {
+            times_s: times.clone(),
+            ..s.clone()
+        };
+        pbi_cli::plot::spectrogram(
+            file,
+            &format!("spectrogram of {}", path.display()),
+            &shifted,
+            (lo, hi),
+            &track,
+            Some(reference_hz),
+        )?;
+    }
+    if json {
+        let out = json!({
+            "signal": path.display().to_string(),
+            "sample_rate_hz": fs,
+            "window_samples": seg.length,
+            "overlap_samples": seg.overlap,
+            "fft_length": seg.fft_length,
+            "band_hz": [lo, hi],
+            "times_s": times,
+            "dominant_frequency_hz": track,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "{}: {} windows of {:.2} s, frequency resolution {:.4} Hz (zero-padded)",
+        path.display(),
+        times.len(),
+        window_s,
+        fs / seg.fft_length as f64
+    );
+    println!("{:>10} {:>14}", "t [s]", "dominant [Hz]");
+    for (t, f) in times.iter().zip(&track) {
+        println!("{t:>10.2} {f:>14.4}");
     }
     Ok(())
 }

@@ -267,3 +267,136 @@ fn bad_input_is_a_clear_error_never_a_panic() {
     );
     fails_with(&["modes", &b], &["b3.toml", "hinge"]);
 }
+
+#[test]
+fn compare_recovers_a_delayed_record_and_reports_the_paper_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    // "Measured": the PBI prediction delayed by 1.5 s (a record never starts at t = 0).
+    assert!(
+        pbi(&["run", "--out", dir.path().to_str().unwrap()])
+            .status
+            .success()
+    );
+    let csv = std::fs::read_to_string(dir.path().join("pbi.csv")).unwrap();
+    let values: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let delay = 1536; // samples: 1.5 s
+    let mut text = String::from("time_s,accel_m_s2\n");
+    for i in 0..values.len() + delay {
+        let v = if i < delay { 0.0 } else { values[i - delay] };
+        text.push_str(&format!("{},{v}\n", i as f64 / 1024.0 + 100.0));
+    }
+    let measured = scenario(&dir, "measured.csv", &text);
+    let v = ok_json(&[
+        "compare",
+        "--json",
+        &measured,
+        "--plot",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!((v["lag_s"].as_f64().unwrap() - 1.5).abs() < 1e-9, "{v}");
+    let rows = v["models"].as_array().unwrap();
+    assert_eq!(rows[0]["model"], "pbi");
+    assert!(rows[0]["nrmse_percent"].as_f64().unwrap() < 1e-6);
+    assert!(rows[1]["nrmse_percent"].as_f64().unwrap() > 1.0);
+    for f in ["compare.svg", "compare.png"] {
+        assert!(
+            std::fs::metadata(dir.path().join(f)).unwrap().len() > 1000,
+            "{f}"
+        );
+    }
+}
+
+#[test]
+fn spectrogram_tracks_the_coupled_frequency() {
+    let dir = tempfile::tempdir().unwrap();
+    assert!(
+        pbi(&[
+            "run",
+            "--out",
+            dir.path().to_str().unwrap(),
+            "--plot",
+            dir.path().to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    let png = dir.path().join("spec.png");
+    let v = ok_json(&[
+        "spectrogram",
+        "--json",
+        dir.path().join("pbi.csv").to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    let track: Vec<f64> = v["dominant_frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_f64().unwrap())
+        .collect();
+    // Free vibration at the end: the bare bridge's 2.15 Hz; while walking, the forced 1.9 Hz.
+    assert!((track[track.len() - 1] - 2.15).abs() < 0.01, "{track:?}");
+    assert!(track.iter().any(|f| (f - 1.9).abs() < 0.02), "{track:?}");
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    assert!(std::fs::metadata(dir.path().join("run.png")).unwrap().len() > 1000);
+}
+
+#[test]
+fn bad_measured_files_name_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let good: String = (0..100)
+        .map(|i| format!("{},{}\n", i as f64 / 100.0, (i as f64).sin()))
+        .collect();
+    let cases = [
+        ("time,accel\n0,1\n", vec!["line 1", "time_s"]),
+        (
+            &*format!("time_s,accel_m_s2\n{good}0.5,1.0\n"),
+            vec!["does not increase"],
+        ),
+        (
+            &*format!("time_s,accel_m_s2\n0,nan\n{good}"),
+            vec!["line 2", "not finite"],
+        ),
+        (
+            &*format!("time_s,accel_m_s2\n0,abc\n{good}"),
+            vec!["line 2", "not a number"],
+        ),
+        (
+            "time_s,accel_m_s2\n0,1\n0.01,2\n",
+            vec!["samples", "at least"],
+        ),
+        (
+            &*format!(
+                "time_s,accel_m_s2\n{}",
+                (0..100)
+                    .map(|i| format!(
+                        "{},1\n",
+                        (i as f64 / 100.0) + if i > 50 { 0.003 } else { 0.0 }
+                    ))
+                    .collect::<String>()
+            ),
+            vec!["irregular"],
+        ),
+        ("time_s\n0\n", vec!["accel_m_s2"]),
+    ];
+    for (text, needles) in cases {
+        let f = scenario(&dir, "m.csv", text);
+        fails_with(&["compare", &f], &needles);
+        fails_with(&["spectrogram", &f], &needles);
+    }
+    let f = scenario(&dir, "ok.csv", &format!("time_s,accel_m_s2\n{good}"));
+    fails_with(&["spectrogram", &f, "--band", "3:1"], &["--band", "LO:HI"]);
+    fails_with(&["spectrogram", &f, "--band", "1:80"], &["Nyquist"]);
+    fails_with(
+        &["spectrogram", &f, "--window-s", "10"],
+        &["shorter than one segment"],
+    );
+    fails_with(
+        &["compare", &f, "--ire-threshold", "2"],
+        &["--ire-threshold"],
+    );
+}

@@ -1,0 +1,92 @@
+//! Reading signal files: CSV with a header naming `time_s` and a value column.
+
+use anyhow::{Result, bail};
+use std::path::Path;
+
+/// A uniformly sampled record read from a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Time of the first sample [s].
+    pub start_s: f64,
+    /// Sample rate [Hz].
+    pub sample_rate_hz: f64,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+/// Reads `path`: a header line with `time_s` and `column`, then one sample per line. Time must
+/// increase uniformly (to 1e-6 of the step); every value must be a finite number; at least
+/// `min_samples` rows. Errors name the file and the line.
+pub fn read_record(path: &Path, column: &str, min_samples: usize) -> Result<Record> {
+    let name = path.display();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read `{name}`: {e}"))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let Some((_, header)) = lines.next() else {
+        bail!("`{name}` is empty: expected a header `time_s,{column}`");
+    };
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |c: &str| cols.iter().position(|h| *h == c);
+    let (Some(it), Some(iv)) = (find("time_s"), find(column)) else {
+        bail!(
+            "`{name}` line 1: the header `{header}` lacks `time_s` or `{column}` (expected `time_s,{column}`)"
+        );
+    };
+    let mut t = Vec::new();
+    let mut v = Vec::new();
+    for (i, line) in lines {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |k: usize, what: &str| -> Result<f64> {
+            let s = fields
+                .get(k)
+                .ok_or_else(|| anyhow::anyhow!("`{name}` line {}: missing `{what}`", i + 1))?;
+            let x: f64 = s.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "`{name}` line {}: `{what}` = \"{s}\" is not a number",
+                    i + 1
+                )
+            })?;
+            if !x.is_finite() {
+                bail!("`{name}` line {}: `{what}` = {s} is not finite", i + 1);
+            }
+            Ok(x)
+        };
+        t.push(get(it, "time_s")?);
+        v.push(get(iv, column)?);
+        let n = t.len();
+        if n >= 2 && !(t[n - 1] > t[n - 2]) {
+            bail!(
+                "`{name}` line {}: time {} s does not increase (previous {} s)",
+                i + 1,
+                t[n - 1],
+                t[n - 2]
+            );
+        }
+    }
+    if t.len() < min_samples.max(2) {
+        bail!(
+            "`{name}`: {} samples, at least {} are needed",
+            t.len(),
+            min_samples.max(2)
+        );
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    for k in 1..t.len() {
+        let step = t[k] - t[k - 1];
+        if (step - dt).abs() > 1e-6 * dt.max(1e-12) + 1e-9 {
+            bail!(
+                "`{name}`: irregular time step at data row {} ({step} s against the mean {dt} s); \
+                 resample the record to a uniform rate first",
+                k + 1
+            );
+        }
+    }
+    Ok(Record {
+        start_s: t[0],
+        sample_rate_hz: 1.0 / dt,
+        values: v,
+    })
+}

@@ -1,0 +1,271 @@
+//! Figures (SVG and PNG) with an embedded font, so that no system font library is needed.
+
+use anyhow::{Result, anyhow};
+use plotters::prelude::*;
+use std::path::Path;
+
+const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // Registering can only fail for a malformed font, which the embedded one is not.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// One line of a time-history plot.
+pub struct Series<'a> {
+    /// Legend label.
+    pub label: String,
+    /// Samples.
+    pub values: &'a [f64],
+    /// Sample rate [Hz].
+    pub sample_rate_hz: f64,
+    /// Time of the first sample [s].
+    pub start_s: f64,
+}
+
+const COLOURS: [RGBColor; 5] = [
+    RGBColor(0, 0, 0),
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
+
+/// Time histories with dashed vertical lines at `marks_s` (entry and exit), as Fig. 10.
+pub fn time_history(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    series: &[Series],
+    marks_s: &[f64],
+) -> Result<()> {
+    register_font();
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    match ext {
+        "svg" => draw_history(
+            SVGBackend::new(path, (1200, 500)).into_drawing_area(),
+            title,
+            y_label,
+            series,
+            marks_s,
+        ),
+        "png" => draw_history(
+            BitMapBackend::new(path, (1200, 500)).into_drawing_area(),
+            title,
+            y_label,
+            series,
+            marks_s,
+        ),
+        _ => Err(anyhow!("`{}`: plots are .svg or .png", path.display())),
+    }
+}
+
+fn draw_history<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    y_label: &str,
+    series: &[Series],
+    marks_s: &[f64],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    let t_end = series
+        .iter()
+        .map(|s| s.start_s + (s.values.len().max(1) - 1) as f64 / s.sample_rate_hz)
+        .fold(0.0, f64::max);
+    let t_start = series
+        .iter()
+        .map(|s| s.start_s)
+        .fold(f64::INFINITY, f64::min)
+        .min(0.0);
+    let peak = series
+        .iter()
+        .flat_map(|s| s.values.iter())
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let y = if peak > 0.0 { 1.1 * peak } else { 1.0 };
+    let mut chart = ChartBuilder::on(&area)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(t_start..t_end, -y..y)
+        .map_err(|e| anyhow!("{e:?}"))?;
+    chart
+        .configure_mesh()
+        .x_desc("time [s]")
+        .y_desc(y_label)
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    for (i, s) in series.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                s.values
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.is_finite())
+                    .map(|(k, v)| (s.start_s + k as f64 / s.sample_rate_hz, *v)),
+                colour.stroke_width(1),
+            ))
+            .map_err(|e| anyhow!("{e:?}"))?
+            .label(s.label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+    }
+    for &m in marks_s {
+        let dashes = (0..40).map(|k| {
+            let a = -y + 2.0 * y * k as f64 / 40.0;
+            PathElement::new(
+                vec![(m, a), (m, a + y / 40.0)],
+                BLACK.mix(0.6).stroke_width(1),
+            )
+        });
+        chart.draw_series(dashes).map_err(|e| anyhow!("{e:?}"))?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    Ok(())
+}
+
+/// A spectrogram in `[lo, hi]` Hz (log power, viridis) with the dominant-frequency track
+/// (white) and a reference frequency (dashed), as Fig. 11.
+pub fn spectrogram(
+    path: &Path,
+    title: &str,
+    s: &metrics::spectral::Spectrogram,
+    band_hz: (f64, f64),
+    track_hz: &[f64],
+    reference_hz: Option<f64>,
+) -> Result<()> {
+    register_font();
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    match ext {
+        "svg" => draw_spectrogram(
+            SVGBackend::new(path, (1200, 500)).into_drawing_area(),
+            title,
+            s,
+            band_hz,
+            track_hz,
+            reference_hz,
+        ),
+        "png" => draw_spectrogram(
+            BitMapBackend::new(path, (1200, 500)).into_drawing_area(),
+            title,
+            s,
+            band_hz,
+            track_hz,
+            reference_hz,
+        ),
+        _ => Err(anyhow!("`{}`: plots are .svg or .png", path.display())),
+    }
+}
+
+fn draw_spectrogram<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    s: &metrics::spectral::Spectrogram,
+    (lo, hi): (f64, f64),
+    track_hz: &[f64],
+    reference_hz: Option<f64>,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    let dt = if s.times_s.len() > 1 {
+        s.times_s[1] - s.times_s[0]
+    } else {
+        1.0
+    };
+    let df = if s.frequencies_hz.len() > 1 {
+        s.frequencies_hz[1] - s.frequencies_hz[0]
+    } else {
+        1.0
+    };
+    let (t0, t1) = (
+        s.times_s[0] - dt / 2.0,
+        s.times_s[s.times_s.len() - 1] + dt / 2.0,
+    );
+    let mut chart = ChartBuilder::on(&area)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, lo..hi)
+        .map_err(|e| anyhow!("{e:?}"))?;
+    chart
+        .configure_mesh()
+        .x_desc("time [s]")
+        .y_desc("frequency [Hz]")
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    let bins: Vec<usize> = (0..s.frequencies_hz.len())
+        .filter(|&k| s.frequencies_hz[k] >= lo && s.frequencies_hz[k] <= hi)
+        .collect();
+    let (mut pmin, mut pmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for row in &s.power {
+        for &k in &bins {
+            let v = row[k].max(1e-300).log10();
+            pmin = pmin.min(v);
+            pmax = pmax.max(v);
+        }
+    }
+    let pmin = pmin.max(pmax - 6.0);
+    let cells = s.power.iter().zip(&s.times_s).flat_map(|(row, &t)| {
+        bins.iter().map(move |&k| {
+            let f = s.frequencies_hz[k];
+            let v =
+                ((row[k].max(1e-300).log10() - pmin) / (pmax - pmin).max(1e-12)).clamp(0.0, 1.0);
+            Rectangle::new(
+                [(t - dt / 2.0, f - df / 2.0), (t + dt / 2.0, f + df / 2.0)],
+                ViridisRGB::get_color(v).filled(),
+            )
+        })
+    });
+    chart.draw_series(cells).map_err(|e| anyhow!("{e:?}"))?;
+    chart
+        .draw_series(LineSeries::new(
+            s.times_s
+                .iter()
+                .zip(track_hz)
+                .filter(|(_, f)| f.is_finite())
+                .map(|(t, f)| (*t, *f)),
+            WHITE.stroke_width(2),
+        ))
+        .map_err(|e| anyhow!("{e:?}"))?
+        .label("dominant frequency")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], WHITE.stroke_width(2)));
+    if let Some(f) = reference_hz {
+        let dashes = (0..60).map(move |k| {
+            let a = t0 + (t1 - t0) * k as f64 / 60.0;
+            PathElement::new(
+                vec![(a, f), (a + (t1 - t0) / 120.0, f)],
+                RED.stroke_width(2),
+            )
+        });
+        chart.draw_series(dashes).map_err(|e| anyhow!("{e:?}"))?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(BLACK.mix(0.4))
+        .label_font(("sans-serif", 15).into_font().color(&WHITE))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    Ok(())
+}
