@@ -90,6 +90,11 @@ impl ModalBank {
             let (q0, v0) = (q[j], v[j]);
             q[j] = s.phi[0][0] * q0 + s.phi[0][1] * v0 + s.g0[0] * p0[j] + s.g1[0] * p1[j];
             v[j] = s.phi[1][0] * q0 + s.phi[1][1] * v0 + s.g0[1] * p0[j] + s.g1[1] * p1[j];
+            // A fast mode ringing down would otherwise pass through the (slow) subnormal range.
+            if q[j].abs() < 1e-280 && v[j].abs() < 1e-280 {
+                q[j] = 0.0;
+                v[j] = 0.0;
+            }
         }
     }
 

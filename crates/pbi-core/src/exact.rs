@@ -211,10 +211,33 @@ fn run_avx2(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
     run_lanes(lanes, acc)
 }
 
+/// Values below this magnitude are flushed to zero between blocks of samples: a fast, lightly
+/// damped mode decays through the subnormal range over a long free vibration, and subnormal
+/// arithmetic is two orders of magnitude slower (measured: 80 DOFs ran 11× slower than 40).
+const FLUSH: f64 = 1e-280;
+
+/// Samples per block between flushes.
+const BLOCK: usize = 512;
+
 /// Sample loop innermost with two lanes in flight (their z in registers), so that the
 /// multiplication chain of one lane hides the latency of the other's.
 #[inline(always)]
 fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
+    for block in acc.chunks_mut(BLOCK) {
+        run_block(lanes, block);
+        for lane in lanes.iter_mut() {
+            for l in 0..LANES {
+                if lane.zr[l].abs() < FLUSH && lane.zi[l].abs() < FLUSH {
+                    lane.zr[l] = 0.0;
+                    lane.zi[l] = 0.0;
+                }
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn run_block(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
     let mut pairs = lanes.chunks_exact_mut(2);
     for pair in &mut pairs {
         let (a, b) = pair.split_at_mut(1);
@@ -224,16 +247,10 @@ fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
         for s in acc.iter_mut() {
             for l in 0..LANES {
                 s[l] += ar[l] + br[l];
-                let (r, i) = (
-                    ar[l] * amr[l] - ai[l] * ami[l],
-                    ar[l] * ami[l] + ai[l] * amr[l],
-                );
+                let (r, i) = (ar[l] * amr[l] - ai[l] * ami[l], ar[l] * ami[l] + ai[l] * amr[l]);
                 ar[l] = r;
                 ai[l] = i;
-                let (r, i) = (
-                    br[l] * bmr[l] - bi[l] * bmi[l],
-                    br[l] * bmi[l] + bi[l] * bmr[l],
-                );
+                let (r, i) = (br[l] * bmr[l] - bi[l] * bmi[l], br[l] * bmi[l] + bi[l] * bmr[l]);
                 br[l] = r;
                 bi[l] = i;
             }
@@ -246,10 +263,7 @@ fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
         for s in acc.iter_mut() {
             for l in 0..LANES {
                 s[l] += ar[l];
-                let (r, i) = (
-                    ar[l] * amr[l] - ai[l] * ami[l],
-                    ar[l] * ami[l] + ai[l] * amr[l],
-                );
+                let (r, i) = (ar[l] * amr[l] - ai[l] * ami[l], ar[l] * ami[l] + ai[l] * amr[l]);
                 ar[l] = r;
                 ai[l] = i;
             }
