@@ -6,7 +6,10 @@ fn main() {
     for dofs in [10, 20, 40, 80, 160] {
         let bridge = paper_beam(dofs + 1);
         let walkers = [fixed_step_walker(&bridge)];
-        let options = SolverOptions { channels: Some(vec![Channel::ResponseAccel]), ..SolverOptions::default() };
+        let options = SolverOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..SolverOptions::default()
+        };
         let mut solver = Solver::new(&bridge, options).unwrap();
         let r = solver.run(&walkers).unwrap();
         println!("{dofs} DOFs: {} samples, {:?}", r.samples, r.stats);

@@ -24,6 +24,8 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+pub mod identify;
+
 /// Errors of the pedestrian model; each names the key, the value and what is allowed.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum PedestrianError {

@@ -400,3 +400,91 @@ fn bad_measured_files_name_the_line() {
         &["--ire-threshold"],
     );
 }
+
+/// End to end on a real excerpt (fixtures/gait-imu, AGPL-3.0, see its README): the fit lands in
+/// the physiological range and the better rule is named.
+#[test]
+fn identify_fits_a_real_walking_record() {
+    let dir = workspace().join("fixtures/gait-imu");
+    let rec = dir.join("1-1-segment1.csv");
+    let hs = dir.join("1-1-segment1-heel-strikes.csv");
+    let v = ok_json(&[
+        "identify",
+        rec.to_str().unwrap(),
+        "--mass",
+        "75",
+        "--heel-strikes",
+        hs.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["heel_strikes"], 16);
+    let fits = v["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2);
+    for f in fits {
+        let fn_hz = f["natural_frequency_hz"].as_f64().unwrap();
+        let zeta = f["damping_ratio"].as_f64().unwrap();
+        assert!(
+            (1.0..3.5).contains(&fn_hz) && zeta > 0.0 && zeta < 1.0,
+            "{f}"
+        );
+        assert!(f["nrmse_percent"].as_f64().unwrap() < 40.0, "{f}");
+        assert!(f["std_dev"]["stiffness_n_per_m"].as_f64().unwrap() > 0.0);
+    }
+    assert!(["set", "add"].contains(&v["better_rule"].as_str().unwrap()));
+    // Detection finds the annotated heel strikes' count within two.
+    let d = ok_json(&[
+        "identify",
+        rec.to_str().unwrap(),
+        "--mass",
+        "75",
+        "--detect",
+        "--rule",
+        "set",
+        "--json",
+    ]);
+    let n = d["heel_strikes"].as_u64().unwrap();
+    assert!((14..=18).contains(&n), "{n}");
+}
+
+#[test]
+fn identify_rejects_bad_records() {
+    let dir = tempfile::tempdir().unwrap();
+    let flat: String = (0..500)
+        .map(|i| format!("{},0.0\n", i as f64 / 100.0))
+        .collect();
+    let f = scenario(&dir, "flat.csv", &format!("time_s,accel_m_s2\n{flat}"));
+    fails_with(
+        &["identify", &f, "--mass", "70", "--detect"],
+        &["heel strike"],
+    );
+    fails_with(
+        &["identify", &f, "--mass=-70", "--detect"],
+        &["--mass", "-70", "> 0"],
+    );
+    fails_with(&["identify", &f, "--detect"], &["--mass"]);
+    let hs = scenario(&dir, "hs.csv", "time_s\n0.0\n0.5\n");
+    fails_with(
+        &["identify", &f, "--mass", "70", "--heel-strikes", &hs],
+        &["heel strikes"],
+    );
+    let bad = scenario(&dir, "hs2.csv", "time_s\n0.5\n0.2\n");
+    fails_with(
+        &["identify", &f, "--mass", "70", "--heel-strikes", &bad],
+        &["hs2.csv", "increase"],
+    );
+    // An IMU trial whose walking starts at once has no standing phase.
+    let shared = workspace().join("../shared/data/gait-imu");
+    if shared.join("1-1.json").exists() {
+        let meta = std::fs::read_to_string(shared.join("1-1.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&meta).unwrap();
+        let start = v["TrialBoundaries"][0].as_u64().unwrap();
+        let moved = meta.replacen(
+            &format!("\"TrialBoundaries\": [{start}"),
+            "\"TrialBoundaries\": [5",
+            1,
+        );
+        let j = scenario(&dir, "9-9.json", &moved);
+        std::fs::copy(shared.join("1-1_lb.txt"), dir.path().join("9-9_lb.txt")).unwrap();
+        fails_with(&["identify", &j], &["standing phase"]);
+    }
+}

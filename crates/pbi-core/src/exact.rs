@@ -247,10 +247,16 @@ fn run_block(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
         for s in acc.iter_mut() {
             for l in 0..LANES {
                 s[l] += ar[l] + br[l];
-                let (r, i) = (ar[l] * amr[l] - ai[l] * ami[l], ar[l] * ami[l] + ai[l] * amr[l]);
+                let (r, i) = (
+                    ar[l] * amr[l] - ai[l] * ami[l],
+                    ar[l] * ami[l] + ai[l] * amr[l],
+                );
                 ar[l] = r;
                 ai[l] = i;
-                let (r, i) = (br[l] * bmr[l] - bi[l] * bmi[l], br[l] * bmi[l] + bi[l] * bmr[l]);
+                let (r, i) = (
+                    br[l] * bmr[l] - bi[l] * bmi[l],
+                    br[l] * bmi[l] + bi[l] * bmr[l],
+                );
                 br[l] = r;
                 bi[l] = i;
             }
@@ -263,7 +269,10 @@ fn run_block(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
         for s in acc.iter_mut() {
             for l in 0..LANES {
                 s[l] += ar[l];
-                let (r, i) = (ar[l] * amr[l] - ai[l] * ami[l], ar[l] * ami[l] + ai[l] * amr[l]);
+                let (r, i) = (
+                    ar[l] * amr[l] - ai[l] * ami[l],
+                    ar[l] * ami[l] + ai[l] * amr[l],
+                );
                 ar[l] = r;
                 ai[l] = i;
             }
