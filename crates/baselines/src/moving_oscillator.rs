@@ -150,13 +150,7 @@ impl Simulate for MovingOscillator {
     }
 
     fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
-        if walkers.is_empty() {
-            return Err(SolverError::InvalidParameter {
-                key: "walkers".into(),
-                value: "[]".into(),
-                allowed: "give at least one walker".into(),
-            });
-        }
+        pbi_core::error::require_walkers(walkers)?;
         let fs = self.output.sample_rate_hz;
         let dt = 1.0 / fs;
         let h_nominal = dt / self.options.substeps as f64;

@@ -9,3 +9,4 @@ pub mod output;
 pub mod plot;
 pub mod scenario;
 pub mod summary;
+pub mod sweep;

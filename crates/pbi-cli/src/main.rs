@@ -83,6 +83,35 @@ enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Sweep pace frequency over F_p/F_1 for several subjects and models, in parallel. With no
+    /// arguments: subjects SA, SB, SC, models PBI, MF, MO, the metronome paces 1.7–2.2 Hz and
+    /// F_p/F_1 from 0.7 to 1.1 in 81 steps, on the paper's beam.
+    Sweep {
+        /// Scenario supplying the bridge, output and model options (walk ignored).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Grid of F_p/F_1, `FROM:TO:COUNT`.
+        #[arg(long, default_value = "0.7:1.1:81")]
+        ratios: String,
+        /// Also the metronome paces of the experiment (1.7, 1.8, …, 2.2 Hz).
+        #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+        metronome: bool,
+        /// Subjects, comma separated (Table 1 presets).
+        #[arg(long, default_value = "SA,SB,SC")]
+        subjects: String,
+        /// Models, comma separated: pbi, mf, mo, or all.
+        #[arg(long, default_value = "pbi,mf,mo")]
+        models: String,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write `DIR/sweep.csv` and `DIR/sweep.json`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print JSON rows.
+        #[arg(long)]
+        json: bool,
+    },
     /// Identify a walker's c_p, k_p and ẇ(t₀) from rigid-floor body accelerations: a CSV
     /// `time_s,accel_m_s2` (vertical, gravity removed) or an IMU trial `N-M.json` (beside its
     /// `N-M_lb.txt`).
@@ -175,6 +204,18 @@ fn run(cli: Cli) -> Result<()> {
             max_lag_s,
             json,
             plot,
+        ),
+        Command::Sweep {
+            scenario,
+            ratios,
+            metronome,
+            subjects,
+            models,
+            threads,
+            out,
+            json,
+        } => cmd_sweep(
+            scenario, &ratios, metronome, &subjects, &models, threads, out, json,
         ),
         Command::Identify {
             record,
@@ -897,6 +938,71 @@ fn cmd_identify(
     }
     if fits.len() > 1 {
         println!("the {:?} rule fits better", best.0);
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cmd_sweep(
+    scenario: Option<PathBuf>,
+    ratios: &str,
+    metronome: bool,
+    subjects: &str,
+    models: &str,
+    threads: Option<usize>,
+    out: Option<PathBuf>,
+    json: bool,
+) -> Result<()> {
+    use pbi_cli::sweep::{SweepPlan, parse_grid, run, to_csv};
+    let scenario = load_scenario(scenario.as_deref())?;
+    let f1 = scenario.bridge.modes.frequencies_hz()[0];
+    let mut paces: Vec<f64> = parse_grid(ratios, "--ratios")?
+        .into_iter()
+        .map(|r| r * f1)
+        .collect();
+    if metronome {
+        paces.extend([1.7, 1.8, 1.9, 2.0, 2.1, 2.2]);
+    }
+    paces.sort_by(f64::total_cmp);
+    paces.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    let subjects = subjects
+        .split(',')
+        .map(|s| {
+            Ok((
+                s.trim().to_uppercase(),
+                biodyn::Pedestrian::preset(s.trim())?,
+            ))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let models = pbi_cli::scenario::parse_models(models)?;
+    if threads == Some(0) {
+        bail!("`--threads` = 0: give at least one thread");
+    }
+    let step = scenario.gait.step_length_m;
+    let plan = SweepPlan {
+        scenario,
+        subjects,
+        paces_hz: paces,
+        models,
+        step_length_m: step,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| anyhow!("cannot start the thread pool: {e}"))?;
+    let rows = pool.install(|| run(&plan))?;
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        std::fs::write(dir.join("sweep.csv"), to_csv(&rows))
+            .map_err(|e| anyhow!("cannot write `{}`: {e}", dir.display()))?;
+        std::fs::write(dir.join("sweep.json"), serde_json::to_string_pretty(&rows)?)
+            .map_err(|e| anyhow!("cannot write `{}`: {e}", dir.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        print!("{}", to_csv(&rows));
     }
     Ok(())
 }

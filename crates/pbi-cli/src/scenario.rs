@@ -49,6 +49,8 @@ pub struct BridgeRef {
 pub struct PedestrianRaw {
     /// A subject of Table 1: SA, SB or SC.
     pub preset: Option<String>,
+    /// A pedestrian file (the four parameters), relative to the scenario file.
+    pub file: Option<PathBuf>,
     /// Body mass [kg].
     pub mass_kg: Option<f64>,
     /// Damping [N·s/m].
@@ -310,7 +312,7 @@ impl ScenarioFile {
             .map(|p| format!("in `{}`: ", p.display()))
             .unwrap_or_default();
         let bridge = self.bridge(origin).map_err(|e| anyhow!("{here}{e}"))?;
-        let pedestrian = self.pedestrian().map_err(|e| anyhow!("{here}{e}"))?;
+        let pedestrian = self.pedestrian(origin).map_err(|e| anyhow!("{here}{e}"))?;
         let (gait, placement) = self.gait().map_err(|e| anyhow!("{here}{e}"))?;
         let walker = Walker::crossing(
             &bridge,
@@ -380,8 +382,21 @@ impl ScenarioFile {
         }
     }
 
-    fn pedestrian(&self) -> Result<Pedestrian> {
+    fn pedestrian(&self, origin: Option<&Path>) -> Result<Pedestrian> {
         let p = &self.pedestrian;
+        if let Some(file) = &p.file {
+            if p.preset.is_some() {
+                bail!("`pedestrian`: give `preset` or `file`, not both");
+            }
+            let path = match origin.and_then(Path::parent) {
+                Some(dir) => dir.join(file),
+                None => file.clone(),
+            };
+            let ped: Pedestrian = read_toml(&path)?;
+            ped.validate()
+                .map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+            return Ok(ped);
+        }
         let base = match &p.preset {
             Some(name) => {
                 Some(Pedestrian::preset(name).map_err(|e| anyhow!("`pedestrian.preset`: {e}"))?)

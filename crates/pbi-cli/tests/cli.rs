@@ -488,3 +488,77 @@ fn identify_rejects_bad_records() {
         fails_with(&["identify", &j], &["standing phase"]);
     }
 }
+
+/// The Table 1 files in fixtures/pedestrians are the built-in presets, and a scenario can use them.
+#[test]
+fn pedestrian_fixtures_are_the_presets() {
+    for name in ["SA", "SB", "SC"] {
+        let path = workspace().join(format!("fixtures/pedestrians/{name}.toml"));
+        let p: biodyn::Pedestrian =
+            toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(p, biodyn::Pedestrian::preset(name).unwrap());
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = workspace().join("fixtures/pedestrians/SB.toml");
+    let s = scenario(
+        &dir,
+        "s.toml",
+        &format!(
+            "[pedestrian]\nfile = {:?}\n[output]\nfree_vibration_s = 1.0\n",
+            file.to_str().unwrap()
+        ),
+    );
+    let by_file = ok_json(&["run", "--json", &s]);
+    let s = scenario(
+        &dir,
+        "p.toml",
+        "[pedestrian]\npreset = \"SB\"\n[output]\nfree_vibration_s = 1.0\n",
+    );
+    let by_preset = ok_json(&["run", "--json", &s]);
+    assert_eq!(by_file["models"], by_preset["models"]);
+}
+
+/// A small sweep: one row per (subject, pace, model), the baselines' NRMSE against PBI, and the
+/// same bytes whatever the number of threads.
+#[test]
+fn sweep_is_parallel_and_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |threads: &str, sub: &str| {
+        let out = dir.path().join(sub);
+        let o = pbi(&[
+            "sweep",
+            "--ratios",
+            "0.85:0.95:3",
+            "--metronome",
+            "false",
+            "--subjects",
+            "SA,SC",
+            "--models",
+            "pbi,mf",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read(out.join("sweep.csv")).unwrap()
+    };
+    let (one, two) = (run("1", "a"), run("2", "b"));
+    assert_eq!(one, two);
+    let text = String::from_utf8(one).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2 * 3 * 2);
+    assert!(
+        rows[0].starts_with("SA,pbi,") && rows[0].ends_with(','),
+        "{}",
+        rows[0]
+    );
+    let nrmse: f64 = rows[1].rsplit(',').next().unwrap().parse().unwrap();
+    assert!(rows[1].starts_with("SA,mf,") && nrmse > 0.0);
+    fails_with(
+        &["sweep", "--ratios", "1.1:0.7:5"],
+        &["--ratios", "FROM:TO:COUNT"],
+    );
+    fails_with(&["sweep", "--subjects", "SZ"], &["SZ"]);
+    fails_with(&["sweep", "--threads", "0"], &["--threads"]);
+}

@@ -55,3 +55,12 @@ pub(crate) fn positive(key: &str, value: f64) -> Result<f64, SolverError> {
         Err(invalid(key, value, "must be a finite number > 0"))
     }
 }
+
+/// `Err` when no walker is given: every model needs at least one.
+pub fn require_walkers<T>(walkers: &[T]) -> Result<(), SolverError> {
+    if walkers.is_empty() {
+        Err(invalid("walkers", "[]", "give at least one walker"))
+    } else {
+        Ok(())
+    }
+}

@@ -412,9 +412,7 @@ impl Solver {
 
     /// Simulates the walkers crossing the bridge, then the free vibration.
     pub fn run(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
-        if walkers.is_empty() {
-            return Err(invalid("walkers", "[]", "give at least one walker"));
-        }
+        crate::error::require_walkers(walkers)?;
         let fs = self.options.sample_rate_hz;
         let length = self.bridge.beam.deck_length_m();
         for (i, w) in walkers.iter().enumerate() {
