@@ -227,3 +227,127 @@ fn walkers_that_never_overlap_superpose() {
         max_abs_diff(&sum, rab) / peak(rab)
     );
 }
+
+/// The "add" rule on a stiff bridge is the rigid-floor walk with the add rule, in closed form.
+#[test]
+fn add_rule_reduces_to_the_rigid_floor_walk_with_the_add_rule() {
+    let mut spec = BridgeSpec::paper_beam();
+    spec.tuning.first_frequency_hz = None;
+    spec.beam.flexural_rigidity_n_m2 *= 1e6;
+    let bridge = spec.build().unwrap();
+    let p = Pedestrian::SA;
+    let mut w = walker(&bridge, p, 1.9);
+    w.rule = HeelStrikeRule::Add;
+    let strikes: Vec<f64> = w.footfalls.iter().map(|f| f.time_s).collect();
+    let r = Solver::new(&bridge, short())
+        .unwrap()
+        .run(std::slice::from_ref(&w))
+        .unwrap();
+    let body = r.channel(Channel::BodyAccel(0)).unwrap();
+    let rigid = rigid_floor_at(&p, &strikes, w.exit_time_s, HeelStrikeRule::Add, 1024.0).unwrap();
+    let n = rigid.body_accel_m_s2.len() - 1;
+    assert!(
+        max_abs_diff(&body[..n], &rigid.body_accel_m_s2[..n]) < 1e-5 * peak(&rigid.body_accel_m_s2)
+    );
+    // And it differs from the set rule's walk.
+    let set = rigid_floor_at(&p, &strikes, w.exit_time_s, HeelStrikeRule::Set, 1024.0).unwrap();
+    assert!(
+        max_abs_diff(&set.body_accel_m_s2[..n], &rigid.body_accel_m_s2[..n])
+            > 0.1 * peak(&set.body_accel_m_s2)
+    );
+}
+
+/// With the static weight the model stays linear: response(weight, ẇ₀) − response(no weight,
+/// ẇ₀) = response(weight, 0); and on a rigid floor a walker without kicks just stands at its
+/// static compression: contact force −m g, no body acceleration.
+#[test]
+fn static_weight_superposes_and_stands_still_on_a_rigid_floor() {
+    let bridge = paper();
+    let run = |weight: bool, kick: f64| {
+        let mut p = Pedestrian::SB;
+        p.heel_strike_velocity_m_per_s = kick;
+        let opts = SolverOptions {
+            include_weight: weight,
+            ..short()
+        };
+        Solver::new(&bridge, opts)
+            .unwrap()
+            .run(&[walker(&bridge, p, 1.9)])
+            .unwrap()
+    };
+    let (a, b, c) = (run(true, 0.38), run(false, 0.38), run(true, 0.0));
+    for ch in [Channel::ResponseAccel, Channel::ContactForce(0)] {
+        let (a, b, c) = (
+            a.channel(ch).unwrap(),
+            b.channel(ch).unwrap(),
+            c.channel(ch).unwrap(),
+        );
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        assert!(max_abs_diff(&d, c) < 1e-9 * peak(a), "{ch:?}");
+    }
+    let mut spec = BridgeSpec::paper_beam();
+    spec.tuning.first_frequency_hz = None;
+    spec.beam.flexural_rigidity_n_m2 *= 1e6;
+    let stiff = spec.build().unwrap();
+    let mut p = Pedestrian::SB;
+    p.heel_strike_velocity_m_per_s = 0.0;
+    let opts = SolverOptions {
+        include_weight: true,
+        ..short()
+    };
+    let r = Solver::new(&stiff, opts)
+        .unwrap()
+        .run(&[walker(&stiff, p, 1.9)])
+        .unwrap();
+    let on = (r.on_deck_s[0].1 * 1024.0) as usize - 1;
+    let force = &r.channel(Channel::ContactForce(0)).unwrap()[..on];
+    let weight = p.mass_kg * 9.80665;
+    assert!(
+        force.iter().all(|f| (f + weight).abs() < 1e-3 * weight),
+        "{:?}",
+        &force[..4]
+    );
+    assert!(peak(&r.channel(Channel::BodyAccel(0)).unwrap()[..on]) < 1e-2);
+}
+
+/// With continuous body motion the absolute body displacement w + r·y is the same just before
+/// and just after every footfall (without it, w is what carries over).
+#[test]
+fn continuous_body_motion_keeps_the_absolute_displacement() {
+    let bridge = paper();
+    let psi = |x: f64| {
+        let r = nalgebra::DVector::from_vec(bridge.beam.interpolation_row(x).unwrap());
+        let n = bridge.dofs();
+        let phi = nalgebra::DMatrix::from_fn(n, n, |i, j| bridge.modes.shapes[(i, j)]);
+        phi.transpose() * r
+    };
+    for continuous in [true, false] {
+        let opts = SolverOptions {
+            continuous_body_motion: continuous,
+            record_events: true,
+            ..short()
+        };
+        let r = Solver::new(&bridge, opts)
+            .unwrap()
+            .run(&[walker(&bridge, Pedestrian::SC, 2.0)])
+            .unwrap();
+        let n = bridge.dofs();
+        let mut jumps = 0.0f64;
+        let mut scale = 0.0f64;
+        for ev in &r.events {
+            if ev.contacts_before.is_empty() || ev.contacts_after.is_empty() {
+                continue;
+            }
+            let eta = nalgebra::DVector::from_column_slice(&ev.before[..n]);
+            let u0 = ev.before[2 * n] + psi(ev.contacts_before[0].1).dot(&eta);
+            let u1 = ev.after[2 * n] + psi(ev.contacts_after[0].1).dot(&eta);
+            jumps = jumps.max((u1 - u0).abs());
+            scale = scale.max(u0.abs());
+        }
+        if continuous {
+            assert!(jumps < 1e-12 * scale.max(1e-9), "{jumps:e}");
+        } else {
+            assert!(jumps > 1e-6 * scale, "{jumps:e} of {scale:e}");
+        }
+    }
+}
