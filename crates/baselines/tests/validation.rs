@@ -100,20 +100,15 @@ fn constant_moving_force_matches_the_series_solution() {
                         let om = jf * PI * c / l;
                         let a = om / wj;
                         let amp = 2.0 * p / (m * l * wj * wj) / (1.0 - a * a);
-                        let (q, v) = if t <= t_exit {
-                            (
-                                amp * ((om * t).sin() - a * (wj * t).sin()),
-                                amp * (om * (om * t).cos() - a * wj * (wj * t).cos()),
-                            )
+                        let q = if t <= t_exit {
+                            amp * ((om * t).sin() - a * (wj * t).sin())
                         } else {
-                            let (q0, v0) = (
-                                amp * ((om * t_exit).sin() - a * (wj * t_exit).sin()),
-                                amp * (om * (om * t_exit).cos() - a * wj * (wj * t_exit).cos()),
-                            );
+                            let q0 = amp * ((om * t_exit).sin() - a * (wj * t_exit).sin());
+                            let v0 =
+                                amp * (om * (om * t_exit).cos() - a * wj * (wj * t_exit).cos());
                             let tau = t - t_exit;
-                            (q0 * (wj * tau).cos() + v0 / wj * (wj * tau).sin(), 0.0)
+                            q0 * (wj * tau).cos() + v0 / wj * (wj * tau).sin()
                         };
-                        let _ = v;
                         q * (jf * PI / 2.0).sin()
                     })
                     .sum()

@@ -105,12 +105,11 @@ mod tests {
             let d = 1e-6;
             let (n1, n2) = shape_derivatives(xi, h);
             let (a, b) = (shape_functions(xi - d, h), shape_functions(xi + d, h));
-            let (c1, c2) = shape_derivatives(xi + d, h);
+            let (c1, _) = shape_derivatives(xi + d, h);
             let (e1, _) = shape_derivatives(xi - d, h);
             for i in 0..4 {
                 assert!((n1[i] - (b[i] - a[i]) / (2.0 * d * h)).abs() < 1e-7);
                 assert!((n2[i] - (c1[i] - e1[i]) / (2.0 * d * h)).abs() < 1e-6);
-                let _ = c2;
             }
         }
     }

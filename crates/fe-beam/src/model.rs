@@ -99,11 +99,12 @@ impl FullModel {
             }
         }
         for (node, s) in &beam.supports {
-            if let Some(&i) = Some(&index[2 * node]).filter(|&&i| i != usize::MAX) {
-                K[(i, i)] += s.vertical_stiffness();
+            let (v, t) = (index[2 * node], index[2 * node + 1]);
+            if v != usize::MAX {
+                K[(v, v)] += s.vertical_stiffness();
             }
-            if let Some(&i) = Some(&index[2 * node + 1]).filter(|&&i| i != usize::MAX) {
-                K[(i, i)] += s.rotational_stiffness();
+            if t != usize::MAX {
+                K[(t, t)] += s.rotational_stiffness();
             }
         }
         for &(node, mass) in &beam.point_masses {

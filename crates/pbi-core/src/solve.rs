@@ -484,7 +484,6 @@ impl Solver {
             let stop = samples_before(te, fs).min(samples);
             self.segment(
                 &config,
-                walkers,
                 &channels,
                 &mut x,
                 t,
@@ -527,7 +526,6 @@ impl Solver {
         }
         self.segment(
             &config,
-            walkers,
             &channels,
             &mut x,
             t,
@@ -617,7 +615,6 @@ impl Solver {
     fn segment(
         &self,
         config: &Configuration,
-        walkers: &[Walker],
         channels: &[Channel],
         x: &mut DVector<f64>,
         t_a: f64,
@@ -627,7 +624,6 @@ impl Solver {
         buffers: &mut Buffers,
     ) -> Result<(), SolverError> {
         let fs = self.options.sample_rate_hz;
-        let _ = walkers;
         let rows: Vec<Option<&Projection>> =
             channels.iter().map(|c| config.projections.get(c)).collect();
         let mut xt = &*x - &config.equilibrium;
