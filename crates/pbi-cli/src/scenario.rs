@@ -323,6 +323,12 @@ impl ScenarioFile {
             self.walk.heel_strike_rule,
         )
         .map_err(|e| anyhow!("{here}{}", prefix_key(&e.to_string(), "walk.")))?;
+        // MF and MO walk at the speed given (or step length × F_p); without either, at the
+        // footfall spacing × F_p (the node spacing for footfalls on nodes, as the paper).
+        let mut walker = walker;
+        if self.walk.walking_speed_m_per_s.is_some() || self.walk.step_length_m.is_some() {
+            walker.walking_speed_m_per_s = gait.walking_speed_m_per_s();
+        }
         let defaults = SolverOptions::default();
         let options = SolverOptions {
             integrator: self.solver.integrator.unwrap_or_default(),
