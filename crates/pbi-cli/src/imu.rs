@@ -168,6 +168,9 @@ pub fn read_trial(json: &Path) -> Result<Trial> {
 /// Heel strikes detected as the largest upward acceleration peak in each step: local maxima above
 /// half the record's 95th-percentile level, at least `min_step_s` apart.
 pub fn detect_heel_strikes(accel: &[f64], fs: f64, min_step_s: f64) -> Vec<f64> {
+    if accel.is_empty() {
+        return Vec::new();
+    }
     let mut sorted: Vec<f64> = accel.to_vec();
     sorted.sort_by(f64::total_cmp);
     let level = 0.5 * sorted[((sorted.len() - 1) as f64 * 0.95) as usize];

@@ -685,6 +685,9 @@ fn cmd_spectrogram(
         );
     }
     let length = (window_s * fs).round() as usize;
+    if length < 2 {
+        bail!("`--window-s` = {window_s}: a window needs at least two samples at {fs} Hz");
+    }
     let seg = metrics::spectral::Segments {
         length,
         overlap: ((overlap * length as f64).round() as usize).min(length - 1),
