@@ -12,6 +12,14 @@ fn paper() -> fe_beam::Bridge {
     BridgeSpec::paper_beam().build().unwrap()
 }
 
+/// The paper's beam a million times stiffer (EI × 1e6, no tuning): a rigid floor for the walker.
+fn stiff() -> fe_beam::Bridge {
+    let mut spec = BridgeSpec::paper_beam();
+    spec.tuning.first_frequency_hz = None;
+    spec.beam.flexural_rigidity_n_m2 *= 1e6;
+    spec.build().unwrap()
+}
+
 fn short() -> SolverOptions {
     SolverOptions {
         free_vibration_s: 2.0,
@@ -47,10 +55,7 @@ fn vanishing_pedestrian_mass_leaves_the_bridge_at_rest() {
 /// oscillation restarted at each heel strike, in closed form (biodyn::rigid_floor_at).
 #[test]
 fn stiff_bridge_reduces_to_the_rigid_floor_walk() {
-    let mut spec = BridgeSpec::paper_beam();
-    spec.tuning.first_frequency_hz = None;
-    spec.beam.flexural_rigidity_n_m2 *= 1e6;
-    let bridge = spec.build().unwrap();
+    let bridge = stiff();
     let p = Pedestrian::SC;
     let w = walker(&bridge, p, 1.8);
     let strikes: Vec<f64> = w.footfalls.iter().map(|f| f.time_s).collect();
@@ -231,10 +236,7 @@ fn walkers_that_never_overlap_superpose() {
 /// The "add" rule on a stiff bridge is the rigid-floor walk with the add rule, in closed form.
 #[test]
 fn add_rule_reduces_to_the_rigid_floor_walk_with_the_add_rule() {
-    let mut spec = BridgeSpec::paper_beam();
-    spec.tuning.first_frequency_hz = None;
-    spec.beam.flexural_rigidity_n_m2 *= 1e6;
-    let bridge = spec.build().unwrap();
+    let bridge = stiff();
     let p = Pedestrian::SA;
     let mut w = walker(&bridge, p, 1.9);
     w.rule = HeelStrikeRule::Add;
@@ -285,19 +287,16 @@ fn static_weight_superposes_and_stands_still_on_a_rigid_floor() {
         let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
         assert!(max_abs_diff(&d, c) < 1e-9 * peak(a), "{ch:?}");
     }
-    let mut spec = BridgeSpec::paper_beam();
-    spec.tuning.first_frequency_hz = None;
-    spec.beam.flexural_rigidity_n_m2 *= 1e6;
-    let stiff = spec.build().unwrap();
+    let rigid = stiff();
     let mut p = Pedestrian::SB;
     p.heel_strike_velocity_m_per_s = 0.0;
     let opts = SolverOptions {
         include_weight: true,
         ..short()
     };
-    let r = Solver::new(&stiff, opts)
+    let r = Solver::new(&rigid, opts)
         .unwrap()
-        .run(&[walker(&stiff, p, 1.9)])
+        .run(&[walker(&rigid, p, 1.9)])
         .unwrap();
     let on = (r.on_deck_s[0].1 * 1024.0) as usize - 1;
     let force = &r.channel(Channel::ContactForce(0)).unwrap()[..on];
