@@ -97,6 +97,50 @@ impl Modal {
         Some(modal)
     }
 
+    /// An empty decomposition of a state of `size`, to be filled by [`Modal::push`].
+    pub(crate) fn with_capacity(size: usize, kept: usize) -> Modal {
+        Modal {
+            lambda: Vec::with_capacity(kept),
+            weight: Vec::with_capacity(kept),
+            v: Vec::with_capacity(kept * size),
+            w: Vec::with_capacity(kept * size),
+            size,
+            residual: 0.0,
+        }
+    }
+
+    /// Adds a kept eigenvalue with its right eigenvector and its row of V⁻¹.
+    pub(crate) fn push(&mut self, lambda: C64, weight: f64, v: &[C64], w: &[C64]) {
+        self.lambda.push(lambda);
+        self.weight.push(weight);
+        self.v.extend_from_slice(v);
+        self.w.extend_from_slice(w);
+    }
+
+    /// Checks that `V V⁻¹ x = x` for a fixed pseudo-random state `x` of unit scaled size (a
+    /// missing, doubled or inaccurate eigenpair fails it) and sets the residual to the larger
+    /// of that error and `residual`; `None` above `tolerance`.
+    pub(crate) fn finish_checked(
+        mut self,
+        scale: &DVector<f64>,
+        residual: f64,
+        tolerance: f64,
+    ) -> Option<Modal> {
+        // A Weyl sequence: deterministic, with no two entries alike.
+        let xs = DVector::from_fn(self.size, |i, _| {
+            ((i as f64 + 1.0) * 0.618_033_988_749_894_9).fract() - 0.5
+        });
+        let x = xs.component_div(scale);
+        let back = self.from_modal(&self.to_modal(&x));
+        let error = (back - &x)
+            .component_mul(scale)
+            .iter()
+            .fold(0.0f64, |m, e| m.max(e.abs()))
+            / xs.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        self.residual = residual.max(error);
+        (self.residual <= tolerance).then_some(self)
+    }
+
     /// Number of kept eigenvalues.
     pub fn len(&self) -> usize {
         self.lambda.len()

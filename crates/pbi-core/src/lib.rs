@@ -32,6 +32,7 @@ pub mod error;
 pub mod exact;
 pub mod frozen;
 pub mod reference;
+pub mod secular;
 pub mod simulate;
 pub mod solve;
 pub mod stepping;

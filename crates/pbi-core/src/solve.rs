@@ -3,6 +3,7 @@
 
 use crate::error::{SolverError, invalid, positive};
 use crate::exact::{Dense, Modal, ModalChannel};
+use crate::secular::{self, WalkerCoupling};
 use crate::stepping::{Newmark, Rk4, rk4_stability_limit};
 use crate::system::{BridgeOperators, Channel, Contact, CoupledSystem};
 use crate::walk::Walker;
@@ -113,6 +114,9 @@ pub struct EventRecord {
 pub struct SolveStats {
     /// Distinct contact configurations built.
     pub configurations: usize,
+    /// Configurations decomposed by the secular equation ([`crate::secular`]); the others
+    /// by the general eigen-solver.
+    pub secular_decompositions: usize,
     /// Configurations propagated densely because their eigenvectors were ill-conditioned.
     pub dense_fallbacks: usize,
     /// Largest eigen-decomposition residual.
@@ -187,42 +191,39 @@ struct Projection {
 }
 
 impl Configuration {
+    /// A configuration with the projections of `channels` (those it can output).
     fn new(
         system: CoupledSystem,
         equilibrium: DVector<f64>,
         engine: Engine,
         walkers: &[Walker],
+        channels: &[Channel],
     ) -> Self {
-        let mut channels = vec![Channel::ResponseAccel, Channel::ResponseDisplacement];
-        for c in &system.contacts {
-            channels.push(Channel::ContactForce(c.walker));
-            channels.push(Channel::BodyAccel(c.walker));
-        }
-        let projections = channels
-            .into_iter()
-            .filter_map(|ch| {
-                let (row, d) = system.channel_row(ch, walkers)?;
-                let weights = match &engine {
-                    Engine::Modal { modal, .. } => modal.output_weights(&row),
-                    _ => Vec::new(),
-                };
-                let constant = row.dot(&equilibrium) + d;
-                Some((
-                    ch,
-                    Projection {
-                        row,
-                        constant,
-                        weights,
-                    },
-                ))
-            })
-            .collect();
-        Configuration {
+        let mut config = Configuration {
             system,
             equilibrium,
             engine,
-            projections,
-        }
+            projections: HashMap::new(),
+        };
+        config.projections = channels
+            .iter()
+            .filter_map(|&ch| Some((ch, config.project(ch, walkers)?)))
+            .collect();
+        config
+    }
+
+    /// The projection of a channel; `None` when its walker is not on the deck.
+    fn project(&self, channel: Channel, walkers: &[Walker]) -> Option<Projection> {
+        let (row, d) = self.system.channel_row(channel, walkers)?;
+        let weights = match &self.engine {
+            Engine::Modal { modal, .. } => modal.output_weights(&row),
+            _ => Vec::new(),
+        };
+        Some(Projection {
+            constant: row.dot(&self.equilibrium) + d,
+            row,
+            weights,
+        })
     }
 }
 
@@ -345,10 +346,13 @@ impl Solver {
         1.0 / self.options.sample_rate_hz
     }
 
+    /// The configuration of these contacts, from the cache or built with the projections of
+    /// `channels`.
     fn configuration(
         &mut self,
         walkers: &[Walker],
         contacts: &[(usize, f64)],
+        channels: &[Channel],
     ) -> Result<Arc<Configuration>, SolverError> {
         let key: Key = contacts.iter().map(|&(w, x)| (w, x.to_bits())).collect();
         // The walkers' parameters are part of the key: a cache may outlive one set of walkers.
@@ -366,7 +370,10 @@ impl Solver {
         let equilibrium = system.equilibrium()?;
         let dt = self.step_s();
         let engine = match self.options.integrator {
-            Integrator::Exact => match Modal::new(&system.a, &system.state_scale) {
+            Integrator::Exact => match self
+                .secular(&system, walkers)
+                .or_else(|| Modal::new(&system.a, &system.state_scale))
+            {
                 Some(modal) => {
                     self.stats.eigen_residual = self.stats.eigen_residual.max(modal.residual);
                     let mu = modal.lambda.iter().map(|l| (l * dt).exp()).collect();
@@ -405,9 +412,42 @@ impl Solver {
             }
         };
         self.stats.configurations += 1;
-        let c = Arc::new(Configuration::new(system, equilibrium, engine, walkers));
+        let c = Arc::new(Configuration::new(
+            system,
+            equilibrium,
+            engine,
+            walkers,
+            channels,
+        ));
         self.cache.insert((key, params), c.clone());
         Ok(c)
+    }
+
+    /// The decomposition by the secular equation, where it applies (diagonal modal damping, at
+    /// most one walker on the deck) and passes its checks.
+    fn secular(&mut self, system: &CoupledSystem, walkers: &[Walker]) -> Option<Modal> {
+        let damping = self.ops.diagonal_damping.as_ref()?;
+        let coupling = match system.contacts.as_slice() {
+            [] => None,
+            [contact] => {
+                let p = &walkers[contact.walker].pedestrian;
+                Some(WalkerCoupling {
+                    psi: contact.psi.as_slice(),
+                    mass_kg: p.mass_kg,
+                    damping_n_s_per_m: p.damping_n_s_per_m,
+                    stiffness_n_per_m: p.stiffness_n_per_m,
+                })
+            }
+            _ => return None,
+        };
+        let modal = secular::decompose(
+            self.ops.omega.as_slice(),
+            damping,
+            coupling,
+            &system.state_scale,
+        )?;
+        self.stats.secular_decompositions += 1;
+        Some(modal)
     }
 
     /// Simulates the walkers crossing the bridge, then the free vibration.
@@ -472,7 +512,7 @@ impl Solver {
         let n = self.ops.modes;
         let mut contacts: Vec<(usize, f64)> = Vec::new();
         let mut x = DVector::<f64>::zeros(2 * n);
-        let mut config = self.configuration(walkers, &contacts)?;
+        let mut config = self.configuration(walkers, &contacts, &channels)?;
         let mut t = 0.0;
         let mut next_sample = 0usize;
         let mut records = Vec::new();
@@ -484,6 +524,7 @@ impl Solver {
             let stop = samples_before(te, fs).min(samples);
             self.segment(
                 &config,
+                walkers,
                 &channels,
                 &mut x,
                 t,
@@ -508,7 +549,7 @@ impl Solver {
                 group_end += 1;
             }
             new_contacts.sort_by_key(|c| c.0);
-            let next_config = self.configuration(walkers, &new_contacts)?;
+            let next_config = self.configuration(walkers, &new_contacts, &channels)?;
             x = self.transfer(&config, &next_config, walkers, &x, &events[e..group_end]);
             if self.options.record_events {
                 records.push(EventRecord {
@@ -526,6 +567,7 @@ impl Solver {
         }
         self.segment(
             &config,
+            walkers,
             &channels,
             &mut x,
             t,
@@ -615,6 +657,7 @@ impl Solver {
     fn segment(
         &self,
         config: &Configuration,
+        walkers: &[Walker],
         channels: &[Channel],
         x: &mut DVector<f64>,
         t_a: f64,
@@ -624,8 +667,19 @@ impl Solver {
         buffers: &mut Buffers,
     ) -> Result<(), SolverError> {
         let fs = self.options.sample_rate_hz;
-        let rows: Vec<Option<&Projection>> =
-            channels.iter().map(|c| config.projections.get(c)).collect();
+        // A cached configuration built for other channels projects the missing ones here.
+        let missing: Vec<Option<Projection>> = channels
+            .iter()
+            .map(|c| match config.projections.contains_key(c) {
+                true => None,
+                false => config.project(*c, walkers),
+            })
+            .collect();
+        let rows: Vec<Option<&Projection>> = channels
+            .iter()
+            .zip(&missing)
+            .map(|(c, m)| config.projections.get(c).or(m.as_ref()))
+            .collect();
         let mut xt = &*x - &config.equilibrium;
         match &config.engine {
             Engine::Modal { modal, mu } => {

@@ -38,6 +38,10 @@ pub struct BridgeOperators {
     pub shapes: DMatrix<f64>,
     /// Modal damping matrix D = Φᵀ C_B Φ [1/s] (diagonal for proportional damping).
     pub modal_damping: DMatrix<f64>,
+    /// The diagonal of D when D is diagonal (off-diagonal terms below 1e-12 of the largest
+    /// diagonal one, rounding of Φᵀ C_B Φ): the fast eigen-decomposition of [`crate::secular`]
+    /// applies.
+    pub diagonal_damping: Option<Vec<f64>>,
 }
 
 impl BridgeOperators {
@@ -55,10 +59,16 @@ impl BridgeOperators {
         let shapes = DMatrix::from_fn(n, k, |i, j| bridge.modes.shapes[(i, j)]);
         let c = to_nalgebra(&bridge.damping);
         let d = shapes.transpose() * c * &shapes;
+        let modal_damping = DMatrix::from_fn(k, k, |i, j| 0.5 * (d[(i, j)] + d[(j, i)]));
+        let largest = (0..k).fold(0.0f64, |m, j| m.max(modal_damping[(j, j)].abs()));
+        let coupled = (0..k)
+            .flat_map(|i| (0..k).filter(move |&j| j != i).map(move |j| (i, j)))
+            .any(|(i, j)| modal_damping[(i, j)].abs() > 1e-12 * largest);
         Ok(BridgeOperators {
             modes: k,
             omega: DVector::from_fn(k, |j, _| bridge.modes.omega[j]),
-            modal_damping: DMatrix::from_fn(k, k, |i, j| 0.5 * (d[(i, j)] + d[(j, i)])),
+            diagonal_damping: (!coupled).then(|| (0..k).map(|j| modal_damping[(j, j)]).collect()),
+            modal_damping,
             shapes,
         })
     }
