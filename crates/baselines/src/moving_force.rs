@@ -16,7 +16,8 @@ pub struct MovingForceOptions {
     /// The harmonics of the walking force (default: the paper's, α = 0.4, φ = 0).
     pub harmonics: HarmonicSet,
     /// Steps per output sample over which the load is taken as linear (default 2: at 1024 Hz the
-    /// interpolation error of a 2 Hz load is (ωh)²/8 ≈ 4e-6 of its amplitude).
+    /// interpolation error of a 2 Hz load is (ωh)²/8 ≈ 4e-6 of its amplitude; measured on the
+    /// paper's scenario, 3.6e-6 of the peak against 64 steps).
     pub substeps: usize,
 }
 
@@ -25,7 +26,7 @@ impl Default for MovingForceOptions {
         MovingForceOptions {
             modes: Some(1),
             harmonics: HarmonicSet::paper(),
-            substeps: 8,
+            substeps: 2,
         }
     }
 }

@@ -45,7 +45,9 @@ pub struct MovingOscillatorOptions {
     pub harmonics: HarmonicSet,
     /// Where the force acts (default: on the deck).
     pub application: ForceApplication,
-    /// Newmark steps per output sample (default 8).
+    /// Newmark steps per output sample (default 2: on the paper's scenario the response
+    /// acceleration is then within 5.3e-5 of its peak of the 64-step result, 1.3e-5 with 4,
+    /// 4.9e-6 with 8; `cargo run --release -p pbi-benches --example substeps`).
     pub substeps: usize,
     /// Newmark β (default 1/4).
     pub beta: f64,
@@ -59,7 +61,7 @@ impl Default for MovingOscillatorOptions {
             modes: None,
             harmonics: HarmonicSet::paper(),
             application: ForceApplication::Deck,
-            substeps: 8,
+            substeps: 2,
             beta: 0.25,
             gamma: 0.5,
         }
@@ -216,6 +218,7 @@ impl Simulate for MovingOscillator {
         let (beta, gamma) = (self.options.beta, self.options.gamma);
         let (mut eta, mut etad, mut etadd) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
         let bank = ModalBank::new(&md.omega, &md.zeta, h_nominal);
+        let free_bank = ModalBank::new(&md.omega, &md.zeta, dt);
         let zeros = vec![0.0; k];
         let mut breaks: Vec<f64> = riders.iter().flat_map(|r| [r.load.t0, r.load.t1]).collect();
         breaks.sort_by(f64::total_cmp);
@@ -224,11 +227,12 @@ impl Simulate for MovingOscillator {
         let mut t = 0.0;
         // Scratch for the Newmark step.
         let (mut p_eta, mut q_eta, mut r) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
-        let mut delta = vec![0.0; k];
+        let (mut inv_delta, mut inv_delta_step) = (vec![0.0; k], f64::NAN);
         let mut rho = vec![0.0; k];
         let mut active: Vec<usize> = Vec::with_capacity(riders.len());
         let (mut pw, mut qw, mut fbody, mut betas) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut smat, mut rhs) = (Vec::new(), Vec::new());
         for s in 0..samples {
             let ts = s as f64 / fs;
             while t < ts {
@@ -238,6 +242,17 @@ impl Simulate for MovingOscillator {
                 }
                 if ts - next < 1e-9 * h_nominal {
                     next = ts;
+                }
+                // Nobody on the deck: one exact step to the sample (or the next entry).
+                let nobody = !riders
+                    .iter()
+                    .any(|rd| rd.on || (!rd.done && t >= rd.load.t0 && t < rd.load.t1));
+                if nobody {
+                    next = breaks
+                        .iter()
+                        .copied()
+                        .find(|&b| b > t && b < ts)
+                        .unwrap_or(ts);
                 }
                 let h = next - t;
                 // Walkers that enter at t start at rest relative to the deck.
@@ -255,6 +270,7 @@ impl Simulate for MovingOscillator {
                 active.clear();
                 active.extend((0..riders.len()).filter(|&i| riders[i].on));
                 if active.is_empty() {
+                    let bank = if h == dt { &free_bank } else { &bank };
                     bank.step(&mut eta, &mut etad, &zeros, &zeros, h);
                     for j in 0..k {
                         etadd[j] = bank.accel(j, eta[j], etad[j], 0.0);
@@ -266,10 +282,16 @@ impl Simulate for MovingOscillator {
                 let a1 = gamma / (beta * h);
                 let a2 = 1.0 / (beta * h);
                 let a3 = 1.0 / (2.0 * beta) - 1.0;
+                if h != inv_delta_step {
+                    // 1/δⱼ of the bridge's diagonal, kept while the step length stays.
+                    for j in 0..k {
+                        inv_delta[j] = 1.0 / (a0 + a1 * d[j] + w2[j]);
+                    }
+                    inv_delta_step = h;
+                }
                 for j in 0..k {
                     p_eta[j] = -(a0 * eta[j] + a2 * etad[j] + a3 * etadd[j]);
                     q_eta[j] = etad[j] + h * (1.0 - gamma) * etadd[j] + h * gamma * p_eta[j];
-                    delta[j] = a0 + a1 * d[j] + w2[j];
                     r[j] = -p_eta[j] - d[j] * q_eta[j];
                 }
                 let np = active.len();
@@ -293,37 +315,49 @@ impl Simulate for MovingOscillator {
                 // Walker row p: (m a₀ + β) w₁ + ρ·η₁ = r_w with ρ = m (a₀ψ + 2a₁ψ̇ + ψ̈), from
                 // m (ẅ₁ + ψ·η̈₁ + 2ψ̇·η̇₁ + ψ̈·η₁) + k w₁ + c ẇ₁ = F_body.
                 // Schur complement on the walkers: S w₁ = rhs.
-                let mut smat = DMatrix::<f64>::zeros(np, np);
-                let mut rhs = DVector::<f64>::zeros(np);
+                smat.clear();
+                smat.resize(np * np, 0.0);
+                rhs.clear();
+                rhs.resize(np, 0.0);
                 for (i, &ri) in active.iter().enumerate() {
                     let rd = &riders[ri];
                     let mut rho_dinv_r = 0.0;
                     let mut known = 0.0;
                     for j in 0..k {
-                        rho[j] =
-                            rd.m * (a0 * rd.psi[j] + 2.0 * a1 * rd.psi_dot[j] + rd.psi_ddot[j]);
-                        rho_dinv_r += rho[j] * r[j] / delta[j];
+                        rho[j] = rd.m
+                            * (a0 * rd.psi[j] + 2.0 * a1 * rd.psi_dot[j] + rd.psi_ddot[j])
+                            * inv_delta[j];
+                        rho_dinv_r += rho[j] * r[j];
                         known += rd.psi[j] * p_eta[j] + 2.0 * rd.psi_dot[j] * q_eta[j];
                     }
-                    smat[(i, i)] += rd.m * a0 + betas[i];
+                    smat[i * np + i] += rd.m * a0 + betas[i];
                     for (l, &rl) in active.iter().enumerate() {
                         let other = &riders[rl];
-                        let dot: f64 = (0..k).map(|j| rho[j] * other.psi[j] / delta[j]).sum();
-                        smat[(i, l)] += dot * betas[l];
+                        let dot: f64 = (0..k).map(|j| rho[j] * other.psi[j]).sum();
+                        smat[i * np + l] += dot * betas[l];
                     }
                     let rw = fbody[i] - rd.m * pw[i] - rd.m * known - rd.c * qw[i];
                     rhs[i] = rw - rho_dinv_r;
                 }
-                let w1 = smat
-                    .lu()
-                    .solve(&rhs)
-                    .ok_or_else(|| SolverError::Numerical("singular MO step".into()))?;
+                if np == 1 {
+                    rhs[0] /= smat[0];
+                    if !rhs[0].is_finite() {
+                        return Err(SolverError::Numerical("singular MO step".into()));
+                    }
+                } else {
+                    let w1 = DMatrix::from_row_slice(np, np, &smat)
+                        .lu()
+                        .solve(&DVector::from_column_slice(&rhs))
+                        .ok_or_else(|| SolverError::Numerical("singular MO step".into()))?;
+                    rhs.copy_from_slice(w1.as_slice());
+                }
+                let w1 = &rhs;
                 for j in 0..k {
                     let mut coupling = r[j];
                     for (i, &ri) in active.iter().enumerate() {
                         coupling += riders[ri].psi[j] * betas[i] * w1[i];
                     }
-                    eta[j] = coupling / delta[j];
+                    eta[j] = coupling * inv_delta[j];
                     etadd[j] = a0 * eta[j] + p_eta[j];
                     etad[j] = q_eta[j] + a1 * eta[j];
                 }

@@ -495,9 +495,9 @@ fn bad_options_are_rejected() {
     );
 }
 
-/// The default MO step (8 Newmark steps per 1/1024 s sample) against 64 steps per sample on the
+/// The default MO step (2 Newmark steps per 1/1024 s sample) against 64 steps per sample on the
 /// paper's scenario: the difference (≈ the default's error, Newmark being second order) is
-/// below 1e-4 of the peak acceleration, and halves or better from 8 to 16 steps.
+/// below 1e-4 of the peak acceleration, and falls by about 4 per halving of the step.
 #[test]
 fn moving_oscillator_default_step_is_accurate() {
     let bridge = BridgeSpec::paper_beam().build().unwrap();
@@ -514,9 +514,13 @@ fn moving_oscillator_default_step_is_accurate() {
         .unwrap();
         mo.simulate(std::slice::from_ref(&walker)).unwrap().data[0].clone()
     };
-    let (coarse, mid, fine) = (run(8), run(16), run(64));
-    let e8 = max_diff(&coarse, &fine) / peak(&fine);
-    let e16 = max_diff(&mid, &fine) / peak(&fine);
-    assert!(e8 < 1e-4, "default step: {e8:e}");
-    assert!(e16 < 0.5 * e8, "convergence: {e8:e} → {e16:e}");
+    assert_eq!(MovingOscillatorOptions::default().substeps, 2);
+    let (coarse, mid, fine) = (run(2), run(4), run(64));
+    let e2 = max_diff(&coarse, &fine) / peak(&fine);
+    let e4 = max_diff(&mid, &fine) / peak(&fine);
+    assert!(e2 < 1e-4, "default step: {e2:e}");
+    assert!(
+        e4 < 0.35 * e2 && e4 > 0.15 * e2,
+        "second order: {e2:e} → {e4:e}"
+    );
 }
