@@ -29,10 +29,7 @@ fn beam(span: f64, ei: f64, m: f64, elements: usize, damping: Damping) -> Bridge
 fn rider(p: Pedestrian, c: f64, fp: f64, length: f64) -> Walker {
     Walker {
         pedestrian: p,
-        footfalls: vec![Footfall {
-            time_s: 0.0,
-            position_m: 0.0,
-        }],
+        footfalls: vec![Footfall::new(0.0, 0.0)],
         exit_time_s: length / c,
         rule: HeelStrikeRule::Set,
         pace_frequency_hz: fp,

@@ -227,6 +227,10 @@ impl Configuration {
     }
 }
 
+/// An event: (time [s], walker, `Some((position [m], heel-strike velocity [m/s]))` for a
+/// footfall, `None` for an exit).
+type Event = (f64, usize, Option<(f64, f64)>);
+
 /// Key of a configuration: the walkers on the deck and their positions (bit patterns).
 type Key = Vec<(usize, u64)>;
 
@@ -497,14 +501,15 @@ impl Solver {
         let mut data: Vec<Vec<f64>> = vec![vec![f64::NAN; samples]; channels.len()];
         let mut contact_position_m = vec![vec![f64::NAN; samples]; walkers.len()];
 
-        // Events: (time, walker, Some(position) for a footfall, None for an exit).
-        let mut events: Vec<(f64, usize, Option<f64>)> = Vec::new();
+        // Events: (time, walker, Some((position, heel-strike velocity)) for a footfall, None for
+        // an exit).
+        let mut events: Vec<Event> = Vec::new();
         for (i, w) in walkers.iter().enumerate() {
-            events.extend(
-                w.footfalls
-                    .iter()
-                    .map(|f| (f.time_s, i, Some(f.position_m))),
-            );
+            let kick = w.pedestrian.heel_strike_velocity_m_per_s;
+            events.extend(w.footfalls.iter().map(|f| {
+                let v = f.heel_strike_velocity_m_per_s.unwrap_or(kick);
+                (f.time_s, i, Some((f.position_m, v)))
+            }));
             events.push((w.exit_time_s, i, None));
         }
         events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
@@ -543,7 +548,7 @@ impl Solver {
             while group_end < events.len() && events[group_end].0 == te {
                 let (_, w, pos) = events[group_end];
                 new_contacts.retain(|c| c.0 != w);
-                if let Some(p) = pos {
+                if let Some((p, _)) = pos {
                     new_contacts.push((w, p));
                 }
                 group_end += 1;
@@ -611,7 +616,7 @@ impl Solver {
         to: &Configuration,
         walkers: &[Walker],
         x: &DVector<f64>,
-        group: &[(f64, usize, Option<f64>)],
+        group: &[Event],
     ) -> DVector<f64> {
         let n = self.ops.modes;
         let mut out = DVector::<f64>::zeros(to.system.size());
@@ -640,10 +645,12 @@ impl Solver {
                 w += dr.dot(&x.rows(0, n));
                 v += dr.dot(&x.rows(n, n));
             }
-            if group.iter().any(|g| g.1 == contact.walker && g.2.is_some()) {
-                v = walker
-                    .rule
-                    .apply(v, walker.pedestrian.heel_strike_velocity_m_per_s);
+            if let Some((_, kick)) = group
+                .iter()
+                .find(|g| g.1 == contact.walker && g.2.is_some())
+                .and_then(|g| g.2)
+            {
+                v = walker.rule.apply(v, kick);
             }
             out[i] = w;
             out[i + 1] = v;

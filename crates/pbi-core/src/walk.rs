@@ -7,11 +7,97 @@ use serde::{Deserialize, Serialize};
 
 /// One heel strike: from `time_s` the contact is at `position_m` until the next footfall.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Footfall {
     /// Time of the heel strike [s].
     pub time_s: f64,
     /// Contact position [m] from x = 0.
     pub position_m: f64,
+    /// This heel strike's velocity ẇ(t₀) [m/s]; `None`: the pedestrian's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heel_strike_velocity_m_per_s: Option<f64>,
+}
+
+impl Footfall {
+    /// A footfall with the pedestrian's own heel-strike velocity.
+    pub fn new(time_s: f64, position_m: f64) -> Footfall {
+        Footfall {
+            time_s,
+            position_m,
+            heel_strike_velocity_m_per_s: None,
+        }
+    }
+}
+
+/// A walker's own step-to-step scatter (PBI repetitions): each step time and each heel-strike
+/// velocity is the nominal one times `1 + cv·ε`, with ε standard normal truncated at ±3
+/// (redrawn beyond). Defaults from the literature on healthy adults walking at a steady pace:
+///
+/// * step time, CV 2 %: stride-time coefficients of variation of 1–3 % (Hausdorff, "Gait
+///   variability: methods, modeling and meaning", J. NeuroEng. Rehabil. 2:19, 2005);
+/// * heel-strike velocity, CV 5 %: an assumption of the order of the step-to-step scatter of
+///   the peak vertical force of one walker (several per cent; e.g. Racic & Brownjohn, Mech.
+///   Syst. Signal Process. 25, 2011), since ẇ(t₀) scales the force the walker exerts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variability {
+    /// Coefficient of variation of the step time [-] (default 0.02).
+    #[serde(default = "default_step_time_cv")]
+    pub step_time_cv: f64,
+    /// Coefficient of variation of the heel-strike velocity ẇ(t₀) [-] (default 0.05).
+    #[serde(default = "default_kick_cv")]
+    pub heel_strike_velocity_cv: f64,
+}
+
+fn default_step_time_cv() -> f64 {
+    0.02
+}
+fn default_kick_cv() -> f64 {
+    0.05
+}
+
+impl Default for Variability {
+    fn default() -> Self {
+        Variability {
+            step_time_cv: default_step_time_cv(),
+            heel_strike_velocity_cv: default_kick_cv(),
+        }
+    }
+}
+
+/// Largest accepted coefficient of variation: at 3σ a step stays longer than 1/4 of nominal.
+pub const MAX_CV: f64 = 0.25;
+
+impl Variability {
+    /// Checks that both coefficients lie in [0, [`MAX_CV`]].
+    pub fn validate(&self) -> Result<(), SolverError> {
+        for (key, v) in [
+            ("variability.step_time_cv", self.step_time_cv),
+            (
+                "variability.heel_strike_velocity_cv",
+                self.heel_strike_velocity_cv,
+            ),
+        ] {
+            if !(v >= 0.0 && v <= MAX_CV) {
+                return Err(invalid(
+                    key,
+                    v,
+                    format!("a coefficient of variation must lie in [0, {MAX_CV}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A standard normal draw truncated at ±3 (redrawn beyond).
+fn truncated_normal<R: rand::Rng + ?Sized>(rng: &mut R) -> f64 {
+    loop {
+        let e: f64 = rng.sample(rand_distr::StandardNormal);
+        if e.abs() <= 3.0 {
+            return e;
+        }
+    }
 }
 
 /// Where the footfalls of a crossing land.
@@ -117,10 +203,7 @@ impl Walker {
         let footfalls = positions
             .iter()
             .enumerate()
-            .map(|(k, &x)| Footfall {
-                time_s: start_time_s + k as f64 * step,
-                position_m: x,
-            })
+            .map(|(k, &x)| Footfall::new(start_time_s + k as f64 * step, x))
             .collect::<Vec<_>>();
         Ok(Walker {
             pedestrian,
@@ -130,6 +213,43 @@ impl Walker {
             pace_frequency_hz: gait.pace_frequency_hz,
             walking_speed_m_per_s: spacing.abs() * gait.pace_frequency_hz,
         })
+    }
+
+    /// The same walk with this walker's own scatter drawn from `rng`: step k (to the next
+    /// footfall, or to the exit for the last) lasts its nominal time × (1 + cv_T ε), footfall
+    /// k's heel-strike velocity is the pedestrian's × (1 + cv_v ε'), the pairs (ε, ε') drawn in
+    /// footfall order. Positions stay. The pace frequency and walking speed (for MF and MO)
+    /// become the realised means over the crossing.
+    pub fn with_variability<R: rand::Rng + ?Sized>(
+        &self,
+        variability: &Variability,
+        rng: &mut R,
+    ) -> Result<Walker, SolverError> {
+        variability.validate()?;
+        let nominal_kick = self.pedestrian.heel_strike_velocity_m_per_s;
+        let n = self.footfalls.len();
+        let mut out = self.clone();
+        let mut t = self.footfalls[0].time_s;
+        for k in 0..n {
+            let (e_t, e_v) = (truncated_normal(rng), truncated_normal(rng));
+            let end = self
+                .footfalls
+                .get(k + 1)
+                .map_or(self.exit_time_s, |f| f.time_s);
+            let step = (end - self.footfalls[k].time_s) * (1.0 + variability.step_time_cv * e_t);
+            let kick = self.footfalls[k]
+                .heel_strike_velocity_m_per_s
+                .unwrap_or(nominal_kick);
+            out.footfalls[k].time_s = t;
+            out.footfalls[k].heel_strike_velocity_m_per_s =
+                Some(kick * (1.0 + variability.heel_strike_velocity_cv * e_v));
+            t += step;
+        }
+        out.exit_time_s = t;
+        let stretch = (self.exit_time_s - self.entry_time_s()) / (t - out.entry_time_s());
+        out.pace_frequency_hz = self.pace_frequency_hz * stretch;
+        out.walking_speed_m_per_s = self.walking_speed_m_per_s * stretch;
+        Ok(out)
     }
 
     /// Entry time: the first heel strike [s].
@@ -158,6 +278,17 @@ impl Walker {
                         "footfalls must be later than the previous one ({})",
                         w[0].time_s
                     ),
+                ));
+            }
+        }
+        for (i, f) in self.footfalls.iter().enumerate() {
+            if let Some(v) = f.heel_strike_velocity_m_per_s
+                && !v.is_finite()
+            {
+                return Err(invalid(
+                    &key(&format!("footfalls[{i}].heel_strike_velocity_m_per_s")),
+                    v,
+                    "must be a finite number",
                 ));
             }
         }
