@@ -14,7 +14,7 @@
 //! assert!((metrics::rms(&x) - 0.5f64.sqrt()).abs() < 1e-12);
 //! ```
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 pub mod align;
 pub mod error;
@@ -79,7 +79,7 @@ pub const EN1990_VERTICAL_LIMIT_M_S2: f64 = 0.7;
 /// Comfort class of a vertical acceleration by the Sétra footbridge guide (2006, Table 2):
 /// maximum < 0.5, mean 0.5–1.0, minimum 1.0–2.5, unacceptable > 2.5 m/s². A value on a
 /// boundary takes the lower comfort (0.5 is "mean", 1.0 "minimum"); 2.5 is still "minimum".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ComfortClass {
     /// CL1, maximum comfort: below 0.5 m/s².

@@ -269,3 +269,125 @@ where
     area.present().map_err(|e| anyhow!("{e:?}"))?;
     Ok(())
 }
+
+/// One curve of a sweep plot: (x, mean, standard deviation) points.
+pub struct Band {
+    /// Panel (one per subject).
+    pub panel: String,
+    /// Legend label (the model).
+    pub label: String,
+    /// Points in order of x.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// Means against F_p/F_1 with ± one standard deviation as error bars, one panel per subject,
+/// as Figs. 12–13.
+pub fn sweep(path: &Path, title: &str, y_label: &str, bands: &[Band]) -> Result<()> {
+    register_font();
+    let mut panels: Vec<&str> = Vec::new();
+    for b in bands {
+        if !panels.contains(&b.panel.as_str()) {
+            panels.push(&b.panel);
+        }
+    }
+    let width = 60 + 480 * panels.len().max(1) as u32;
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    match ext {
+        "svg" => draw_sweep(
+            SVGBackend::new(path, (width, 560)).into_drawing_area(),
+            title,
+            y_label,
+            &panels,
+            bands,
+        ),
+        "png" => draw_sweep(
+            BitMapBackend::new(path, (width, 560)).into_drawing_area(),
+            title,
+            y_label,
+            &panels,
+            bands,
+        ),
+        _ => Err(anyhow!("`{}`: plots are .svg or .png", path.display())),
+    }
+}
+
+fn draw_sweep<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    y_label: &str,
+    panels: &[&str],
+    bands: &[Band],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    let area = area
+        .titled(title, ("sans-serif", 24))
+        .map_err(|e| anyhow!("{e:?}"))?;
+    let points = || bands.iter().flat_map(|b| b.points.iter());
+    let x0 = points().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let x1 = points().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let top = points().map(|p| p.1 + p.2).fold(0.0f64, f64::max);
+    let (x0, x1) = if x1 > x0 {
+        (x0, x1)
+    } else {
+        (x0 - 0.05, x0 + 0.05)
+    };
+    let pad = 0.02 * (x1 - x0);
+    // The models in order of first appearance: the same colour in every panel.
+    let mut labels: Vec<&str> = Vec::new();
+    for b in bands {
+        if !labels.contains(&b.label.as_str()) {
+            labels.push(&b.label);
+        }
+    }
+    for (panel, cell) in panels
+        .iter()
+        .zip(area.split_evenly((1, panels.len().max(1))))
+    {
+        let mut chart = ChartBuilder::on(&cell)
+            .caption(*panel, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(65)
+            .build_cartesian_2d(x0 - pad..x1 + pad, 0.0..(1.1 * top).max(1e-12))
+            .map_err(|e| anyhow!("{e:?}"))?;
+        chart
+            .configure_mesh()
+            .x_desc("F_p / F_1 [-]")
+            .y_desc(y_label)
+            .label_style(("sans-serif", 15))
+            .draw()
+            .map_err(|e| anyhow!("{e:?}"))?;
+        for b in bands.iter().filter(|b| b.panel == *panel) {
+            let i = labels.iter().position(|l| *l == b.label).unwrap_or(0);
+            let colour = COLOURS[i % COLOURS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    b.points.iter().map(|p| (p.0, p.1)),
+                    colour.stroke_width(2),
+                ))
+                .map_err(|e| anyhow!("{e:?}"))?
+                .label(b.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            chart
+                .draw_series(b.points.iter().filter(|p| p.2 > 0.0).map(|p| {
+                    ErrorBar::new_vertical(p.0, p.1 - p.2, p.1, p.1 + p.2, colour.filled(), 6)
+                }))
+                .map_err(|e| anyhow!("{e:?}"))?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(|e| anyhow!("{e:?}"))?;
+    }
+    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    Ok(())
+}

@@ -2,10 +2,10 @@
 
 use metrics::{ComfortClass, EN1990_VERTICAL_LIMIT_M_S2};
 use pbi_core::{Channel, Response};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Summary of the response-point acceleration of one model run.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct RunSummary {
     /// Model name: pbi, mf or mo.
     pub model: String,

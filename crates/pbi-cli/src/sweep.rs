@@ -1,29 +1,33 @@
-//! Sweeps over pace frequency: every (subject, pace) walk run through every model, in parallel
-//! with rayon. Each walk is independent and the rows are collected in job order, so the output
-//! is the same, bit for bit, whatever the number of threads.
+//! Sweeps over pace frequency: every (subject, pace, repetition) walk run through every model,
+//! in parallel with rayon. Each walk is independent, its scatter drawn from its own seeded
+//! generator, and the rows are collected in job order, so the output is the same, bit for bit,
+//! whatever the number of threads; a sweep split into shards and merged gives the same bytes.
 
 use crate::scenario::Scenario;
 use crate::summary::RunSummary;
-use anyhow::{Result, anyhow};
+use anyhow::{Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
-use pbi_core::{Channel, Placement, Walker};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use metrics::ComfortClass;
+use pbi_core::{Channel, Placement, Variability, Walker};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 /// One row of a sweep: one model on one walk.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SweepRow {
     /// Subject name.
     pub subject: String,
-    /// Model.
-    pub model: String,
-    /// Pace frequency F_p [Hz].
+    /// Pace frequency F_p [Hz] (nominal; a repetition's realised mean pace scatters about it).
     pub pace_frequency_hz: f64,
     /// F_p / F_1 [-].
     pub frequency_ratio: f64,
-    /// Repetition index (0: the nominal walk).
+    /// Repetition index (0 for the nominal walk when there is one repetition).
     pub repetition: usize,
-    /// The run's summary values.
+    /// The run's summary values (with the model name).
     #[serde(flatten)]
     pub summary: RunSummary,
     /// NRMSE of this model's response-point acceleration against PBI's for the same walk, over
@@ -32,6 +36,7 @@ pub struct SweepRow {
 }
 
 /// What a sweep runs.
+#[derive(Clone)]
 pub struct SweepPlan {
     /// Bridge, options and baseline settings (its walkers are not used).
     pub scenario: Scenario,
@@ -43,14 +48,228 @@ pub struct SweepPlan {
     pub models: Vec<&'static str>,
     /// Step length [m].
     pub step_length_m: f64,
+    /// Repetitions per (subject, pace): 1 runs the nominal walk; N > 1 runs N walks with the
+    /// walker's own scatter.
+    pub repetitions: usize,
+    /// Seed of the scatter.
+    pub seed: u64,
+    /// The scatter of the repetitions.
+    pub variability: Variability,
 }
 
-/// Runs the sweep on the current rayon pool.
-pub fn run(plan: &SweepPlan) -> Result<Vec<SweepRow>> {
+/// One walk of a sweep: indices into the plan's subjects and paces, and the repetition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Job {
+    /// Subject index.
+    pub subject: usize,
+    /// Pace index.
+    pub pace: usize,
+    /// Repetition.
+    pub repetition: usize,
+}
+
+/// Part K (1-based) of N of a sweep's jobs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K, from 1.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `K/N` with 1 ≤ K ≤ N.
+    pub fn parse(text: &str) -> Result<Shard> {
+        let bad = || anyhow!("`--shard` = \"{text}\": give K/N with 1 ≤ K ≤ N, e.g. 3/8");
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The contiguous block of `total` jobs this shard runs: shards in order concatenate to
+    /// all jobs in order.
+    pub fn range(&self, total: usize) -> std::ops::Range<usize> {
+        let part = |k: usize| k * total / self.count;
+        part(self.index - 1)..part(self.index)
+    }
+}
+
+/// What a shard writes beside its rows, for `pbi merge`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ShardInfo {
+    /// This shard.
+    pub shard: Shard,
+    /// Fingerprint of the plan (all shards of one sweep share it).
+    pub plan: String,
+    /// Jobs of the whole sweep.
+    pub jobs: usize,
+}
+
+impl SweepPlan {
+    /// All jobs in order: subject, then pace, then repetition.
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut jobs = Vec::new();
+        for subject in 0..self.subjects.len() {
+            for pace in 0..self.paces_hz.len() {
+                for repetition in 0..self.repetitions {
+                    jobs.push(Job {
+                        subject,
+                        pace,
+                        repetition,
+                    });
+                }
+            }
+        }
+        jobs
+    }
+
+    /// A fingerprint of everything that decides the rows (FNV-1a of a canonical description;
+    /// the bridge by its frequencies, the options by their debug form).
+    pub fn fingerprint(&self) -> String {
+        let description = format!(
+            "{:?}|{:?}|{:?}|{}|{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            self.subjects,
+            self.paces_hz
+                .iter()
+                .map(|p| p.to_bits())
+                .collect::<Vec<_>>(),
+            self.models,
+            self.step_length_m.to_bits(),
+            self.repetitions,
+            self.seed,
+            self.variability,
+            self.scenario.bridge.modes.frequencies_hz(),
+            self.scenario.options,
+            self.scenario.mf,
+            self.scenario.mo,
+        );
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in description.bytes() {
+            hash ^= u64::from(b);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{hash:016x}")
+    }
+
+    /// The walk of a job: the nominal crossing, or with the walker's scatter drawn from a
+    /// generator seeded by (seed, subject, repetition), so the same repetition has the same
+    /// draws at every pace (common random numbers: differences between paces are not noise).
+    pub fn walker(&self, job: Job) -> Result<Walker> {
+        let (name, ped) = &self.subjects[job.subject];
+        let pace = self.paces_hz[job.pace];
+        let gait = Gait {
+            pace_frequency_hz: pace,
+            step_length_m: self.step_length_m,
+        };
+        let context = |e: &dyn std::fmt::Display| anyhow!("subject {name}, F_p = {pace} Hz: {e}");
+        let walker = Walker::crossing(
+            &self.scenario.bridge,
+            *ped,
+            gait,
+            &Placement::Nodes,
+            0.0,
+            HeelStrikeRule::Set,
+        )
+        .map_err(|e| context(&e))?;
+        if self.repetitions == 1 {
+            return Ok(walker);
+        }
+        let seed =
+            splitmix(splitmix(self.seed ^ splitmix(job.subject as u64)) ^ job.repetition as u64);
+        walker
+            .with_variability(&self.variability, &mut ChaCha8Rng::seed_from_u64(seed))
+            .map_err(|e| context(&e))
+    }
+}
+
+/// A sweep file (TOML); every key optional, the command line's flags override it.
+///
+/// ```toml
+/// scenario = "my-bridge.toml"   # relative to this file; default: the paper's beam
+/// ratios = "0.7:1.1:81"         # F_p/F_1 grid, FROM:TO:COUNT
+/// metronome = true              # also 1.7, 1.8, …, 2.2 Hz
+/// subjects = ["SA", "SB", "SC"]
+/// models = ["pbi", "mf", "mo"]
+/// repetitions = 10
+/// seed = 1
+/// [variability]
+/// step_time_cv = 0.02
+/// heel_strike_velocity_cv = 0.05
+/// ```
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Scenario file, relative to the sweep file.
+    pub scenario: Option<std::path::PathBuf>,
+    /// F_p/F_1 grid.
+    pub ratios: Option<String>,
+    /// Add the metronome paces.
+    pub metronome: Option<bool>,
+    /// Subject presets.
+    pub subjects: Option<Vec<String>>,
+    /// Models.
+    pub models: Option<Vec<String>>,
+    /// Walks per subject and pace.
+    pub repetitions: Option<usize>,
+    /// Seed of the scatter.
+    pub seed: Option<u64>,
+    /// The scatter.
+    pub variability: Option<Variability>,
+    /// Directory of the file (for relative paths).
+    #[serde(skip)]
+    pub dir: std::path::PathBuf,
+}
+
+impl SweepFile {
+    /// Reads a sweep file; errors name the file and the key.
+    pub fn load(path: &Path) -> Result<SweepFile> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| anyhow!("cannot read sweep file `{}`: {e}", path.display()))?;
+        let mut file: SweepFile =
+            toml::from_str(&text).map_err(|e| anyhow!("sweep file `{}`: {e}", path.display()))?;
+        file.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Ok(file)
+    }
+
+    /// The scenario's path, resolved against the file's directory.
+    pub fn scenario_path(&self) -> Option<std::path::PathBuf> {
+        self.scenario.as_ref().map(|p| self.dir.join(p))
+    }
+}
+
+/// SplitMix64's finaliser: a seed mixer (independent seeds from consecutive integers).
+fn splitmix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
+}
+
+/// A progress bar on stderr when it is a terminal and not `quiet`; hidden otherwise.
+pub fn progress_bar(jobs: usize, quiet: bool) -> ProgressBar {
+    let target = if quiet || !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(jobs as u64), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} walks, {elapsed} elapsed, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Runs these jobs of the plan on the current rayon pool, advancing `progress` per walk.
+pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &ProgressBar) -> Result<Vec<SweepRow>> {
     let f1 = plan.scenario.bridge.modes.frequencies_hz()[0];
-    let jobs: Vec<(usize, f64)> = (0..plan.subjects.len())
-        .flat_map(|s| plan.paces_hz.iter().map(move |&p| (s, p)))
-        .collect();
     let mut options = plan.scenario.options.clone();
     options.channels = Some(vec![Channel::ResponseAccel]);
     let scenario = Scenario {
@@ -59,22 +278,9 @@ pub fn run(plan: &SweepPlan) -> Result<Vec<SweepRow>> {
     };
     let rows: Vec<Result<Vec<SweepRow>>> = jobs
         .par_iter()
-        .map(|&(s, pace)| {
-            let (name, ped) = &plan.subjects[s];
-            let gait = Gait {
-                pace_frequency_hz: pace,
-                step_length_m: plan.step_length_m,
-            };
-            let walker = Walker::crossing(
-                &scenario.bridge,
-                *ped,
-                gait,
-                &Placement::Nodes,
-                0.0,
-                HeelStrikeRule::Set,
-            )
-            .map_err(|e| anyhow!("subject {name}, F_p = {pace} Hz: {e}"))?;
-            let walkers = [walker];
+        .map(|&job| {
+            let walkers = [plan.walker(job)?];
+            let (name, pace) = (&plan.subjects[job.subject].0, plan.paces_hz[job.pace]);
             let mut out = Vec::new();
             let mut pbi: Option<Vec<f64>> = None;
             for model in &plan.models {
@@ -95,10 +301,9 @@ pub fn run(plan: &SweepPlan) -> Result<Vec<SweepRow>> {
                 };
                 out.push(SweepRow {
                     subject: name.clone(),
-                    model: model.to_string(),
                     pace_frequency_hz: pace,
                     frequency_ratio: pace / f1,
-                    repetition: 0,
+                    repetition: job.repetition,
                     summary: RunSummary::of(model, &r),
                     nrmse_vs_pbi_percent: nrmse,
                 });
@@ -106,6 +311,7 @@ pub fn run(plan: &SweepPlan) -> Result<Vec<SweepRow>> {
                     pbi = Some(a);
                 }
             }
+            progress.inc(1);
             Ok(out)
         })
         .collect();
@@ -127,7 +333,7 @@ pub fn to_csv(rows: &[SweepRow]) -> String {
         s.push_str(&format!(
             "{},{},{:.6},{:.6},{},{:.9e},{:.9e},{:.9e},{:.9e},{},{}\n",
             r.subject,
-            r.model,
+            m.model,
             r.pace_frequency_hz,
             r.frequency_ratio,
             r.repetition,
@@ -135,16 +341,233 @@ pub fn to_csv(rows: &[SweepRow]) -> String {
             m.rms_accel_m_s2,
             m.rms_crossing_accel_m_s2,
             m.max_rms_1s_m_s2,
-            serde_json::to_value(m.comfort_class)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default(),
+            class_name(m.comfort_class),
             r.nrmse_vs_pbi_percent
                 .map(|v| format!("{v:.6}"))
                 .unwrap_or_default(),
         ));
     }
     s
+}
+
+fn class_name(c: ComfortClass) -> String {
+    serde_json::to_value(c)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// Mean and sample standard deviation of one quantity over the repetitions.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Spread {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (n − 1); 0 for a single value.
+    pub std: f64,
+}
+
+impl Spread {
+    fn of(values: &[f64]) -> Spread {
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let std = if values.len() > 1 {
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        Spread { mean, std }
+    }
+}
+
+/// The repetitions of one (subject, model, pace) summarised.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SummaryRow {
+    /// Subject name.
+    pub subject: String,
+    /// Model.
+    pub model: String,
+    /// Pace frequency F_p [Hz].
+    pub pace_frequency_hz: f64,
+    /// F_p / F_1 [-].
+    pub frequency_ratio: f64,
+    /// Number of repetitions.
+    pub repetitions: usize,
+    /// Peak acceleration [m/s²].
+    pub peak_accel_m_s2: Spread,
+    /// RMS acceleration [m/s²].
+    pub rms_accel_m_s2: Spread,
+    /// RMS while crossing [m/s²].
+    pub rms_crossing_accel_m_s2: Spread,
+    /// Largest 1 s running RMS [m/s²].
+    pub max_rms_1s_m_s2: Spread,
+    /// Comfort class of the mean peak.
+    pub comfort_class: ComfortClass,
+    /// NRMSE against PBI [%] (none for PBI).
+    pub nrmse_vs_pbi_percent: Option<Spread>,
+}
+
+/// Summaries per (subject, model, pace), in the order of first appearance in `rows`.
+pub fn summarise(rows: &[SweepRow]) -> Vec<SummaryRow> {
+    let mut groups: Vec<(usize, Vec<&SweepRow>)> = Vec::new();
+    let key = |r: &SweepRow| {
+        (
+            r.subject.clone(),
+            r.summary.model.clone(),
+            r.pace_frequency_hz.to_bits(),
+        )
+    };
+    let mut index = std::collections::HashMap::new();
+    for r in rows {
+        let i = *index.entry(key(r)).or_insert_with(|| {
+            groups.push((groups.len(), Vec::new()));
+            groups.len() - 1
+        });
+        groups[i].1.push(r);
+    }
+    groups
+        .into_iter()
+        .map(|(_, g)| {
+            let spread = |f: &dyn Fn(&SweepRow) -> f64| {
+                Spread::of(&g.iter().map(|r| f(r)).collect::<Vec<_>>())
+            };
+            let nrmse: Vec<f64> = g.iter().filter_map(|r| r.nrmse_vs_pbi_percent).collect();
+            let peak = spread(&|r| r.summary.peak_accel_m_s2);
+            SummaryRow {
+                subject: g[0].subject.clone(),
+                model: g[0].summary.model.clone(),
+                pace_frequency_hz: g[0].pace_frequency_hz,
+                frequency_ratio: g[0].frequency_ratio,
+                repetitions: g.len(),
+                rms_accel_m_s2: spread(&|r| r.summary.rms_accel_m_s2),
+                rms_crossing_accel_m_s2: spread(&|r| r.summary.rms_crossing_accel_m_s2),
+                max_rms_1s_m_s2: spread(&|r| r.summary.max_rms_1s_m_s2),
+                comfort_class: ComfortClass::of_vertical(peak.mean),
+                peak_accel_m_s2: peak,
+                nrmse_vs_pbi_percent: (nrmse.len() == g.len()).then(|| Spread::of(&nrmse)),
+            }
+        })
+        .collect()
+}
+
+/// The summaries as CSV.
+pub fn summary_csv(rows: &[SummaryRow]) -> String {
+    let mut s = String::from(
+        "subject,model,pace_frequency_hz,frequency_ratio,repetitions,peak_mean_m_s2,peak_std_m_s2,\
+         rms_mean_m_s2,rms_std_m_s2,rms_crossing_mean_m_s2,rms_crossing_std_m_s2,\
+         max_rms_1s_mean_m_s2,max_rms_1s_std_m_s2,comfort_class,nrmse_vs_pbi_mean_percent,\
+         nrmse_vs_pbi_std_percent\n",
+    );
+    for r in rows {
+        let (nm, ns) = r
+            .nrmse_vs_pbi_percent
+            .map_or((String::new(), String::new()), |n| {
+                (format!("{:.6}", n.mean), format!("{:.6}", n.std))
+            });
+        s.push_str(&format!(
+            "{},{},{:.6},{:.6},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{}\n",
+            r.subject,
+            r.model,
+            r.pace_frequency_hz,
+            r.frequency_ratio,
+            r.repetitions,
+            r.peak_accel_m_s2.mean,
+            r.peak_accel_m_s2.std,
+            r.rms_accel_m_s2.mean,
+            r.rms_accel_m_s2.std,
+            r.rms_crossing_accel_m_s2.mean,
+            r.rms_crossing_accel_m_s2.std,
+            r.max_rms_1s_m_s2.mean,
+            r.max_rms_1s_m_s2.std,
+            class_name(r.comfort_class),
+            nm,
+            ns,
+        ));
+    }
+    s
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| anyhow!("cannot write `{}`: {e}", path.display()))
+}
+
+/// Writes a whole sweep's files into `dir`: `sweep.csv`, `sweep.json` (the rows),
+/// `summary.csv` and `summary.json` (mean ± standard deviation per subject, model and pace).
+pub fn write_sweep(dir: &Path, rows: &[SweepRow]) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+    write(&dir.join("sweep.csv"), &to_csv(rows))?;
+    write(
+        &dir.join("sweep.json"),
+        &serde_json::to_string_pretty(rows)?,
+    )?;
+    let summary = summarise(rows);
+    write(&dir.join("summary.csv"), &summary_csv(&summary))?;
+    write(
+        &dir.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )
+}
+
+/// Writes one shard's rows (`sweep.csv`, `sweep.json`) and `shard.json` into `dir`.
+pub fn write_shard(dir: &Path, rows: &[SweepRow], info: &ShardInfo) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+    write(&dir.join("sweep.csv"), &to_csv(rows))?;
+    write(
+        &dir.join("sweep.json"),
+        &serde_json::to_string_pretty(rows)?,
+    )?;
+    write(
+        &dir.join("shard.json"),
+        &serde_json::to_string_pretty(info)?,
+    )
+}
+
+/// Reads shard directories and joins their rows in shard order, checking that they are the N
+/// shards of one plan, each once.
+pub fn merge(dirs: &[&Path]) -> Result<Vec<SweepRow>> {
+    let mut parts: Vec<(ShardInfo, Vec<SweepRow>, &Path)> = Vec::new();
+    for &dir in dirs {
+        let read = |name: &str| {
+            let path = dir.join(name);
+            std::fs::read_to_string(&path)
+                .map_err(|e| anyhow!("cannot read `{}`: {e}", path.display()))
+                .map(|t| (t, path))
+        };
+        let (text, path) = read("shard.json")?;
+        let info: ShardInfo = serde_json::from_str(&text)
+            .map_err(|e| anyhow!("`{}` is not a shard description: {e}", path.display()))?;
+        let (text, path) = read("sweep.json")?;
+        let rows: Vec<SweepRow> = serde_json::from_str(&text)
+            .map_err(|e| anyhow!("`{}` is not a sweep's rows: {e}", path.display()))?;
+        parts.push((info, rows, dir));
+    }
+    let Some(first) = parts.first().map(|p| p.0.clone()) else {
+        bail!("`pbi merge` needs the directories of the shards");
+    };
+    for (info, _, dir) in &parts {
+        if info.plan != first.plan || info.shard.count != first.shard.count {
+            bail!(
+                "`{}` is shard {}/{} of plan {}, but `{}` is of plan {} in {} shards: not the same sweep",
+                dir.display(),
+                info.shard.index,
+                info.shard.count,
+                info.plan,
+                parts[0].2.display(),
+                first.plan,
+                first.shard.count
+            );
+        }
+    }
+    parts.sort_by_key(|p| p.0.shard.index);
+    let have: Vec<usize> = parts.iter().map(|p| p.0.shard.index).collect();
+    let want: Vec<usize> = (1..=first.shard.count).collect();
+    if have != want {
+        bail!(
+            "the shards given are {have:?} of {}: each of 1..={} is needed exactly once",
+            first.shard.count,
+            first.shard.count
+        );
+    }
+    Ok(parts.into_iter().flat_map(|p| p.1).collect())
 }
 
 /// Parses `FROM:TO:COUNT` into COUNT evenly spaced values.

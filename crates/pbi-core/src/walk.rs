@@ -78,7 +78,7 @@ impl Variability {
                 self.heel_strike_velocity_cv,
             ),
         ] {
-            if !(v >= 0.0 && v <= MAX_CV) {
+            if !(0.0..=MAX_CV).contains(&v) {
                 return Err(invalid(
                     key,
                     v,
