@@ -565,3 +565,110 @@ fn sweep_is_parallel_and_deterministic() {
     fails_with(&["sweep", "--subjects", "SZ"], &["SZ"]);
     fails_with(&["sweep", "--threads", "0"], &["--threads"]);
 }
+
+/// Repetitions with scatter: the same seed gives the same bytes on 1 and 2 threads, another
+/// seed other numbers; the summary has mean and spread per (subject, model, pace); a sweep
+/// split into shards and merged writes exactly the files of the whole run.
+#[test]
+fn sweep_repetitions_shards_and_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |s: &str| dir.path().join(s).to_str().unwrap().to_string();
+    let base = [
+        "sweep",
+        "--ratios",
+        "0.9:1.0:2",
+        "--metronome",
+        "false",
+        "--subjects",
+        "SA,SB",
+        "--models",
+        "pbi,mf",
+        "--repetitions",
+        "3",
+        "--quiet",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend_from_slice(extra);
+        let o = pbi(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let files = ["sweep.csv", "sweep.json", "summary.csv", "summary.json"];
+    let read = |sub: &str, f: &str| std::fs::read(dir.path().join(sub).join(f)).unwrap();
+    run(&["--threads", "1", "--out", &d("one")]);
+    run(&["--threads", "2", "--out", &d("two")]);
+    run(&["--threads", "2", "--seed", "9", "--out", &d("other")]);
+    for f in files {
+        assert_eq!(read("one", f), read("two", f), "{f}");
+    }
+    assert_ne!(read("one", "sweep.csv"), read("other", "sweep.csv"));
+    let rows = String::from_utf8(read("one", "sweep.csv")).unwrap();
+    assert_eq!(rows.lines().count(), 1 + 2 * 2 * 3 * 2);
+    // Scattered repetitions differ from one another.
+    let peaks: Vec<&str> = rows
+        .lines()
+        .filter(|l| l.starts_with("SA,pbi,"))
+        .map(|l| l.split(',').nth(5).unwrap())
+        .collect();
+    assert_eq!(peaks.len(), 2 * 3);
+    assert!(peaks[0] != peaks[1] && peaks[1] != peaks[2]);
+    let summary = String::from_utf8(read("one", "summary.csv")).unwrap();
+    let lines: Vec<&str> = summary.lines().collect();
+    assert_eq!(lines.len(), 1 + 2 * 2 * 2);
+    let sa_pbi: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!(&sa_pbi[..2], ["SA", "pbi"]);
+    assert_eq!(sa_pbi[4], "3");
+    let std: f64 = sa_pbi[6].parse().unwrap();
+    assert!(std > 0.0);
+    // Shards 1..3 of 3, merged in any order.
+    for k in 1..=3 {
+        run(&["--shard", &format!("{k}/3"), "--out", &d(&format!("s{k}"))]);
+    }
+    let merged = pbi(&["merge", &d("s2"), &d("s3"), &d("s1"), "--out", &d("merged")]);
+    assert!(merged.status.success(), "{}", String::from_utf8_lossy(&merged.stderr));
+    for f in files {
+        assert_eq!(read("one", f), read("merged", f), "{f}");
+    }
+    fails_with(
+        &["merge", &d("s1"), &d("s3"), "--out", &d("x")],
+        &["[1, 3] of 3", "exactly once"],
+    );
+    fails_with(&["merge", &d("one"), "--out", &d("x")], &["shard.json"]);
+    fails_with(&["sweep", "--shard", "0/2", "--out", &d("x")], &["--shard", "K/N"]);
+    fails_with(&["sweep", "--shard", "1/2"], &["--shard", "--out"]);
+    fails_with(&["sweep", "--repetitions", "0"], &["repetitions"]);
+    fails_with(
+        &["sweep", "--step-time-cv", "0.5", "--repetitions", "2"],
+        &["step_time_cv", "0.5", "[0, 0.25]"],
+    );
+}
+
+/// A sweep file sets the campaign; flags override it; unknown keys are named.
+#[test]
+fn sweep_file_and_its_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("campaign.toml");
+    std::fs::write(
+        &file,
+        "ratios = \"0.95:0.95:1\"\nmetronome = false\nsubjects = [\"SC\"]\nmodels = [\"pbi\"]\n",
+    )
+    .unwrap();
+    let o = pbi(&["sweep", file.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(text.lines().count(), 2);
+    assert!(text.lines().nth(1).unwrap().starts_with("SC,pbi,"));
+    let o = pbi(&["sweep", file.to_str().unwrap(), "--subjects", "SA", "--quiet"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.lines().nth(1).unwrap().starts_with("SA,pbi,"), "{text}");
+    std::fs::write(&file, "ratio = \"0.9:1.0:3\"\n").unwrap();
+    fails_with(
+        &["sweep", file.to_str().unwrap()],
+        &["campaign.toml", "ratio"],
+    );
+    std::fs::write(&file, "[variability]\nstep_time_cv = -0.1\n").unwrap();
+    fails_with(
+        &["sweep", file.to_str().unwrap(), "--repetitions", "2"],
+        &["step_time_cv", "-0.1"],
+    );
+}
