@@ -625,7 +625,11 @@ fn sweep_repetitions_shards_and_merge() {
         run(&["--shard", &format!("{k}/3"), "--out", &d(&format!("s{k}"))]);
     }
     let merged = pbi(&["merge", &d("s2"), &d("s3"), &d("s1"), "--out", &d("merged")]);
-    assert!(merged.status.success(), "{}", String::from_utf8_lossy(&merged.stderr));
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
     for f in files {
         assert_eq!(read("one", f), read("merged", f), "{f}");
     }
@@ -634,7 +638,10 @@ fn sweep_repetitions_shards_and_merge() {
         &["[1, 3] of 3", "exactly once"],
     );
     fails_with(&["merge", &d("one"), "--out", &d("x")], &["shard.json"]);
-    fails_with(&["sweep", "--shard", "0/2", "--out", &d("x")], &["--shard", "K/N"]);
+    fails_with(
+        &["sweep", "--shard", "0/2", "--out", &d("x")],
+        &["--shard", "K/N"],
+    );
     fails_with(&["sweep", "--shard", "1/2"], &["--shard", "--out"]);
     fails_with(&["sweep", "--repetitions", "0"], &["repetitions"]);
     fails_with(
@@ -646,6 +653,9 @@ fn sweep_repetitions_shards_and_merge() {
 /// A sweep file sets the campaign; flags override it; unknown keys are named.
 #[test]
 fn sweep_file_and_its_errors() {
+    let campaign =
+        pbi_cli::sweep::SweepFile::load(&workspace().join("docs/campaign.toml")).unwrap();
+    assert_eq!(campaign.repetitions, Some(20));
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("campaign.toml");
     std::fs::write(
@@ -658,9 +668,18 @@ fn sweep_file_and_its_errors() {
     let text = String::from_utf8(o.stdout).unwrap();
     assert_eq!(text.lines().count(), 2);
     assert!(text.lines().nth(1).unwrap().starts_with("SC,pbi,"));
-    let o = pbi(&["sweep", file.to_str().unwrap(), "--subjects", "SA", "--quiet"]);
+    let o = pbi(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--subjects",
+        "SA",
+        "--quiet",
+    ]);
     let text = String::from_utf8(o.stdout).unwrap();
-    assert!(text.lines().nth(1).unwrap().starts_with("SA,pbi,"), "{text}");
+    assert!(
+        text.lines().nth(1).unwrap().starts_with("SA,pbi,"),
+        "{text}"
+    );
     std::fs::write(&file, "ratio = \"0.9:1.0:3\"\n").unwrap();
     fails_with(
         &["sweep", file.to_str().unwrap()],
