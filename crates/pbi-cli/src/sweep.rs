@@ -490,15 +490,20 @@ fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| anyhow!("cannot write `{}`: {e}", path.display()))
 }
 
-/// Writes a whole sweep's files into `dir`: `sweep.csv`, `sweep.json` (the rows),
-/// `summary.csv` and `summary.json` (mean ± standard deviation per subject, model and pace).
-pub fn write_sweep(dir: &Path, rows: &[SweepRow]) -> Result<()> {
+/// Creates `dir` and writes the rows as `sweep.csv` and `sweep.json`.
+fn write_rows(dir: &Path, rows: &[SweepRow]) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
     write(&dir.join("sweep.csv"), &to_csv(rows))?;
     write(
         &dir.join("sweep.json"),
         &serde_json::to_string_pretty(rows)?,
-    )?;
+    )
+}
+
+/// Writes a whole sweep's files into `dir`: `sweep.csv`, `sweep.json` (the rows),
+/// `summary.csv` and `summary.json` (mean ± standard deviation per subject, model and pace).
+pub fn write_sweep(dir: &Path, rows: &[SweepRow]) -> Result<()> {
+    write_rows(dir, rows)?;
     let summary = summarise(rows);
     write(&dir.join("summary.csv"), &summary_csv(&summary))?;
     write(
@@ -509,12 +514,7 @@ pub fn write_sweep(dir: &Path, rows: &[SweepRow]) -> Result<()> {
 
 /// Writes one shard's rows (`sweep.csv`, `sweep.json`) and `shard.json` into `dir`.
 pub fn write_shard(dir: &Path, rows: &[SweepRow], info: &ShardInfo) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
-    write(&dir.join("sweep.csv"), &to_csv(rows))?;
-    write(
-        &dir.join("sweep.json"),
-        &serde_json::to_string_pretty(rows)?,
-    )?;
+    write_rows(dir, rows)?;
     write(
         &dir.join("shard.json"),
         &serde_json::to_string_pretty(info)?,
