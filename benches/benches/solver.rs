@@ -3,6 +3,8 @@
 use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pbi_benches::{default_walker, fixed_step_walker, paper_beam};
+use pbi_core::exact::Modal;
+use pbi_core::secular::{self, WalkerCoupling};
 use pbi_core::{Channel, Integrator, Simulate, Solver, SolverOptions};
 use std::hint::black_box;
 
@@ -127,5 +129,43 @@ fn baselines(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, crossing, scaling, baselines);
+/// The eigen-decomposition of one configuration (subject SA at 0.4 of the span of the 20-DOF
+/// beam): by the secular equation and by the general eigen-solver.
+fn decomposition(c: &mut Criterion) {
+    let bridge = paper_beam(21);
+    let walkers = [default_walker(&bridge)];
+    let solver = Solver::new(&bridge, only_accel()).unwrap();
+    let system = solver
+        .system(&walkers, &[(0, 0.4 * bridge.beam.deck_length_m())])
+        .unwrap();
+    let ops = solver.operators();
+    let damping = ops.diagonal_damping.clone().unwrap();
+    let p = &walkers[0].pedestrian;
+    let coupling = WalkerCoupling {
+        psi: system.contacts[0].psi.as_slice(),
+        mass_kg: p.mass_kg,
+        damping_n_s_per_m: p.damping_n_s_per_m,
+        stiffness_n_per_m: p.stiffness_n_per_m,
+    };
+    let mut g = c.benchmark_group("decomposition_20_dofs");
+    g.bench_function("secular", |b| {
+        b.iter(|| {
+            black_box(
+                secular::decompose(
+                    ops.omega.as_slice(),
+                    &damping,
+                    Some(black_box(coupling)),
+                    &system.state_scale,
+                )
+                .unwrap(),
+            )
+        })
+    });
+    g.bench_function("general", |b| {
+        b.iter(|| black_box(Modal::new(black_box(&system.a), &system.state_scale).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, crossing, scaling, baselines, decomposition);
 criterion_main!(benches);

@@ -26,9 +26,9 @@ pub struct Modal {
     /// 2 for a pair, 1 for a real eigenvalue.
     pub weight: Vec<f64>,
     /// Right eigenvectors of the kept eigenvalues, column j at `v[j·N..(j+1)·N]`.
-    v: Vec<C64>,
+    v: Split,
     /// Rows of V⁻¹ for the kept eigenvalues, row j at `w[j·N..(j+1)·N]`.
-    w: Vec<C64>,
+    w: Split,
     /// Size N of the state.
     size: usize,
     /// Largest of ‖AV − VΛ‖/‖A‖ and ‖V V⁻¹ − I‖ (max norms).
@@ -77,8 +77,8 @@ impl Modal {
         let mut modal = Modal {
             lambda: Vec::with_capacity(kept.len()),
             weight: Vec::with_capacity(kept.len()),
-            v: Vec::with_capacity(kept.len() * n),
-            w: Vec::with_capacity(kept.len() * n),
+            v: Split::with_capacity(kept.len() * n),
+            w: Split::with_capacity(kept.len() * n),
             size: n,
             residual,
         };
@@ -102,8 +102,8 @@ impl Modal {
         Modal {
             lambda: Vec::with_capacity(kept),
             weight: Vec::with_capacity(kept),
-            v: Vec::with_capacity(kept * size),
-            w: Vec::with_capacity(kept * size),
+            v: Split::with_capacity(kept * size),
+            w: Split::with_capacity(kept * size),
             size,
             residual: 0.0,
         }
@@ -113,8 +113,8 @@ impl Modal {
     pub(crate) fn push(&mut self, lambda: C64, weight: f64, v: &[C64], w: &[C64]) {
         self.lambda.push(lambda);
         self.weight.push(weight);
-        self.v.extend_from_slice(v);
-        self.w.extend_from_slice(w);
+        self.v.extend(v.iter().copied());
+        self.w.extend(w.iter().copied());
     }
 
     /// Checks that `V V⁻¹ x = x` for a fixed pseudo-random state `x` of unit scaled size (a
@@ -153,19 +153,27 @@ impl Modal {
 
     /// Modal coordinates `q = V⁻¹ x̃` of the kept eigenvalues.
     pub fn to_modal(&self, x: &DVector<f64>) -> Vec<C64> {
+        let x = x.as_slice();
         self.w
+            .re
             .chunks_exact(self.size)
-            .map(|row| row.iter().zip(x.iter()).map(|(w, x)| w * x).sum())
+            .zip(self.w.im.chunks_exact(self.size))
+            .map(|(re, im)| C64::new(dot(re, x), dot(im, x)))
             .collect()
     }
 
     /// The state `x̃ = Σ weightⱼ Re(vⱼ qⱼ)`.
     pub fn from_modal(&self, q: &[C64]) -> DVector<f64> {
         let mut x = DVector::zeros(self.size);
-        for (j, col) in self.v.chunks_exact(self.size).enumerate() {
+        let columns = self
+            .v
+            .re
+            .chunks_exact(self.size)
+            .zip(self.v.im.chunks_exact(self.size));
+        for (j, (re, im)) in columns.enumerate() {
             let qj = q[j] * self.weight[j];
-            for (xi, v) in x.iter_mut().zip(col) {
-                *xi += (v * qj).re;
+            for ((xi, vr), vi) in x.iter_mut().zip(re).zip(im) {
+                *xi += vr * qj.re - vi * qj.im;
             }
         }
         x
@@ -180,12 +188,59 @@ impl Modal {
 
     /// The modal weights `g = weight ⊙ (c V)` of an output row `c`.
     pub fn output_weights(&self, c: &DVector<f64>) -> Vec<C64> {
+        let c = c.as_slice();
         self.v
+            .re
             .chunks_exact(self.size)
+            .zip(self.v.im.chunks_exact(self.size))
             .zip(&self.weight)
-            .map(|(col, w)| col.iter().zip(c.iter()).map(|(v, c)| v * *c).sum::<C64>() * *w)
+            .map(|((re, im), w)| C64::new(dot(re, c), dot(im, c)) * *w)
             .collect()
     }
+}
+
+/// Complex vectors stored as their real and imaginary parts apart, so that products with real
+/// vectors run in SIMD lanes.
+#[derive(Debug, Clone, Default)]
+struct Split {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Split {
+    fn with_capacity(n: usize) -> Split {
+        Split {
+            re: Vec::with_capacity(n),
+            im: Vec::with_capacity(n),
+        }
+    }
+}
+
+impl Extend<C64> for Split {
+    fn extend<I: IntoIterator<Item = C64>>(&mut self, iter: I) {
+        for z in iter {
+            self.re.push(z.re);
+            self.im.push(z.im);
+        }
+    }
+}
+
+/// `a · b` with four partial sums (which the compiler keeps in one SIMD register).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Lanes of the sample kernel.
@@ -228,7 +283,7 @@ impl ModalChannel {
     /// No allocation once the buffers have grown; O(states) per sample. Uses AVX2/FMA where
     /// the processor has them (detected at run time).
     pub fn run(&mut self, offset: f64, out: &mut [f64]) {
-        self.acc.clear();
+        // Every element is written by the first group of lanes before it is read.
         self.acc.resize(out.len(), [0.0; LANES]);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
@@ -263,8 +318,7 @@ const FLUSH: f64 = 1e-280;
 /// Samples per block between flushes.
 const BLOCK: usize = 512;
 
-/// Sample loop innermost with two lanes in flight (their z in registers), so that the
-/// multiplication chain of one lane hides the latency of the other's.
+/// The sample loop, block by block, flushing vanishing values to zero between blocks.
 #[inline(always)]
 fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
     for block in acc.chunks_mut(BLOCK) {
@@ -280,48 +334,60 @@ fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
     }
 }
 
+/// Lanes in flight in the sample loop: the multiplication chains of up to this many lanes are
+/// interleaved, so that their latency is hidden and the loop is bound by throughput.
+const GROUP: usize = 6;
+
+/// The sample loop over groups of up to [`GROUP`] lanes.
 #[inline(always)]
 fn run_block(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
-    let mut pairs = lanes.chunks_exact_mut(2);
-    for pair in &mut pairs {
-        let (a, b) = pair.split_at_mut(1);
-        let (a, b) = (&mut a[0], &mut b[0]);
-        let (mut ar, mut ai, mut br, mut bi) = (a.zr, a.zi, b.zr, b.zi);
-        let (amr, ami, bmr, bmi) = (a.mr, a.mi, b.mr, b.mi);
-        for s in acc.iter_mut() {
-            for l in 0..LANES {
-                s[l] += ar[l] + br[l];
-                let (r, i) = (
-                    ar[l] * amr[l] - ai[l] * ami[l],
-                    ar[l] * ami[l] + ai[l] * amr[l],
-                );
-                ar[l] = r;
-                ai[l] = i;
-                let (r, i) = (
-                    br[l] * bmr[l] - bi[l] * bmi[l],
-                    br[l] * bmi[l] + bi[l] * bmr[l],
-                );
-                br[l] = r;
-                bi[l] = i;
-            }
-        }
-        (a.zr, a.zi, b.zr, b.zi) = (ar, ai, br, bi);
+    if lanes.is_empty() {
+        acc.fill([0.0; LANES]);
     }
-    for lane in pairs.into_remainder() {
-        let (mut ar, mut ai) = (lane.zr, lane.zi);
-        let (amr, ami) = (lane.mr, lane.mi);
-        for s in acc.iter_mut() {
+    let mut first = true;
+    for group in lanes.chunks_mut(GROUP) {
+        match group.len() {
+            1 => run_group::<1>(group, acc, first),
+            2 => run_group::<2>(group, acc, first),
+            3 => run_group::<3>(group, acc, first),
+            4 => run_group::<4>(group, acc, first),
+            5 => run_group::<5>(group, acc, first),
+            _ => run_group::<GROUP>(group, acc, first),
+        }
+        first = false;
+    }
+}
+
+/// `acc[s] (=|+=) Σ_g z_g`, then `z_g ← z_g ⊙ μ_g`, for each sample s, with the `G` lanes'
+/// z held in registers; `first` overwrites `acc` instead of adding to it.
+#[inline(always)]
+fn run_group<const G: usize>(group: &mut [Lane], acc: &mut [[f64; LANES]], first: bool) {
+    let mut zr = [[0.0; LANES]; G];
+    let mut zi = [[0.0; LANES]; G];
+    let mut mr = [[0.0; LANES]; G];
+    let mut mi = [[0.0; LANES]; G];
+    for (g, lane) in group.iter().enumerate() {
+        (zr[g], zi[g], mr[g], mi[g]) = (lane.zr, lane.zi, lane.mr, lane.mi);
+    }
+    for s in acc.iter_mut() {
+        let mut sum = [0.0; LANES];
+        for g in 0..G {
             for l in 0..LANES {
-                s[l] += ar[l];
+                sum[l] += zr[g][l];
                 let (r, i) = (
-                    ar[l] * amr[l] - ai[l] * ami[l],
-                    ar[l] * ami[l] + ai[l] * amr[l],
+                    zr[g][l] * mr[g][l] - zi[g][l] * mi[g][l],
+                    zr[g][l] * mi[g][l] + zi[g][l] * mr[g][l],
                 );
-                ar[l] = r;
-                ai[l] = i;
+                zr[g][l] = r;
+                zi[g][l] = i;
             }
         }
-        (lane.zr, lane.zi) = (ar, ai);
+        for l in 0..LANES {
+            s[l] = if first { sum[l] } else { s[l] + sum[l] };
+        }
+    }
+    for (g, lane) in group.iter_mut().enumerate() {
+        (lane.zr, lane.zi) = (zr[g], zi[g]);
     }
 }
 

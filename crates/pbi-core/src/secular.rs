@@ -50,7 +50,9 @@ pub struct WalkerCoupling<'a> {
 const MAX_SWEEPS: usize = 60;
 
 /// A root is converged once its correction is below this share of its magnitude: the next
-/// error is then about the cube of it, far below rounding.
+/// error is then about the cube of it, far below rounding. (Looser thresholds save few
+/// evaluations: with 1e-4, 27 instead of 42 for the 21 roots of the default bridge, but a
+/// strongly coupled root's error then reaches 6e-9 of the spectral radius.)
 const CONVERGED: f64 = 1e-8;
 
 /// Largest accepted backward error of a root and reconstruction error, relative.
@@ -169,7 +171,60 @@ fn pole_sums_avx2(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
     pole_sums(problem, skip, z)
 }
 
+/// `|δⱼ|² / |δⱼ'|²` at z for every (padded) pole: the squared Newton distance to the pole's
+/// roots.
+#[inline(always)]
+fn pole_distances(problem: &Problem, z: C64, out: &mut [f64]) {
+    let (zr, zi) = (z.re, z.im);
+    let (ar, ai) = (zr * zr - zi * zi, 2.0 * zr * zi);
+    for ((o, om2), dmp) in out.iter_mut().zip(&problem.omega2).zip(&problem.damping) {
+        let (dr, di) = (ar + dmp * zr + om2, ai + dmp * zi);
+        let (er, ei) = (2.0 * zr + dmp, 2.0 * zi);
+        *o = (dr * dr + di * di) / (er * er + ei * ei);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn pole_distances_avx2(problem: &Problem, z: C64, out: &mut [f64]) {
+    pole_distances(problem, z, out)
+}
+
+/// Poles handled on the stack by [`Problem::nearest_pole`]; more use the heap.
+const STACK_POLES: usize = 64;
+
 impl Problem {
+    /// The pole nearest z by its Newton distance `|δ/δ'|` (ties and NaN to the lowest index);
+    /// `None` without poles.
+    fn nearest_pole(&self, z: C64) -> Option<usize> {
+        let mut stack = [0.0; STACK_POLES];
+        let mut heap = Vec::new();
+        let out = if self.omega2.len() <= STACK_POLES {
+            &mut stack[..self.omega2.len()]
+        } else {
+            heap.resize(self.omega2.len(), 0.0);
+            &mut heap[..]
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the features the function is compiled for were just detected.
+            unsafe { pole_distances_avx2(self, z, out) };
+        } else {
+            pole_distances(self, z, out);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        pole_distances(self, z, out);
+        let mut nearest = None;
+        let mut best = f64::INFINITY;
+        for (j, &d) in out[..self.poles].iter().enumerate() {
+            if d < best {
+                (best, nearest) = (d, Some(j));
+            }
+        }
+        nearest.or((self.poles > 0).then_some(0))
+    }
+
     fn new(omega: &[f64], damping: &[f64], walker: &WalkerCoupling) -> Problem {
         let poles = omega.len();
         let padded = poles.div_ceil(LANES) * LANES;
@@ -207,18 +262,7 @@ impl Problem {
         let g = C64::new(k, 0.0) + z * c;
         let h = z2 * g;
         let dh = z * g * 2.0 + z2 * c;
-        // The nearest pole by |δ/δ'| (the Newton distance to the pole's roots), compared as
-        // |δ|²·|δ'_best|² < |δ_best|²·|δ'|² to spare the divisions.
-        let mut nearest = None;
-        let (mut best_d, mut best_dd) = (f64::INFINITY, 1.0);
-        for j in 0..self.poles {
-            let d = (z2 + z * self.damping[j] + self.omega2[j]).norm_sqr();
-            let dd = (z * 2.0 + self.damping[j]).norm_sqr();
-            if d * best_dd < best_d * dd {
-                (best_d, best_dd) = (d, dd);
-                nearest = Some(j);
-            }
-        }
+        let nearest = self.nearest_pole(z);
         let ([s, ds, log_poles], s_abs) = self.sums(nearest.unwrap_or(usize::MAX), z);
         let f_rest = z2 + g * inv_m + h * s;
         let df_rest = z * 2.0 + C64::new(c * inv_m, 0.0) + dh * s + h * ds;
