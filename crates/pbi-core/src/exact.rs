@@ -87,12 +87,14 @@ impl Modal {
             modal
                 .weight
                 .push(if pair_up && s[j].im > tol { 2.0 } else { 1.0 });
-            modal
-                .v
-                .extend((0..n).map(|i| C64::new(u[(i, j)].re, u[(i, j)].im) / scale[i]));
-            modal
-                .w
-                .extend((0..n).map(|i| C64::new(winv[(j, i)].re, winv[(j, i)].im) * scale[i]));
+            let v: Vec<C64> = (0..n)
+                .map(|i| C64::new(u[(i, j)].re, u[(i, j)].im) / scale[i])
+                .collect();
+            let w: Vec<C64> = (0..n)
+                .map(|i| C64::new(winv[(j, i)].re, winv[(j, i)].im) * scale[i])
+                .collect();
+            modal.v.extend_from_slice(&v);
+            modal.w.extend_from_slice(&w);
         }
         Some(modal)
     }
@@ -113,8 +115,18 @@ impl Modal {
     pub(crate) fn push(&mut self, lambda: C64, weight: f64, v: &[C64], w: &[C64]) {
         self.lambda.push(lambda);
         self.weight.push(weight);
-        self.v.extend(v.iter().copied());
-        self.w.extend(w.iter().copied());
+        self.v.extend_from_slice(v);
+        self.w.extend_from_slice(w);
+    }
+
+    /// [`Modal::push`] with the vectors given as real and imaginary parts.
+    pub(crate) fn push_split(&mut self, lambda: C64, weight: f64, v: [&[f64]; 2], w: [&[f64]; 2]) {
+        self.lambda.push(lambda);
+        self.weight.push(weight);
+        self.v.re.extend_from_slice(v[0]);
+        self.v.im.extend_from_slice(v[1]);
+        self.w.re.extend_from_slice(w[0]);
+        self.w.im.extend_from_slice(w[1]);
     }
 
     /// Checks that `V V⁻¹ x = x` for a fixed pseudo-random state `x` of unit scaled size (a
@@ -216,12 +228,10 @@ impl Split {
     }
 }
 
-impl Extend<C64> for Split {
-    fn extend<I: IntoIterator<Item = C64>>(&mut self, iter: I) {
-        for z in iter {
-            self.re.push(z.re);
-            self.im.push(z.im);
-        }
+impl Split {
+    fn extend_from_slice(&mut self, z: &[C64]) {
+        self.re.extend(z.iter().map(|z| z.re));
+        self.im.extend(z.iter().map(|z| z.im));
     }
 }
 

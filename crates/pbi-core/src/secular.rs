@@ -166,10 +166,7 @@ fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn pole_sums_avx2(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
-    pole_sums(problem, skip, z)
-}
+use avx2::{pole_sums as pole_sums_avx2, repulsion as repulsion_avx2};
 
 /// `|δⱼ|² / |δⱼ'|²` at z for every (padded) pole: the squared Newton distance to the pole's
 /// roots.
@@ -409,12 +406,6 @@ fn repulsion(roots: &Roots, i: usize, z: C64) -> C64 {
     C64::new(sum(&acc[0]), sum(&acc[1]))
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn repulsion_avx2(roots: &Roots, i: usize, z: C64) -> C64 {
-    repulsion(roots, i, z)
-}
-
 fn repel(roots: &Roots, i: usize, z: C64) -> C64 {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
@@ -512,6 +503,49 @@ fn bridge_only(omega: &[f64], damping: &[f64], scale: &DVector<f64>) -> Option<M
     modal.finish_checked(scale, 0.0, TOLERANCE)
 }
 
+/// `Σ aⱼ bⱼ` with four partial sums (one SIMD register).
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; LANES];
+    for (x, y) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+        for l in 0..LANES {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// Buffers of [`with_walker`], over the padded poles, real and imaginary parts apart.
+struct Vectors {
+    eta_re: Vec<f64>,
+    eta_im: Vec<f64>,
+    v: [Vec<f64>; 2],
+    row: [Vec<f64>; 2],
+}
+
+/// `ηⱼ = gw ψⱼ / δⱼ(λ)` for every (padded) pole: the bridge part of the eigenvector of the
+/// root λ with walker displacement w (`gw = g(λ) w`); zero on the padding (ψ = 0).
+#[inline(always)]
+fn bridge_part(problem: &Problem, psi: &[f64], lambda: C64, gw: C64, out: &mut Vectors) {
+    let (lr, li) = (lambda.re, lambda.im);
+    let (ar, ai) = (lr * lr - li * li, 2.0 * lr * li);
+    let it = out.eta_re.iter_mut().zip(out.eta_im.iter_mut());
+    let data = problem.omega2.iter().zip(&problem.damping).zip(psi);
+    for ((er, ei), ((om2, dmp), p)) in it.zip(data) {
+        let (dr, di) = (ar + dmp * lr + om2, ai + dmp * li);
+        let n = 1.0 / (dr * dr + di * di);
+        let (pr, pi) = (gw.re * p, gw.im * p);
+        *er = (pr * dr + pi * di) * n;
+        *ei = (pi * dr - pr * di) * n;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn bridge_part_avx2(problem: &Problem, psi: &[f64], lambda: C64, gw: C64, out: &mut Vectors) {
+    bridge_part(problem, psi, lambda, gw, out)
+}
+
 /// Eigenvectors and left eigenvectors of the coupled roots.
 fn with_walker(
     problem: &Problem,
@@ -520,17 +554,23 @@ fn with_walker(
     scale: &DVector<f64>,
 ) -> Option<Modal> {
     let k = problem.poles;
+    let padded = problem.omega2.len();
     let size = 2 * k + 2;
     let (m, c, kp) = (
         walker.mass_kg,
         walker.damping_n_s_per_m,
         walker.stiffness_n_per_m,
     );
-    let psi = walker.psi;
+    let mut psi = walker.psi.to_vec();
+    psi.resize(padded, 0.0);
+    let zeros = vec![0.0; padded];
+    let mut buf = Vectors {
+        eta_re: zeros.clone(),
+        eta_im: zeros.clone(),
+        v: [vec![0.0; size], vec![0.0; size]],
+        row: [vec![0.0; size], vec![0.0; size]],
+    };
     let mut modal = Modal::with_capacity(size, roots.len());
-    let mut eta = vec![C64::new(0.0, 0.0); k];
-    let mut v = vec![C64::new(0.0, 0.0); size];
-    let mut row = vec![C64::new(0.0, 0.0); size];
     let mut backward = 0.0f64;
     for &(lambda, kind) in roots {
         let e = problem.evaluate(lambda);
@@ -554,44 +594,217 @@ fn with_walker(
                     };
                 let size = eta0.l1_norm().max(w.l1_norm());
                 let (eta0, w) = (eta0 / size, w / size);
-                for j in 0..k {
-                    eta[j] = if j == j0 {
-                        eta0
-                    } else {
-                        let d = z2 + lambda * problem.damping[j] + problem.omega2[j];
-                        g * w * psi[j] / d
-                    };
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    // SAFETY: the features the function is compiled for were just detected.
+                    unsafe { bridge_part_avx2(problem, &psi, lambda, g * w, &mut buf) };
+                } else {
+                    bridge_part(problem, &psi, lambda, g * w, &mut buf);
                 }
+                #[cfg(not(target_arch = "x86_64"))]
+                bridge_part(problem, &psi, lambda, g * w, &mut buf);
+                (buf.eta_re[j0], buf.eta_im[j0]) = (eta0.re, eta0.im);
                 w
             }
             None => C64::new(1.0, 0.0),
         };
+        let (er, ei) = (&buf.eta_re, &buf.eta_im);
         // Symmetric coordinates: u = w + ψᵀη.
-        let psi_eta: C64 = eta.iter().zip(psi).map(|(e, p)| e * *p).sum();
-        let u = w + psi_eta;
-        // a = (λM + C)x, b = Mx, norm = xᵀ(2λM + C)x.
+        let u = w + C64::new(dot(er, &psi), dot(ei, &psi));
+        // a = (λM + C)x, b = Mx, norm = xᵀ(2λM + C)x, with Σ ηⱼ² (2λ + dⱼ) over the modes.
         let a_u = lambda * m * u + w * c;
         let b_u = u * m;
-        let mut norm = lambda * 2.0 * (u * u * m) + w * w * c;
-        for j in 0..k {
-            norm += eta[j] * eta[j] * (lambda * 2.0 + problem.damping[j]);
+        let mut acc = [[0.0; LANES]; 4];
+        let chunks = er.chunks_exact(LANES).zip(ei.chunks_exact(LANES));
+        for ((r, i), d) in chunks.zip(problem.damping.chunks_exact(LANES)) {
+            for l in 0..LANES {
+                let (sr, si) = (r[l] * r[l] - i[l] * i[l], 2.0 * r[l] * i[l]);
+                acc[0][l] += sr;
+                acc[1][l] += si;
+                acc[2][l] += sr * d[l];
+                acc[3][l] += si * d[l];
+            }
         }
+        let sum = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
+        let eta2 = C64::new(sum(&acc[0]), sum(&acc[1]));
+        let eta2_d = C64::new(sum(&acc[2]), sum(&acc[3]));
+        let norm = lambda * 2.0 * (u * u * m) + w * w * c + lambda * 2.0 * eta2 + eta2_d;
         let inv = norm.inv();
         if !(inv.re.is_finite() && inv.im.is_finite()) {
             return None;
         }
+        // Rows of V⁻¹: ((λ + dⱼ) ηⱼ − w c ψⱼ + a_u ψⱼ, ηⱼ + b_u ψⱼ) / norm; columns of V:
+        // (ηⱼ, λ ηⱼ).
+        let (wc, iv) = (w * c, inv);
+        let [row_re, row_im] = &mut buf.row;
+        let [v_re, v_im] = &mut buf.v;
         for j in 0..k {
-            let a_eta = (lambda + problem.damping[j]) * eta[j] - w * (c * psi[j]);
-            row[j] = (a_eta + a_u * psi[j]) * inv;
-            row[k + j] = (eta[j] + b_u * psi[j]) * inv;
-            v[j] = eta[j];
-            v[k + j] = lambda * eta[j];
+            let eta = C64::new(er[j], ei[j]);
+            let a = (lambda + problem.damping[j]) * eta + (a_u - wc) * psi[j];
+            let b = eta + b_u * psi[j];
+            let (a, b) = (a * iv, b * iv);
+            (row_re[j], row_im[j]) = (a.re, a.im);
+            (row_re[k + j], row_im[k + j]) = (b.re, b.im);
+            let le = lambda * eta;
+            (v_re[j], v_im[j]) = (eta.re, eta.im);
+            (v_re[k + j], v_im[k + j]) = (le.re, le.im);
         }
-        row[2 * k] = a_u * inv;
-        row[2 * k + 1] = b_u * inv;
-        v[2 * k] = w;
-        v[2 * k + 1] = lambda * w;
-        modal.push(lambda, weight(kind), &v, &row);
+        let (a, b) = (a_u * inv, b_u * inv);
+        (row_re[2 * k], row_im[2 * k]) = (a.re, a.im);
+        (row_re[2 * k + 1], row_im[2 * k + 1]) = (b.re, b.im);
+        let lw = lambda * w;
+        (v_re[2 * k], v_im[2 * k]) = (w.re, w.im);
+        (v_re[2 * k + 1], v_im[2 * k + 1]) = (lw.re, lw.im);
+        modal.push_split(lambda, weight(kind), [v_re, v_im], [row_re, row_im]);
     }
     modal.finish_checked(scale, backward, TOLERANCE)
+}
+
+/// [`pole_sums`] and [`repulsion`] in AVX2 intrinsics, four poles or roots per register: the
+/// compiler's own vectorisation of the portable versions spills their seven accumulators.
+/// Same arithmetic, same order within a lane; the portable versions are the reference of the
+/// tests.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{C64, LANES, Problem, Roots};
+    use std::arch::x86_64::*;
+
+    /// The four lanes' sum, in the order `(l0 + l1) + (l2 + l3)` of the portable versions.
+    #[target_feature(enable = "avx2,fma")]
+    fn sum(v: __m256d) -> f64 {
+        let mut a = [0.0; LANES];
+        // SAFETY: `a` holds four f64.
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        (a[0] + a[1]) + (a[2] + a[3])
+    }
+
+    /// Lane indices `base + (0, 1, 2, 3)` as f64.
+    #[target_feature(enable = "avx2,fma")]
+    fn indices(base: usize) -> __m256d {
+        let b = base as f64;
+        _mm256_setr_pd(b, b + 1.0, b + 2.0, b + 3.0)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
+        let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
+        let (ar, ai) = (
+            _mm256_set1_pd(z.re * z.re - z.im * z.im),
+            _mm256_set1_pd(2.0 * z.re * z.im),
+        );
+        let (one, two) = (_mm256_set1_pd(1.0), _mm256_set1_pd(2.0));
+        let ei = _mm256_set1_pd(2.0 * z.im);
+        let sign = _mm256_set1_pd(-0.0);
+        let skip = _mm256_set1_pd(skip as f64);
+        let poles = _mm256_set1_pd(problem.poles as f64);
+        let zero = _mm256_setzero_pd();
+        let (mut s_r, mut s_i, mut ds_r, mut ds_i) = (zero, zero, zero, zero);
+        let (mut lp_r, mut lp_i, mut abs) = (zero, zero, zero);
+        for base in (0..problem.omega2.len()).step_by(LANES) {
+            // SAFETY: the pole data are padded to whole lanes.
+            let (om2, dmp, psi2) = unsafe {
+                (
+                    _mm256_loadu_pd(problem.omega2.as_ptr().add(base)),
+                    _mm256_loadu_pd(problem.damping.as_ptr().add(base)),
+                    _mm256_loadu_pd(problem.psi2.as_ptr().add(base)),
+                )
+            };
+            let j = indices(base);
+            let active = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_NEQ_OQ>(j, skip),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(j, poles),
+            );
+            // δ = z² + d z + ω², δ' = 2z + d, 1/δ = conj(δ)/|δ|².
+            let dr = _mm256_add_pd(_mm256_add_pd(ar, _mm256_mul_pd(dmp, zr)), om2);
+            let di = _mm256_add_pd(ai, _mm256_mul_pd(dmp, zi));
+            let er = _mm256_add_pd(_mm256_mul_pd(two, zr), dmp);
+            let n2 = _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di));
+            let r = _mm256_and_pd(_mm256_div_pd(one, n2), active);
+            let (ir, ii) = (
+                _mm256_mul_pd(dr, r),
+                _mm256_xor_pd(_mm256_mul_pd(di, r), sign),
+            );
+            // t = ψ²/δ, u = δ'/δ.
+            let (tr, ti) = (_mm256_mul_pd(psi2, ir), _mm256_mul_pd(psi2, ii));
+            let ur = _mm256_sub_pd(_mm256_mul_pd(er, ir), _mm256_mul_pd(ei, ii));
+            let ui = _mm256_add_pd(_mm256_mul_pd(er, ii), _mm256_mul_pd(ei, ir));
+            s_r = _mm256_add_pd(s_r, tr);
+            s_i = _mm256_add_pd(s_i, ti);
+            ds_r = _mm256_sub_pd(
+                ds_r,
+                _mm256_sub_pd(_mm256_mul_pd(tr, ur), _mm256_mul_pd(ti, ui)),
+            );
+            ds_i = _mm256_sub_pd(
+                ds_i,
+                _mm256_add_pd(_mm256_mul_pd(tr, ui), _mm256_mul_pd(ti, ur)),
+            );
+            lp_r = _mm256_add_pd(lp_r, ur);
+            lp_i = _mm256_add_pd(lp_i, ui);
+            abs = _mm256_add_pd(
+                abs,
+                _mm256_add_pd(_mm256_andnot_pd(sign, tr), _mm256_andnot_pd(sign, ti)),
+            );
+        }
+        (
+            [
+                C64::new(sum(s_r), sum(s_i)),
+                C64::new(sum(ds_r), sum(ds_i)),
+                C64::new(sum(lp_r), sum(lp_i)),
+            ],
+            sum(abs),
+        )
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn repulsion(roots: &Roots, i: usize, z: C64) -> C64 {
+        let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
+        let one = _mm256_set1_pd(1.0);
+        let own = _mm256_set1_pd(i as f64);
+        let len = _mm256_set1_pd(roots.len as f64);
+        let zero = _mm256_setzero_pd();
+        let (mut acc_r, mut acc_i) = (zero, zero);
+        for base in (0..roots.re.len()).step_by(LANES) {
+            // SAFETY: the roots are padded to whole lanes.
+            let (re, im, pair) = unsafe {
+                (
+                    _mm256_loadu_pd(roots.re.as_ptr().add(base)),
+                    _mm256_loadu_pd(roots.im.as_ptr().add(base)),
+                    _mm256_loadu_pd(roots.pair.as_ptr().add(base)),
+                )
+            };
+            let j = indices(base);
+            let active = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_NEQ_OQ>(j, own),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(j, len),
+            );
+            let paired = _mm256_and_pd(active, _mm256_cmp_pd::<_CMP_NEQ_OQ>(pair, zero));
+            let (dr, di) = (_mm256_sub_pd(zr, re), _mm256_sub_pd(zi, im));
+            let (cr, ci) = (dr, _mm256_add_pd(zi, im));
+            let r1 = _mm256_and_pd(
+                _mm256_div_pd(
+                    one,
+                    _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di)),
+                ),
+                active,
+            );
+            let r2 = _mm256_and_pd(
+                _mm256_div_pd(
+                    pair,
+                    _mm256_add_pd(_mm256_mul_pd(cr, cr), _mm256_mul_pd(ci, ci)),
+                ),
+                paired,
+            );
+            acc_r = _mm256_add_pd(
+                acc_r,
+                _mm256_add_pd(_mm256_mul_pd(dr, r1), _mm256_mul_pd(cr, r2)),
+            );
+            acc_i = _mm256_sub_pd(
+                acc_i,
+                _mm256_add_pd(_mm256_mul_pd(di, r1), _mm256_mul_pd(ci, r2)),
+            );
+        }
+        C64::new(sum(acc_r), sum(acc_i))
+    }
 }
