@@ -165,18 +165,12 @@ impl Modal {
 
     /// Modal coordinates `q = V⁻¹ x̃` of the kept eigenvalues.
     pub fn to_modal(&self, x: &DVector<f64>) -> Vec<C64> {
-        let x = x.as_slice();
-        self.w
-            .re
-            .chunks_exact(self.size)
-            .zip(self.w.im.chunks_exact(self.size))
-            .map(|(re, im)| C64::new(dot(re, x), dot(im, x)))
-            .collect()
+        self.w.dots(self.size, x.as_slice())
     }
 
     /// The state `x̃ = Σ weightⱼ Re(vⱼ qⱼ)`.
     pub fn from_modal(&self, q: &[C64]) -> DVector<f64> {
-        let mut x = DVector::zeros(self.size);
+        let mut x = vec![0.0; self.size];
         let columns = self
             .v
             .re
@@ -184,11 +178,9 @@ impl Modal {
             .zip(self.v.im.chunks_exact(self.size));
         for (j, (re, im)) in columns.enumerate() {
             let qj = q[j] * self.weight[j];
-            for ((xi, vr), vi) in x.iter_mut().zip(re).zip(im) {
-                *xi += vr * qj.re - vi * qj.im;
-            }
+            axpy2(&mut x, qj.re, re, -qj.im, im);
         }
-        x
+        DVector::from_vec(x)
     }
 
     /// `q ← q ⊙ e^{λτ}`.
@@ -200,14 +192,11 @@ impl Modal {
 
     /// The modal weights `g = weight ⊙ (c V)` of an output row `c`.
     pub fn output_weights(&self, c: &DVector<f64>) -> Vec<C64> {
-        let c = c.as_slice();
-        self.v
-            .re
-            .chunks_exact(self.size)
-            .zip(self.v.im.chunks_exact(self.size))
-            .zip(&self.weight)
-            .map(|((re, im), w)| C64::new(dot(re, c), dot(im, c)) * *w)
-            .collect()
+        let mut g = self.v.dots(self.size, c.as_slice());
+        for (g, w) in g.iter_mut().zip(&self.weight) {
+            *g *= *w;
+        }
+        g
     }
 }
 
@@ -220,6 +209,17 @@ struct Split {
 }
 
 impl Split {
+    /// The products with `x` of each `size`-long vector (AVX2 where the processor has it).
+    fn dots(&self, size: usize, x: &[f64]) -> Vec<C64> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the features the function is compiled for were just detected.
+            return unsafe { dots_avx2(&self.re, &self.im, size, x) };
+        }
+        dots_lanes(&self.re, &self.im, size, x)
+    }
+
     fn with_capacity(n: usize) -> Split {
         Split {
             re: Vec::with_capacity(n),
@@ -235,22 +235,64 @@ impl Split {
     }
 }
 
-/// `a · b` with four partial sums (which the compiler keeps in one SIMD register).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for l in 0..4 {
-            acc[l] += x[l] * y[l];
-        }
+/// `x ← x + α a + β b` (AVX2 where the processor has it).
+fn axpy2(x: &mut [f64], alpha: f64, a: &[f64], beta: f64, b: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the features the function is compiled for were just detected.
+        return unsafe { axpy2_avx2(x, alpha, a, beta, b) };
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    axpy2_lanes(x, alpha, a, beta, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn axpy2_avx2(x: &mut [f64], alpha: f64, a: &[f64], beta: f64, b: &[f64]) {
+    axpy2_lanes(x, alpha, a, beta, b)
+}
+
+#[inline(always)]
+fn axpy2_lanes(x: &mut [f64], alpha: f64, a: &[f64], beta: f64, b: &[f64]) {
+    let n = x.len();
+    let (a, b) = (&a[..n], &b[..n]);
+    for i in 0..n {
+        x[i] += alpha * a[i] + beta * b[i];
+    }
+}
+
+/// The products `(re_j · x, im_j · x)` of each `size`-long vector j with `x`, with four
+/// partial sums each (which the compiler keeps in SIMD registers).
+#[inline(always)]
+fn dots_lanes(re: &[f64], im: &[f64], size: usize, x: &[f64]) -> Vec<C64> {
+    let x = &x[..size];
+    let split = size - size % 4;
+    re.chunks_exact(size)
+        .zip(im.chunks_exact(size))
+        .map(|(re, im)| {
+            let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
+            for c in (0..split).step_by(4) {
+                for l in 0..4 {
+                    ar[l] += re[c + l] * x[c + l];
+                    ai[l] += im[c + l] * x[c + l];
+                }
+            }
+            let (mut tr, mut ti) = (0.0, 0.0);
+            for i in split..size {
+                tr += re[i] * x[i];
+                ti += im[i] * x[i];
+            }
+            C64::new(
+                (ar[0] + ar[1]) + (ar[2] + ar[3]) + tr,
+                (ai[0] + ai[1]) + (ai[2] + ai[3]) + ti,
+            )
+        })
+        .collect()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn dots_avx2(re: &[f64], im: &[f64], size: usize, x: &[f64]) -> Vec<C64> {
+    dots_lanes(re, im, size, x)
 }
 
 /// Lanes of the sample kernel.
@@ -437,5 +479,43 @@ impl Dense {
             (&self.scaled_a * tau).exp() * xs
         };
         x.copy_from(&next.component_div(&self.scale));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sample kernel against the plain sum `offset + Σ Re(gⱼ qⱼ μⱼˢ)`, for every number of
+    /// eigenvalues from none to more than two groups of lanes, across block boundaries.
+    #[test]
+    fn sample_kernel_matches_the_plain_sum() {
+        let mut channel = ModalChannel::default();
+        for n in 0..=(2 * GROUP * LANES + 3) {
+            let g: Vec<C64> = (0..n)
+                .map(|j| C64::new((j as f64 * 0.37).sin(), (j as f64 * 0.71).cos()))
+                .collect();
+            let q: Vec<C64> = (0..n)
+                .map(|j| C64::new(1.0 / (1.0 + j as f64), (j as f64).sqrt()))
+                .collect();
+            let mu: Vec<C64> = (0..n)
+                .map(|j| C64::from_polar(1.0 - 1e-3 * (1 + j % 5) as f64, 0.01 * (j + 1) as f64))
+                .collect();
+            let mut out = vec![f64::NAN; BLOCK + 77];
+            channel.load(&g, &q, &mu);
+            channel.run(0.25, &mut out);
+            let mut z: Vec<C64> = g.iter().zip(&q).map(|(g, q)| g * q).collect();
+            for (s, o) in out.iter().enumerate() {
+                let plain = 0.25 + z.iter().map(|z| z.re).sum::<f64>();
+                let size = 1.0 + z.iter().map(|z| z.norm()).sum::<f64>();
+                assert!(
+                    (o - plain).abs() <= 1e-12 * size,
+                    "{n} eigenvalues, sample {s}"
+                );
+                for (z, m) in z.iter_mut().zip(&mu) {
+                    *z *= m;
+                }
+            }
+        }
     }
 }

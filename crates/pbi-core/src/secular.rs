@@ -808,3 +808,67 @@ mod avx2 {
         C64::new(sum(acc_r), sum(acc_i))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 sums against the portable ones, for pole counts that fill whole lanes and
+    /// not, with every pole skipped in turn and none.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_sums_match_the_portable_ones() {
+        if !(std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma"))
+        {
+            return;
+        }
+        for k in 1..=9 {
+            let omega: Vec<f64> = (1..=k).map(|j| 10.0 * (j * j) as f64).collect();
+            let damping: Vec<f64> = omega.iter().map(|o| 0.02 * o).collect();
+            let psi: Vec<f64> = (0..k).map(|j| (j as f64 * 0.9).sin() * 0.01).collect();
+            let walker = WalkerCoupling {
+                psi: &psi,
+                mass_kg: 70.0,
+                damping_n_s_per_m: 500.0,
+                stiffness_n_per_m: 2e4,
+            };
+            let problem = Problem::new(&omega, &damping, &walker);
+            let mut roots = Vec::new();
+            for j in 0..k {
+                push_quadratic_roots(1.0, damping[j], problem.omega2[j], &mut roots);
+            }
+            let padded = roots.len().div_ceil(LANES) * LANES;
+            let mut soa = Roots {
+                re: roots.iter().map(|r| r.0.re).collect(),
+                im: roots.iter().map(|r| r.0.im).collect(),
+                pair: vec![1.0; roots.len()],
+                len: roots.len(),
+            };
+            soa.re.resize(padded, 0.0);
+            soa.im.resize(padded, 0.0);
+            soa.pair.resize(padded, 0.0);
+            let close = |a: C64, b: C64| (a - b).norm() <= 1e-13 * (1.0 + b.norm());
+            for z in [
+                C64::new(-0.3, 11.0),
+                C64::new(-1.0, 37.5),
+                C64::new(-5.0, 0.0),
+            ] {
+                for skip in (0..k).chain([usize::MAX]) {
+                    // SAFETY: the features were detected above.
+                    let (fast, fast_abs) = unsafe { pole_sums_avx2(&problem, skip, z) };
+                    let (plain, plain_abs) = pole_sums(&problem, skip, z);
+                    for (a, b) in fast.iter().zip(&plain) {
+                        assert!(close(*a, *b), "k {k}, skip {skip}: {a} vs {b}");
+                    }
+                    assert!((fast_abs - plain_abs).abs() <= 1e-13 * plain_abs);
+                }
+                for i in 0..roots.len() {
+                    // SAFETY: as above.
+                    let fast = unsafe { repulsion_avx2(&soa, i, z) };
+                    assert!(close(fast, repulsion(&soa, i, z)), "k {k}, root {i}");
+                }
+            }
+        }
+    }
+}

@@ -231,8 +231,9 @@ impl Configuration {
 /// footfall, `None` for an exit).
 type Event = (f64, usize, Option<(f64, f64)>);
 
-/// Key of a configuration: the walkers on the deck and their positions (bit patterns).
-type Key = Vec<(usize, u64)>;
+/// Key of a configuration: per walker on the deck, its index, then the bit patterns of its
+/// position and of its mass, damping and stiffness.
+type Key = Vec<u64>;
 
 /// A solver for one bridge and one set of options; it caches the configurations it builds, so
 /// runs of the same walkers on the same positions (a sweep over pace frequency) reuse them.
@@ -242,7 +243,7 @@ pub struct Solver {
     options: SolverOptions,
     response_psi: DVector<f64>,
     response_position_m: f64,
-    cache: HashMap<(Key, Vec<u64>), Arc<Configuration>>,
+    cache: HashMap<Key, Arc<Configuration>>,
     stats: SolveStats,
 }
 
@@ -358,16 +359,21 @@ impl Solver {
         contacts: &[(usize, f64)],
         channels: &[Channel],
     ) -> Result<Arc<Configuration>, SolverError> {
-        let key: Key = contacts.iter().map(|&(w, x)| (w, x.to_bits())).collect();
         // The walkers' parameters are part of the key: a cache may outlive one set of walkers.
-        let params: Vec<u64> = contacts
+        let key: Key = contacts
             .iter()
-            .flat_map(|&(w, _)| {
+            .flat_map(|&(w, x)| {
                 let p = &walkers[w].pedestrian;
-                [p.mass_kg, p.damping_n_s_per_m, p.stiffness_n_per_m].map(f64::to_bits)
+                [
+                    w as u64,
+                    x.to_bits(),
+                    p.mass_kg.to_bits(),
+                    p.damping_n_s_per_m.to_bits(),
+                    p.stiffness_n_per_m.to_bits(),
+                ]
             })
             .collect();
-        if let Some(c) = self.cache.get(&(key.clone(), params.clone())) {
+        if let Some(c) = self.cache.get(&key) {
             return Ok(c.clone());
         }
         let system = self.system(walkers, contacts)?;
@@ -423,7 +429,7 @@ impl Solver {
             walkers,
             channels,
         ));
-        self.cache.insert((key, params), c.clone());
+        self.cache.insert(key, c.clone());
         Ok(c)
     }
 
@@ -541,8 +547,10 @@ impl Solver {
             fill_positions(&contacts, &mut contact_position_m, next_sample..stop);
             next_sample = stop;
             t = te;
-            let before = x.clone();
-            let contacts_before = contacts.clone();
+            let before = self
+                .options
+                .record_events
+                .then(|| (x.clone(), contacts.clone()));
             let mut new_contacts = contacts.clone();
             let mut group_end = e;
             while group_end < events.len() && events[group_end].0 == te {
@@ -556,7 +564,7 @@ impl Solver {
             new_contacts.sort_by_key(|c| c.0);
             let next_config = self.configuration(walkers, &new_contacts, &channels)?;
             x = self.transfer(&config, &next_config, walkers, &x, &events[e..group_end]);
-            if self.options.record_events {
+            if let Some((before, contacts_before)) = before {
                 records.push(EventRecord {
                     time_s: te,
                     before: before.iter().copied().collect(),

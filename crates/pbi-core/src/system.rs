@@ -144,7 +144,11 @@ impl CoupledSystem {
             A[(k + i, i)] = -ops.omega[i] * ops.omega[i];
             scale[i] = ops.omega[i];
         }
-        A.view_mut((k, k), (k, k)).copy_from(&(-&ops.modal_damping));
+        for j in 0..k {
+            for i in 0..k {
+                A[(k + i, k + j)] = -ops.modal_damping[(i, j)];
+            }
+        }
         for (p, contact) in contacts.iter().enumerate() {
             let ped = &walkers[contact.walker].pedestrian;
             let (iw, iv) = (2 * k + 2 * p, 2 * k + 2 * p + 1);
@@ -155,17 +159,17 @@ impl CoupledSystem {
             A[(iw, iv)] = 1.0;
             scale[iw] = ped.omega_n();
         }
-        // ẅ_p = −F_p/m_p − ψ_pᵀ η̈ − g, with η̈ the (already complete) rows k..2k.
+        // ẅ_p = −F_p/m_p − ψ_pᵀ η̈ − g, with η̈ the (already complete) rows k..2k: the row is
+        // −ψ_pᵀ A[k..2k, :], then the walker's own terms.
         for (p, contact) in contacts.iter().enumerate() {
             let ped = &walkers[contact.walker].pedestrian;
             let (iw, iv) = (2 * k + 2 * p, 2 * k + 2 * p + 1);
-            let mut row = DVector::<f64>::zeros(size);
-            for i in 0..k {
-                row.axpy(-contact.psi[i], &A.row(k + i).transpose(), 1.0);
+            let row = -A.rows(k, k).tr_mul(&contact.psi);
+            for (j, r) in row.iter().enumerate() {
+                A[(iv, j)] = *r;
             }
-            row[iw] -= ped.stiffness_n_per_m / ped.mass_kg;
-            row[iv] -= ped.damping_n_s_per_m / ped.mass_kg;
-            A.set_row(iv, &row.transpose());
+            A[(iv, iw)] -= ped.stiffness_n_per_m / ped.mass_kg;
+            A[(iv, iv)] -= ped.damping_n_s_per_m / ped.mass_kg;
             if let Some(g) = gravity_m_s2 {
                 b[iv] = -g;
             }
@@ -207,17 +211,8 @@ impl CoupledSystem {
         let n = self.dofs;
         let size = self.size();
         // ψ · (rows k..2k of A x + b): the deck acceleration r·ÿ = ψ·η̈.
-        let deck_accel = |r: &DVector<f64>| {
-            let mut c = DVector::<f64>::zeros(size);
-            let mut d = 0.0;
-            for i in 0..n {
-                if r[i] != 0.0 {
-                    c.axpy(r[i], &self.a.row(n + i).transpose(), 1.0);
-                    d += r[i] * self.b[n + i];
-                }
-            }
-            (c, d)
-        };
+        let deck_accel =
+            |r: &DVector<f64>| (self.a.rows(n, n).tr_mul(r), r.dot(&self.b.rows(n, n)));
         match channel {
             Channel::ResponseAccel => Some(deck_accel(&self.response_psi)),
             Channel::ResponseDisplacement => {
