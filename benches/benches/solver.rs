@@ -136,7 +136,7 @@ fn decomposition(c: &mut Criterion) {
     let walkers = [default_walker(&bridge)];
     let solver = Solver::new(&bridge, only_accel()).unwrap();
     let system = solver
-        .system(&walkers, &[(0, 0.4 * bridge.beam.deck_length_m())])
+        .system(&walkers, &[(0, 0.4 * bridge.line.deck_length_m())])
         .unwrap();
     let ops = solver.operators();
     let damping = ops.diagonal_damping.clone().unwrap();

@@ -66,9 +66,9 @@ impl ModalBridge {
         }
         let omega: Vec<f64> = ops.omega.iter().copied().collect();
         let zeta = (0..k).map(|j| d[(j, j)] / (2.0 * omega[j])).collect();
-        let field = ModeShapeField::new(&bridge.beam, &bridge.modes, k);
+        let field = ModeShapeField::along(&bridge.line, &bridge.modes, k);
         let response_position_m = output.response_position_m.unwrap_or(bridge.midspan_m());
-        let length_m = bridge.beam.deck_length_m();
+        let length_m = bridge.line.deck_length_m();
         if !(response_position_m.is_finite() && (0.0..=length_m).contains(&response_position_m)) {
             return Err(SolverError::InvalidParameter {
                 key: "output.response_position_m".into(),

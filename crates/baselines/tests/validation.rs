@@ -160,7 +160,7 @@ fn harmonic_force_at_resonance_matches_the_single_mode_closed_form() {
         };
         let bridge = spec.build().unwrap();
         let l = 14.64;
-        let m = bridge.spec.beam.mass_per_length_kg_per_m;
+        let m = bridge.beam_spec().unwrap().beam.mass_per_length_kg_per_m;
         let w = 2.0 * PI * bridge.modes.frequencies_hz()[0];
         let fp = w / (2.0 * PI);
         let c = 1.33;
@@ -326,7 +326,7 @@ fn stiff_oscillator_is_a_moving_mass() {
         MovingOscillator::new(&bridge, out(vec![Channel::ResponseAccel], 0.0, false), opts)
             .unwrap();
     let r = mo.simulate(&[rider(stiff, c, fp, l)]).unwrap();
-    let field = ModeShapeField::new(&bridge.beam, &bridge.modes, k);
+    let field = ModeShapeField::along(&bridge.line, &bridge.modes, k);
     let omega: Vec<f64> = bridge.modes.omega[..k].to_vec();
     let zeta = 0.02;
     let mut mid = vec![0.0; k];

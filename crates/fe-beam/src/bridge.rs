@@ -7,6 +7,7 @@
 use crate::damping::Damping;
 use crate::error::{BeamError, invalid, positive};
 use crate::modal::Modes;
+use crate::line::WalkingLine;
 use crate::model::CondensedBeam;
 use crate::spec::{BeamSpec, Mesh, Support};
 use faer::Mat;
@@ -57,19 +58,55 @@ fn no_damping() -> Damping {
     Damping::None
 }
 
-/// The checked, assembled and condensed bridge: M_B, C_B, K_B, modes and the contact rows.
+/// The checked, assembled bridge the dynamic models consume: M_B, C_B, K_B over its DOFs, its
+/// modes, and the walking line that maps a deck position to the DOFs (`v(x) = r(x)·y`).
+///
+/// The DOFs are the FE beam's condensed vertical DOFs, the walking-line DOFs of a matrix bridge,
+/// or, for a modal bridge, the modal coordinates themselves (M = I, K = Ω², C = diag 2ζω).
 #[derive(Debug, Clone)]
 pub struct Bridge {
-    /// The specification it was built from, after tuning (EI as used).
-    pub spec: BridgeSpec,
-    /// The factor the tuning applied to every flexural rigidity (1 without tuning).
-    pub flexural_rigidity_factor: f64,
-    /// The condensed beam (M_B, K_B, interpolation).
-    pub beam: CondensedBeam,
-    /// Its modes.
+    /// A name for reports.
+    pub name: String,
+    /// How a deck position maps to the DOFs.
+    pub line: WalkingLine,
+    /// Mass matrix M_B over the DOFs.
+    pub mass: Mat<f64>,
+    /// Stiffness matrix K_B over the DOFs.
+    pub stiffness: Mat<f64>,
+    /// The modes kept (mass-normalised shapes over the DOFs, lowest first).
     pub modes: Modes,
-    /// Condensed damping matrix C_B [N·s/m].
+    /// Damping matrix C_B over the DOFs.
     pub damping: Mat<f64>,
+    /// The default response point [m]: midspan of the first span of a beam; as given (default
+    /// the middle of the walking line) for a bridge from another program.
+    pub response_position_m: f64,
+    /// Where the bridge came from.
+    pub origin: Origin,
+}
+
+/// Where a [`Bridge`] came from.
+#[derive(Debug, Clone)]
+pub enum Origin {
+    /// An fe-beam bridge file.
+    Beam {
+        /// The specification it was built from, after tuning (EI as used).
+        spec: BridgeSpec,
+        /// The factor the tuning applied to every flexural rigidity (1 without tuning).
+        flexural_rigidity_factor: f64,
+    },
+    /// Modes from another program ([`crate::external::ModalBridgeSpec`]).
+    Modal {
+        /// Modes in the file, before any frequency cut-off.
+        modes_in_file: usize,
+    },
+    /// Matrices from another program ([`crate::external::MatrixBridgeSpec`]).
+    Matrices {
+        /// DOFs of the matrices before condensation onto the walking line.
+        dofs_in_files: usize,
+        /// Frequencies of the uncondensed model [Hz], as many as the modes kept: what the
+        /// condensation onto the walking line shifts.
+        full_frequencies_hz: Vec<f64>,
+    },
 }
 
 impl BridgeSpec {
@@ -121,11 +158,17 @@ impl BridgeSpec {
         let modes = Modes::of(&beam)?;
         let damping = spec.damping.matrix(&beam, &modes)?;
         Ok(Bridge {
-            spec,
-            flexural_rigidity_factor: factor,
-            beam,
+            name: spec.name.clone(),
+            response_position_m: spec.beam.overhang_left_m + 0.5 * spec.beam.spans_m[0],
+            mass: beam.mass.clone(),
+            stiffness: beam.stiffness.clone(),
+            line: WalkingLine::Beam(beam),
             modes,
             damping,
+            origin: Origin::Beam {
+                spec,
+                flexural_rigidity_factor: factor,
+            },
         })
     }
 }
@@ -148,19 +191,37 @@ pub fn scale_flexural_rigidity(beam: &BeamSpec, factor: f64) -> BeamSpec {
 }
 
 impl Bridge {
-    /// Number of condensed DOFs.
+    /// Number of DOFs.
     pub fn dofs(&self) -> usize {
-        self.beam.dofs()
+        self.line.dofs()
     }
-    /// Damping ratio of each mode, as built.
+    /// Damping ratio of each mode kept, `φⱼᵀ C φⱼ / (2ωⱼ)`.
     pub fn damping_ratios(&self) -> Vec<f64> {
+        let n = self.dofs();
         (0..self.modes.len())
-            .map(|j| self.spec.damping.ratio_of_mode(j, self.modes.omega[j]))
+            .map(|j| {
+                let phi = self.modes.shape(j);
+                let mut d = 0.0;
+                for a in 0..n {
+                    for b in 0..n {
+                        d += phi[a] * self.damping[(a, b)] * phi[b];
+                    }
+                }
+                d / (2.0 * self.modes.omega[j])
+            })
             .collect()
     }
-    /// Midpoint of the first span [m] (the default response point).
+    /// The default response point [m] (see [`Bridge::response_position_m`]; the name is
+    /// the beam's case).
     pub fn midspan_m(&self) -> f64 {
-        self.spec.beam.overhang_left_m + 0.5 * self.spec.beam.spans_m[0]
+        self.response_position_m
+    }
+    /// The fe-beam specification, for a bridge built from one.
+    pub fn beam_spec(&self) -> Option<&BridgeSpec> {
+        match &self.origin {
+            Origin::Beam { spec, .. } => Some(spec),
+            _ => None,
+        }
     }
 }
 
@@ -330,7 +391,7 @@ pub fn update(
     }
     let tuned = spec.build()?;
     let base = BridgeSpec {
-        beam: tuned.spec.beam.clone(),
+        beam: tuned.beam_spec().expect("built from a spec").beam.clone(),
         ..spec.clone()
     };
     let span = spec.beam.spans_m[0];

@@ -96,9 +96,14 @@ impl Damping {
 
     /// The damping matrix C_B [N·s/m] of a condensed beam with its modes.
     pub fn matrix(&self, beam: &CondensedBeam, modes: &Modes) -> Result<Mat<f64>, BeamError> {
+        self.matrix_of(&beam.mass, &beam.stiffness, modes)
+    }
+
+    /// The damping matrix [N·s/m] of mass and stiffness matrices `M`, `K` with their modes
+    /// (all of them: modal damping needs a complete set).
+    pub fn matrix_of(&self, M: &Mat<f64>, K: &Mat<f64>, modes: &Modes) -> Result<Mat<f64>, BeamError> {
         self.validate()?;
-        let n = beam.dofs();
-        let (M, K) = (&beam.mass, &beam.stiffness);
+        let n = M.nrows();
         Ok(match self {
             Damping::None => Mat::zeros(n, n),
             Damping::Rayleigh {

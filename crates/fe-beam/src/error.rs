@@ -31,6 +31,16 @@ pub enum BeamError {
         /// The deck length [m].
         length_m: f64,
     },
+    /// A file is wrong.
+    #[error("`{path}`{}: {message}", line.map_or(String::new(), |l| format!(", line {l}")))]
+    File {
+        /// The file.
+        path: String,
+        /// The line (1-based), where one applies.
+        line: Option<usize>,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
     /// A matrix factorisation failed.
     #[error("numerical failure: {0}")]
     Numerical(String),

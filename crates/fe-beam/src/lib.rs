@@ -14,7 +14,9 @@
 //!   interpolation row `r(x)` with `v(x) = r(x)·y` that the moving contact uses;
 //! * [`modal`]: `K φ = ω² M φ`, M-orthonormal shapes, modal masses by normalisation;
 //! * [`damping`]: Rayleigh and modal damping;
-//! * [`bridge`]: the bridge file, tuning, and updating to measured frequencies.
+//! * [`bridge`]: the bridge file, tuning, and updating to measured frequencies;
+//! * [`line`]: the walking line, `r(x)` on the beam or between stations;
+//! * [`external`]: modal and matrix bridges from other FE programs.
 //!
 //! Conventions (see ARCHITECTURE.md): SI units; x = 0 at the left end of the deck; vertical
 //! displacement up positive; DOF order node by node from x = 0.
@@ -34,14 +36,20 @@ pub mod bridge;
 pub mod damping;
 pub mod element;
 pub mod error;
+pub mod external;
+pub mod line;
 pub mod modal;
 pub mod model;
 pub mod simd;
 pub mod spec;
 
-pub use bridge::{Bridge, BridgeSpec, Measured, Tuning, UpdateParameter, UpdateReport, update};
+pub use bridge::{
+    Bridge, BridgeSpec, Measured, Origin, Tuning, UpdateParameter, UpdateReport, update,
+};
 pub use damping::Damping;
 pub use error::BeamError;
+pub use external::{MatrixBridgeSpec, ModalBridgeSpec};
+pub use line::{Interpolation, Stations, WalkingLine};
 pub use modal::{ModeShapeField, Modes, Normalisation};
 pub use model::{CondensedBeam, FullModel};
 pub use spec::{BeamSpec, MassMatrix, Mesh, PointMass, Segment, Support};

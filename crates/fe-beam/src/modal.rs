@@ -5,6 +5,7 @@
 #![allow(non_snake_case)]
 
 use crate::error::BeamError;
+use crate::line::{StationField, WalkingLine};
 use crate::model::CondensedBeam;
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
@@ -114,17 +115,20 @@ impl Modes {
     /// normalisation is impossible (a node of the mode at the chosen position).
     pub fn scale(
         &self,
-        beam: &CondensedBeam,
+        line: &WalkingLine,
         j: usize,
         normalisation: Normalisation,
     ) -> Result<Option<f64>, BeamError> {
         let phi = self.shape(j);
-        let peak = phi.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let peak = line
+            .displacements(&phi)
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()));
         Ok(match normalisation {
             Normalisation::Mass => Some(1.0),
             Normalisation::UnitMaximum => Some(1.0 / peak),
             Normalisation::UnitAt(x) => {
-                let r = beam.interpolation_row(x)?;
+                let r = line.interpolation_row(x)?;
                 let value: f64 = r.iter().zip(&phi).map(|(a, b)| a * b).sum();
                 (value.abs() > 1e-9 * peak).then(|| 1.0 / value)
             }
@@ -134,26 +138,35 @@ impl Modes {
     /// Modal mass [kg] of mode `j` under a normalisation (`None` where it is impossible).
     pub fn modal_mass_kg(
         &self,
-        beam: &CondensedBeam,
+        line: &WalkingLine,
         j: usize,
         normalisation: Normalisation,
     ) -> Result<Option<f64>, BeamError> {
-        Ok(self.scale(beam, j, normalisation)?.map(|s| s * s))
+        Ok(self.scale(line, j, normalisation)?.map(|s| s * s))
     }
 }
 
-/// The first `k` mass-normalised mode shapes as continuous functions of x: Hermite
-/// interpolation of the modal nodal displacements and (recovered) rotations, so that
-/// `ψⱼ(x) = r(x) · φⱼ` in O(k) per position without forming `r(x)`.
+/// The first `k` mass-normalised mode shapes as continuous functions of x, in O(k) per
+/// position without forming `r(x)`: on an FE beam by Hermite interpolation of the modal nodal
+/// displacements and (recovered) rotations, so that `ψⱼ(x) = r(x) · φⱼ`; on stations by their
+/// interpolation of the modal ordinates.
 #[derive(Debug, Clone)]
 pub struct ModeShapeField {
-    /// Node positions [m].
-    x: Vec<f64>,
-    /// Nodal displacements, `v[node·k + j]`.
-    v: Vec<f64>,
-    /// Nodal rotations, `theta[node·k + j]`.
-    theta: Vec<f64>,
+    kind: FieldKind,
     k: usize,
+}
+
+#[derive(Debug, Clone)]
+enum FieldKind {
+    Hermite {
+        /// Node positions [m].
+        x: Vec<f64>,
+        /// Nodal displacements, `v[node·k + j]`.
+        v: Vec<f64>,
+        /// Nodal rotations, `theta[node·k + j]`.
+        theta: Vec<f64>,
+    },
+    Stations(StationField),
 }
 
 impl ModeShapeField {
@@ -173,7 +186,21 @@ impl ModeShapeField {
                 theta[node * k + j] = rot[node];
             }
         }
-        ModeShapeField { x, v, theta, k }
+        ModeShapeField {
+            kind: FieldKind::Hermite { x, v, theta },
+            k,
+        }
+    }
+
+    /// The field of the first `k` modes along a walking line.
+    pub fn along(line: &WalkingLine, modes: &Modes, k: usize) -> ModeShapeField {
+        match line {
+            WalkingLine::Beam(beam) => ModeShapeField::new(beam, modes, k),
+            WalkingLine::Stations(stations) => ModeShapeField {
+                kind: FieldKind::Stations(StationField::new(stations, &modes.shapes, k)),
+                k,
+            },
+        }
     }
 
     /// Number of modes.
@@ -183,11 +210,15 @@ impl ModeShapeField {
 
     /// Deck length [m].
     pub fn deck_length_m(&self) -> f64 {
-        *self.x.last().expect("nodes")
+        match &self.kind {
+            FieldKind::Hermite { x, .. } => *x.last().expect("nodes"),
+            FieldKind::Stations(s) => s.deck_length_m(),
+        }
     }
 
     /// Writes `ψⱼ(x)`, `dψⱼ/dx` [1/m] and `d²ψⱼ/dx²` [1/m²] for every mode (zero off the deck;
-    /// the curvature is piecewise linear, taken from the element to the right of a node).
+    /// on a beam the curvature is piecewise linear, taken from the element to the right of a
+    /// node).
     pub fn values_and_derivatives(
         &self,
         x_m: f64,
@@ -195,27 +226,26 @@ impl ModeShapeField {
         slope: &mut [f64],
         curvature: &mut [f64],
     ) {
-        let n = self.x.len();
-        if !(x_m >= self.x[0] && x_m <= self.x[n - 1]) {
+        if !(x_m >= 0.0 && x_m <= self.deck_length_m()) {
             value.fill(0.0);
             slope.fill(0.0);
             curvature.fill(0.0);
             return;
         }
-        let e = self.x.partition_point(|&xi| xi <= x_m).clamp(1, n - 1) - 1;
-        let h = self.x[e + 1] - self.x[e];
-        let xi = (x_m - self.x[e]) / h;
+        let (x, v, theta) = match &self.kind {
+            FieldKind::Hermite { x, v, theta } => (x, v, theta),
+            FieldKind::Stations(s) => return s.eval(x_m, value, slope, curvature),
+        };
+        let n = x.len();
+        let e = x.partition_point(|&xi| xi <= x_m).clamp(1, n - 1) - 1;
+        let h = x[e + 1] - x[e];
+        let xi = (x_m - x[e]) / h;
         let s = crate::element::shape_functions(xi, h);
         let (d1, d2) = crate::element::shape_derivatives(xi, h);
         let k = self.k;
         let (a, b) = (e * k, (e + 1) * k);
         for j in 0..k {
-            let nodal = [
-                self.v[a + j],
-                self.theta[a + j],
-                self.v[b + j],
-                self.theta[b + j],
-            ];
+            let nodal = [v[a + j], theta[a + j], v[b + j], theta[b + j]];
             value[j] = (0..4).map(|i| s[i] * nodal[i]).sum();
             slope[j] = (0..4).map(|i| d1[i] * nodal[i]).sum();
             curvature[j] = (0..4).map(|i| d2[i] * nodal[i]).sum();
@@ -224,21 +254,22 @@ impl ModeShapeField {
 
     /// Writes `ψⱼ(x)` for every mode into `out` (zero off the deck).
     pub fn values(&self, x_m: f64, out: &mut [f64]) {
-        let n = self.x.len();
-        if !(x_m >= self.x[0] && x_m <= self.x[n - 1]) {
+        if !(x_m >= 0.0 && x_m <= self.deck_length_m()) {
             out.fill(0.0);
             return;
         }
-        let e = self.x.partition_point(|&xi| xi <= x_m).clamp(1, n - 1) - 1;
-        let h = self.x[e + 1] - self.x[e];
-        let s = crate::element::shape_functions((x_m - self.x[e]) / h, h);
+        let (x, v, theta) = match &self.kind {
+            FieldKind::Hermite { x, v, theta } => (x, v, theta),
+            FieldKind::Stations(s) => return s.eval(x_m, out, &mut [], &mut []),
+        };
+        let n = x.len();
+        let e = x.partition_point(|&xi| xi <= x_m).clamp(1, n - 1) - 1;
+        let h = x[e + 1] - x[e];
+        let s = crate::element::shape_functions((x_m - x[e]) / h, h);
         let k = self.k;
         let (a, b) = (e * k, (e + 1) * k);
         for j in 0..k {
-            out[j] = s[0] * self.v[a + j]
-                + s[1] * self.theta[a + j]
-                + s[2] * self.v[b + j]
-                + s[3] * self.theta[b + j];
+            out[j] = s[0] * v[a + j] + s[1] * theta[a + j] + s[2] * v[b + j] + s[3] * theta[b + j];
         }
     }
 }

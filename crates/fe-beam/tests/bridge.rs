@@ -33,7 +33,8 @@ fn the_fixture_is_the_built_in_paper_beam() {
 #[test]
 fn paper_beam_has_twenty_dofs_and_the_measured_first_frequency() {
     let bridge = BridgeSpec::paper_beam().build().unwrap();
-    assert_eq!(bridge.beam.beam.node_positions_m.len(), 22); // 21 elements
+    let beam = bridge.line.beam().unwrap();
+    assert_eq!(beam.beam.node_positions_m.len(), 22); // 21 elements
     assert_eq!(bridge.dofs(), 20);
     let f = bridge.modes.frequencies_hz();
     assert!((f[0] - 2.15).abs() < 1e-10);
@@ -42,12 +43,21 @@ fn paper_beam_has_twenty_dofs_and_the_measured_first_frequency() {
     untuned.tuning.first_frequency_hz = None;
     let f0 = untuned.build().unwrap().modes.frequencies_hz()[0];
     assert!((f0 - 2.11).abs() < 0.005, "{f0}");
-    assert!((bridge.flexural_rigidity_factor - (2.15 / f0).powi(2)).abs() < 1e-9);
-    assert_eq!(bridge.damping_ratios()[..3], [0.0028, 0.0048, 0.0031]);
+    let fe_beam::Origin::Beam {
+        flexural_rigidity_factor,
+        ..
+    } = bridge.origin
+    else {
+        panic!("an fe-beam bridge")
+    };
+    assert!((flexural_rigidity_factor - (2.15 / f0).powi(2)).abs() < 1e-9);
+    for (z, want) in bridge.damping_ratios().iter().zip([0.0028, 0.0048, 0.0031]) {
+        assert!((z - want).abs() < 1e-12 * want, "{z}");
+    }
     // Modal mass of mode 1, unit at midspan: about mL/2 = 1440 kg ("approximately 1500").
     let m1 = bridge
         .modes
-        .modal_mass_kg(&bridge.beam, 0, Normalisation::UnitAt(bridge.midspan_m()))
+        .modal_mass_kg(&bridge.line, 0, Normalisation::UnitAt(bridge.midspan_m()))
         .unwrap()
         .unwrap();
     assert!((m1 - 1440.0).abs() < 5.0, "{m1}");
@@ -174,7 +184,7 @@ fn unknown_keys_and_support_kinds_are_rejected_by_the_parser() {
 fn modes_are_mass_orthonormal() {
     let bridge = BridgeSpec::paper_beam().build().unwrap();
     let Modes { shapes, .. } = &bridge.modes;
-    let g = shapes.transpose() * &bridge.beam.mass * shapes;
+    let g = shapes.transpose() * &bridge.mass * shapes;
     for i in 0..g.nrows() {
         for j in 0..g.ncols() {
             assert!((g[(i, j)] - f64::from(i == j)).abs() < 1e-10);

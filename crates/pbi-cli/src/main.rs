@@ -2,7 +2,7 @@
 
 use anyhow::{Result, anyhow, bail};
 use clap::{Parser, Subcommand};
-use fe_beam::{BridgeSpec, Normalisation, UpdateParameter};
+use fe_beam::{Bridge, BridgeSpec, Normalisation, Origin, UpdateParameter};
 use pbi_cli::output::write_csv;
 use pbi_cli::plot::Series;
 use pbi_cli::scenario::{load_bridge, load_scenario};
@@ -234,6 +234,70 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// What a bridge is made of, in one line.
+fn origin_line(bridge: &Bridge) -> String {
+    match &bridge.origin {
+        Origin::Beam {
+            spec,
+            flexural_rigidity_factor,
+        } => format!(
+            "fe-beam: {} condensed DOFs, {} spans; EI factor from tuning {:.6}",
+            bridge.dofs(),
+            spec.beam.spans_m.len(),
+            flexural_rigidity_factor
+        ),
+        Origin::Modal { modes_in_file } => format!(
+            "modal bridge: {} modes kept of {modes_in_file} in the file, {} stations over {} m",
+            bridge.modes.len(),
+            station_count(bridge),
+            bridge.line.deck_length_m()
+        ),
+        Origin::Matrices { dofs_in_files, .. } => format!(
+            "matrix bridge: {} walking-line DOFs condensed from {dofs_in_files}, {} m",
+            bridge.dofs(),
+            bridge.line.deck_length_m()
+        ),
+    }
+}
+
+/// The beam's nodes or the stations [m].
+fn line_positions_m(bridge: &Bridge) -> Vec<f64> {
+    match &bridge.line {
+        fe_beam::WalkingLine::Stations(s) => s.positions_m().to_vec(),
+        fe_beam::WalkingLine::Beam(b) => b.beam.node_positions_m.clone(),
+    }
+}
+
+fn station_count(bridge: &Bridge) -> usize {
+    line_positions_m(bridge).len()
+}
+
+fn origin_json(bridge: &Bridge) -> serde_json::Value {
+    match &bridge.origin {
+        Origin::Beam {
+            spec,
+            flexural_rigidity_factor,
+        } => json!({
+            "kind": "beam",
+            "spans_m": spec.beam.spans_m,
+            "flexural_rigidity_factor": flexural_rigidity_factor,
+        }),
+        Origin::Modal { modes_in_file } => json!({
+            "kind": "modal",
+            "modes_in_file": modes_in_file,
+            "stations": station_count(bridge),
+        }),
+        Origin::Matrices {
+            dofs_in_files,
+            full_frequencies_hz,
+        } => json!({
+            "kind": "matrices",
+            "dofs_in_files": dofs_in_files,
+            "uncondensed_frequencies_hz": full_frequencies_hz,
+        }),
+    }
+}
+
 fn cmd_modes(
     path: Option<PathBuf>,
     count: usize,
@@ -241,18 +305,14 @@ fn cmd_modes(
     pedestrian: Option<String>,
     json: bool,
 ) -> Result<()> {
-    let (spec, bridge) = match &path {
+    let bridge = match &path {
         Some(p) => load_bridge(p)?,
-        None => {
-            let spec = BridgeSpec::paper_beam();
-            let bridge = spec.build()?;
-            (spec, bridge)
-        }
+        None => BridgeSpec::paper_beam().build()?,
     };
     if count == 0 {
         bail!("`--modes` = 0: ask for at least one mode");
     }
-    let count = count.min(bridge.dofs());
+    let count = count.min(bridge.modes.len());
     let mid = bridge.midspan_m();
     let freqs = bridge.modes.frequencies_hz();
     let ratios = bridge.damping_ratios();
@@ -262,12 +322,12 @@ fn cmd_modes(
         masses.push(
             bridge
                 .modes
-                .modal_mass_kg(&bridge.beam, j, Normalisation::UnitAt(mid))?,
+                .modal_mass_kg(&bridge.line, j, Normalisation::UnitAt(mid))?,
         );
         masses_max.push(
             bridge
                 .modes
-                .modal_mass_kg(&bridge.beam, j, Normalisation::UnitMaximum)?,
+                .modal_mass_kg(&bridge.line, j, Normalisation::UnitMaximum)?,
         );
     }
     let report = if update {
@@ -275,7 +335,14 @@ fn cmd_modes(
             UpdateParameter::FlexuralRigidityFactor,
             UpdateParameter::SupportVerticalStiffness,
         ];
-        Some(fe_beam::update(&spec, &parameters).map_err(|e| {
+        let Some(spec) = bridge.beam_spec() else {
+            bail!(
+                "`--update` fits the parameters of an fe-beam bridge file; `{}` gives its modes \
+                 or matrices directly: update them in the program they come from",
+                path.as_ref().map_or(String::new(), |p| p.display().to_string())
+            );
+        };
+        Some(fe_beam::update(spec, &parameters).map_err(|e| {
             anyhow!(
                 "updating {}: {e}",
                 path.as_ref()
@@ -308,10 +375,10 @@ fn cmd_modes(
     };
     if json {
         let mut out = json!({
-            "bridge": spec.name,
+            "bridge": bridge.name,
             "dofs": bridge.dofs(),
-            "node_positions_m": bridge.beam.beam.node_positions_m,
-            "flexural_rigidity_factor": bridge.flexural_rigidity_factor,
+            "origin": origin_json(&bridge),
+            "node_positions_m": line_positions_m(&bridge),
             "frequencies_hz": &freqs[..count],
             "damping_ratios": &ratios[..count],
             "modal_masses_kg": masses,
@@ -327,20 +394,23 @@ fn cmd_modes(
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    println!("{}", spec.name);
-    println!(
-        "{} condensed DOFs, {} nodes; EI factor from tuning {:.6}",
-        bridge.dofs(),
-        bridge.beam.beam.node_positions_m.len(),
-        bridge.flexural_rigidity_factor
-    );
-    println!(
+    println!("{}", bridge.name);
+    println!("{}", origin_line(&bridge));
+    let full = match &bridge.origin {
+        Origin::Matrices {
+            full_frequencies_hz,
+            ..
+        } => Some(full_frequencies_hz),
+        _ => None,
+    };
+    print!(
         "{:>4} {:>12} {:>10} {:>22} {:>18}",
         "mode", "f [Hz]", "ζ [%]", "modal mass [kg] (mid)", "(unit max) [kg]"
     );
+    println!("{}", if full.is_some() { "  f uncondensed [Hz]" } else { "" });
     for j in 0..count {
         let m = masses[j].map_or("—".to_string(), |m| format!("{m:.1}"));
-        println!(
+        print!(
             "{:>4} {:>12.4} {:>10.3} {:>22} {:>18.1}",
             j + 1,
             freqs[j],
@@ -348,6 +418,10 @@ fn cmd_modes(
             m,
             masses_max[j].unwrap_or(f64::NAN)
         );
+        match full.and_then(|f| f.get(j)) {
+            Some(f) => println!("  {f:>18.4}"),
+            None => println!(),
+        }
     }
     if let Some(r) = report {
         println!(

@@ -26,7 +26,7 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
-use fe_beam::{Bridge, BridgeSpec};
+use fe_beam::{Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
 use pbi_core::{Integrator, Placement, SolverOptions, Walker};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -296,13 +296,29 @@ pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))
 }
 
-/// Loads a bridge file.
-pub fn load_bridge(path: &Path) -> Result<(BridgeSpec, Bridge)> {
-    let spec: BridgeSpec = read_toml(path)?;
-    let bridge = spec
-        .build()
-        .map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
-    Ok((spec, bridge))
+/// Loads a bridge file: an fe-beam bridge (`[beam]`), a modal bridge (`[modal]`) or a matrix
+/// bridge (`[matrices]`), told apart by their tables; relative paths inside are relative to
+/// the file.
+pub fn load_bridge(path: &Path) -> Result<Bridge> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let built = if table.contains_key("modal") {
+        let spec: ModalBridgeSpec =
+            toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+        spec.build(dir)
+    } else if table.contains_key("matrices") {
+        let spec: MatrixBridgeSpec =
+            toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+        spec.build(dir)
+    } else {
+        let spec: BridgeSpec =
+            toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+        spec.build()
+    };
+    built.map_err(|e| anyhow!("in `{}`: {e}", path.display()))
 }
 
 impl ScenarioFile {
@@ -377,7 +393,7 @@ impl ScenarioFile {
                 Some(dir) => dir.join(file),
                 None => file.clone(),
             };
-            return Ok(load_bridge(&path)?.1);
+            return load_bridge(&path);
         }
         if let Some(spec) = &b.inline {
             return spec.build().map_err(|e| anyhow!("`bridge.inline`: {e}"));

@@ -285,14 +285,14 @@ impl Solver {
         let response_position_m = options.response_position_m.unwrap_or(bridge.midspan_m());
         let ops = BridgeOperators::new(bridge, options.modes)?;
         let response_row =
-            DVector::from_vec(bridge.beam.interpolation_row(response_position_m).map_err(
+            DVector::from_vec(bridge.line.interpolation_row(response_position_m).map_err(
                 |_| {
                     invalid(
                         "output.response_position_m",
                         response_position_m,
                         format!(
                             "must lie on the deck, [0, {}] m",
-                            bridge.beam.deck_length_m()
+                            bridge.line.deck_length_m()
                         ),
                     )
                 },
@@ -327,7 +327,7 @@ impl Solver {
         let contacts = contacts
             .iter()
             .map(|&(walker, position_m)| {
-                let row = DVector::from_vec(self.bridge.beam.interpolation_row(position_m)?);
+                let row = DVector::from_vec(self.bridge.line.interpolation_row(position_m)?);
                 Ok(Contact {
                     walker,
                     position_m,
@@ -464,7 +464,7 @@ impl Solver {
     pub fn run(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
         crate::error::require_walkers(walkers)?;
         let fs = self.options.sample_rate_hz;
-        let length = self.bridge.beam.deck_length_m();
+        let length = self.bridge.line.deck_length_m();
         for (i, w) in walkers.iter().enumerate() {
             w.validate(i)?;
             for (k, f) in w.footfalls.iter().enumerate() {

@@ -47,13 +47,13 @@ pub struct BridgeOperators {
 impl BridgeOperators {
     /// The bridge with its first `modes` modes (all when `None`).
     pub fn new(bridge: &Bridge, modes: Option<usize>) -> Result<BridgeOperators, SolverError> {
-        let n = bridge.dofs();
-        let k = modes.unwrap_or(n);
-        if k == 0 || k > n {
+        let (n, available) = (bridge.dofs(), bridge.modes.len());
+        let k = modes.unwrap_or(available);
+        if k == 0 || k > available {
             return Err(crate::error::invalid(
                 "solver.modes",
                 k,
-                format!("must lie in [1, {n}] (the bridge's DOFs)"),
+                format!("must lie in [1, {available}] (the bridge's modes)"),
             ));
         }
         let shapes = DMatrix::from_fn(n, k, |i, j| bridge.modes.shapes[(i, j)]);

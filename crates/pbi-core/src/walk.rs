@@ -156,17 +156,9 @@ impl Walker {
                 "must be a finite number ≥ 0",
             ));
         }
-        let length = bridge.beam.deck_length_m();
+        let length = bridge.line.deck_length_m();
         let positions: Vec<f64> = match placement {
-            Placement::Nodes => {
-                let supports: Vec<usize> =
-                    bridge.beam.beam.supports.iter().map(|(n, _)| *n).collect();
-                let x = &bridge.beam.beam.node_positions_m;
-                (1..x.len() - 1)
-                    .filter(|i| !supports.contains(i))
-                    .map(|i| x[i])
-                    .collect()
-            }
+            Placement::Nodes => bridge.line.footfall_nodes_m(),
             Placement::StepLength => {
                 let step = gait.step_length_m;
                 (1..)

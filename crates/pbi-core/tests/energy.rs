@@ -19,14 +19,14 @@ fn energy(
 ) -> f64 {
     let n = bridge.dofs();
     let phi = DMatrix::from_fn(n, n, |i, j| bridge.modes.shapes[(i, j)]);
-    let m = DMatrix::from_fn(n, n, |i, j| bridge.beam.mass[(i, j)]);
-    let k = DMatrix::from_fn(n, n, |i, j| bridge.beam.stiffness[(i, j)]);
+    let m = DMatrix::from_fn(n, n, |i, j| bridge.mass[(i, j)]);
+    let k = DMatrix::from_fn(n, n, |i, j| bridge.stiffness[(i, j)]);
     let y = &phi * DVector::from_column_slice(&x[..n]);
     let v = &phi * DVector::from_column_slice(&x[n..2 * n]);
     let mut e = 0.5 * v.dot(&(&m * &v)) + 0.5 * y.dot(&(&k * &y));
     for (p, &(w, pos)) in contacts.iter().enumerate() {
         let ped = &walkers[w].pedestrian;
-        let r = DVector::from_vec(bridge.beam.interpolation_row(pos).unwrap());
+        let r = DVector::from_vec(bridge.line.interpolation_row(pos).unwrap());
         let (ww, wd) = (x[2 * n + 2 * p], x[2 * n + 2 * p + 1]);
         e += 0.5 * ped.mass_kg * (wd + r.dot(&v)).powi(2) + 0.5 * ped.stiffness_n_per_m * ww * ww;
     }

@@ -31,7 +31,7 @@ fn exact_matches_adaptive_reference() {
 
     let eq = Equations::new(&bridge);
     let n = bridge.dofs();
-    let r_out = DVector::from_vec(bridge.beam.interpolation_row(bridge.midspan_m()).unwrap());
+    let r_out = DVector::from_vec(bridge.line.interpolation_row(bridge.midspan_m()).unwrap());
     let fs = response.sample_rate_hz;
     let mut x = DVector::zeros(2 * n + 2);
     let mut h = 1e-5;
@@ -50,7 +50,7 @@ fn exact_matches_adaptive_reference() {
             t = tk;
             row = DVector::from_vec(
                 bridge
-                    .beam
+                    .line
                     .interpolation_row(walker.footfalls[k].position_m)
                     .unwrap(),
             );

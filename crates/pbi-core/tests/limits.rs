@@ -101,7 +101,7 @@ fn standing_walker_on_a_one_mode_bridge_gives_the_two_dof_frequencies() {
     spec.damping = Damping::None;
     let bridge = spec.build().unwrap();
     assert_eq!(bridge.dofs(), 1);
-    let (big_m, big_k) = (bridge.beam.mass[(0, 0)], bridge.beam.stiffness[(0, 0)]);
+    let (big_m, big_k) = (bridge.mass[(0, 0)], bridge.stiffness[(0, 0)]);
     let p = Pedestrian::new(75.0, 1e-9, 15_000.0, 0.3);
     let w = walker(&bridge, p, 1.9);
     let solver = Solver::new(&bridge, SolverOptions::default()).unwrap();
@@ -315,7 +315,7 @@ fn static_weight_superposes_and_stands_still_on_a_rigid_floor() {
 fn continuous_body_motion_keeps_the_absolute_displacement() {
     let bridge = paper();
     let psi = |x: f64| {
-        let r = nalgebra::DVector::from_vec(bridge.beam.interpolation_row(x).unwrap());
+        let r = nalgebra::DVector::from_vec(bridge.line.interpolation_row(x).unwrap());
         let n = bridge.dofs();
         let phi = nalgebra::DMatrix::from_fn(n, n, |i, j| bridge.modes.shapes[(i, j)]);
         phi.transpose() * r

@@ -88,7 +88,7 @@ fn compare(bridge: &fe_beam::Bridge, walkers: &[Walker], contact: Option<f64>) -
 #[test]
 fn matches_the_general_solver_on_the_paper_beam() {
     let b = bridge(21, BridgeSpec::paper_beam().damping);
-    let length = b.beam.deck_length_m();
+    let length = b.line.deck_length_m();
     for pedestrian in [Pedestrian::SA, Pedestrian::SB, Pedestrian::SC] {
         let walkers = [walker(&b, pedestrian, 1.9)];
         let mut worst = compare(&b, &walkers, None);

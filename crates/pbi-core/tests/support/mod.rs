@@ -52,10 +52,10 @@ pub struct Equations {
 impl Equations {
     pub fn new(bridge: &Bridge) -> Equations {
         let n = bridge.dofs();
-        let m = DMatrix::from_fn(n, n, |i, j| bridge.beam.mass[(i, j)]);
+        let m = DMatrix::from_fn(n, n, |i, j| bridge.mass[(i, j)]);
         Equations {
             m_inv: m.try_inverse().unwrap(),
-            k: DMatrix::from_fn(n, n, |i, j| bridge.beam.stiffness[(i, j)]),
+            k: DMatrix::from_fn(n, n, |i, j| bridge.stiffness[(i, j)]),
             c: DMatrix::from_fn(n, n, |i, j| bridge.damping[(i, j)]),
         }
     }

@@ -1,0 +1,792 @@
+//! Bridges from other FE programs: a modal bridge (frequencies, damping ratios, modal masses
+//! and mode-shape ordinates at stations along the walking line) or a matrix bridge (M, K and
+//! optionally C in Matrix Market files, with the walking-line DOFs named), built into the same
+//! [`Bridge`] as the FE beam, so that every dynamic model runs on them. See
+//! `docs/external-bridges.md` for the file layouts.
+//!
+//! * Modal: the DOFs are the modal coordinates (M = I, K = Ω², C = diag 2ζω); the walking line
+//!   interpolates the mass-normalised ordinates `φⱼ(xₛ)/√mⱼ` between stations.
+//! * Matrices: M, K (C) are condensed statically (Guyan) onto the walking-line DOFs, as fe-beam
+//!   condenses its rotations: `K_c = K_mm − K_ms K_ss⁻¹ K_sm`, `M_c = Tᵀ M T`, `C_c = Tᵀ C T`
+//!   with `T = [I; −K_ss⁻¹ K_sm]`. The walking line interpolates those DOFs between their
+//!   positions; a station may be a fixed point (a rigid support, no DOF).
+//!
+//! Both take an optional cut-off frequency: only the modes up to it are kept.
+
+#![allow(non_snake_case)]
+
+use crate::bridge::{Bridge, Origin};
+use crate::damping::Damping;
+use crate::error::BeamError;
+use crate::line::{Interpolation, Stations, WalkingLine};
+use crate::modal::Modes;
+use crate::model::{DofKind, FullModel};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+/// An error in a file, with the line (1-based) where it applies.
+fn file_error(path: &Path, line: Option<usize>, message: impl Into<String>) -> BeamError {
+    BeamError::File {
+        path: path.display().to_string(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// A modal bridge file (TOML): `name` and `[modal]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModalBridgeSpec {
+    /// A name for reports.
+    #[serde(default)]
+    pub name: String,
+    /// The modes.
+    pub modal: ModalSection,
+}
+
+/// `[modal]` of a modal bridge file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModalSection {
+    /// CSV of the shapes, relative to the bridge file: a header row, then one row per station
+    /// along the walking line, `position_m, mode 1, mode 2, …` (ordinates of the vertical
+    /// displacement on the walking line). Lines starting with `#` are comments.
+    pub shapes: PathBuf,
+    /// Natural frequency of each mode column [Hz], ascending.
+    pub frequencies_hz: Vec<f64>,
+    /// Damping ratio of each mode [-], or one for all.
+    pub damping_ratios: Vec<f64>,
+    /// Modal mass `∫ m φⱼ²` of each shape as given [kg]; absent: the shapes are
+    /// mass-normalised [1/√kg].
+    #[serde(default)]
+    pub modal_masses_kg: Option<Vec<f64>>,
+    /// Keep only the modes up to this frequency [Hz] (default: all).
+    #[serde(default)]
+    pub max_frequency_hz: Option<f64>,
+    /// Interpolation between stations (default cubic).
+    #[serde(default)]
+    pub interpolation: Interpolation,
+    /// Default response point [m] (default: the middle of the walking line).
+    #[serde(default)]
+    pub response_position_m: Option<f64>,
+}
+
+/// A matrix bridge file (TOML): `name`, `[matrices]` and, without a damping matrix, `[damping]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MatrixBridgeSpec {
+    /// A name for reports.
+    #[serde(default)]
+    pub name: String,
+    /// The matrices and the walking line.
+    pub matrices: MatrixSection,
+    /// Damping when no damping matrix is given (default none), as in fe-beam bridge files.
+    #[serde(default)]
+    pub damping: Option<Damping>,
+}
+
+/// `[matrices]` of a matrix bridge file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MatrixSection {
+    /// Mass matrix, Matrix Market, relative to the bridge file [kg, SI units throughout].
+    pub mass: PathBuf,
+    /// Stiffness matrix, Matrix Market [N/m].
+    pub stiffness: PathBuf,
+    /// Damping matrix, Matrix Market [N·s/m] (default: from `[damping]`).
+    #[serde(default)]
+    pub damping: Option<PathBuf>,
+    /// CSV of the walking line: a header row, then `dof, position_m` per station, the DOF
+    /// numbered from 1 as in the matrix files (0: a fixed point, e.g. a rigid support),
+    /// positions strictly increasing from 0.
+    pub walking_line: PathBuf,
+    /// Keep only the modes up to this frequency [Hz] (default: all).
+    #[serde(default)]
+    pub max_frequency_hz: Option<f64>,
+    /// Interpolation between stations (default cubic).
+    #[serde(default)]
+    pub interpolation: Interpolation,
+    /// Default response point [m] (default: the middle of the walking line).
+    #[serde(default)]
+    pub response_position_m: Option<f64>,
+}
+
+/// Reads a CSV of numbers with a header row; `#` lines are comments. Rows with their line
+/// numbers.
+fn read_numbers(path: &Path) -> Result<(Vec<String>, Vec<(usize, Vec<f64>)>), BeamError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| file_error(path, None, format!("cannot read: {e}")))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| file_error(path, None, e.to_string()))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            file_error(path, e.position().map(|p| p.line() as usize), e.to_string())
+        })?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        if record.len() != header.len() {
+            return Err(file_error(
+                path,
+                Some(line),
+                format!(
+                    "{} values, but the header names {} columns",
+                    record.len(),
+                    header.len()
+                ),
+            ));
+        }
+        let values = record
+            .iter()
+            .enumerate()
+            .map(|(c, v)| {
+                v.parse::<f64>().map_err(|_| {
+                    file_error(
+                        path,
+                        Some(line),
+                        format!("column `{}`: `{v}` is not a number", header[c]),
+                    )
+                })
+            })
+            .collect::<Result<Vec<f64>, _>>()?;
+        rows.push((line, values));
+    }
+    Ok((header, rows))
+}
+
+/// The stations, checked with errors naming the file and line.
+fn stations(
+    path: &Path,
+    lines: &[usize],
+    positions: Vec<f64>,
+    ordinates: Mat<f64>,
+    interpolation: Interpolation,
+) -> Result<Stations, BeamError> {
+    for s in 0..positions.len() {
+        let p = positions[s];
+        let bad = if s == 0 {
+            p != 0.0
+        } else {
+            !(p.is_finite() && p > positions[s - 1])
+        };
+        if bad {
+            let line = lines.get(s).copied();
+            return Err(file_error(
+                path,
+                line,
+                match s {
+                    0 => format!(
+                        "the first station is at {p} m; the walking line starts at 0 m (shift \
+                         the positions)"
+                    ),
+                    _ => format!(
+                        "station at {p} m after {} m: positions must be strictly increasing",
+                        positions[s - 1]
+                    ),
+                },
+            ));
+        }
+    }
+    Stations::new(
+        positions,
+        ordinates,
+        interpolation,
+        &path.display().to_string(),
+    )
+}
+
+fn check_response(response: Option<f64>, length: f64) -> Result<f64, BeamError> {
+    let x = response.unwrap_or(0.5 * length);
+    if !(x.is_finite() && (0.0..=length).contains(&x)) {
+        return Err(crate::error::invalid(
+            "response_position_m",
+            x,
+            &format!("must lie on the walking line, [0, {length}] m"),
+        ));
+    }
+    Ok(x)
+}
+
+fn check_cut_off(max: Option<f64>) -> Result<(), BeamError> {
+    if let Some(f) = max {
+        crate::error::positive("max_frequency_hz", f)?;
+    }
+    Ok(())
+}
+
+impl ModalBridgeSpec {
+    /// Reads the shapes (relative to `dir`, the bridge file's folder), checks everything and
+    /// builds the bridge.
+    pub fn build(&self, dir: &Path) -> Result<Bridge, BeamError> {
+        let m = &self.modal;
+        let path = dir.join(&m.shapes);
+        let (header, rows) = read_numbers(&path)?;
+        let modes = header.len().saturating_sub(1);
+        if modes == 0 {
+            return Err(file_error(
+                &path,
+                Some(1),
+                "the header names no mode column: give `position_m, mode 1, mode 2, …`",
+            ));
+        }
+        if m.frequencies_hz.len() != modes {
+            return Err(file_error(
+                &path,
+                Some(1),
+                format!(
+                    "{modes} mode columns, but `modal.frequencies_hz` gives {} frequencies",
+                    m.frequencies_hz.len()
+                ),
+            ));
+        }
+        for (j, f) in m.frequencies_hz.iter().enumerate() {
+            crate::error::positive(&format!("modal.frequencies_hz[{j}]"), *f)?;
+            if j > 0 && *f < m.frequencies_hz[j - 1] {
+                return Err(crate::error::invalid(
+                    &format!("modal.frequencies_hz[{j}]"),
+                    f,
+                    &format!(
+                        "frequencies must be ascending (the one before is {} Hz): order the \
+                         mode columns by frequency",
+                        m.frequencies_hz[j - 1]
+                    ),
+                ));
+            }
+        }
+        if !(m.damping_ratios.len() == 1 || m.damping_ratios.len() == modes) {
+            return Err(crate::error::invalid(
+                "modal.damping_ratios",
+                format!("{} values", m.damping_ratios.len()),
+                &format!("give one ratio per mode ({modes}) or one for all"),
+            ));
+        }
+        for (j, z) in m.damping_ratios.iter().enumerate() {
+            if !(z.is_finite() && (0.0..1.0).contains(z)) {
+                return Err(crate::error::invalid(
+                    &format!("modal.damping_ratios[{j}]"),
+                    z,
+                    "must lie in [0, 1)",
+                ));
+            }
+        }
+        let masses = match &m.modal_masses_kg {
+            Some(v) => {
+                if v.len() != modes {
+                    return Err(crate::error::invalid(
+                        "modal.modal_masses_kg",
+                        format!("{} values", v.len()),
+                        &format!("give one modal mass per mode column ({modes})"),
+                    ));
+                }
+                for (j, mass) in v.iter().enumerate() {
+                    crate::error::positive(&format!("modal.modal_masses_kg[{j}]"), *mass)?;
+                }
+                v.clone()
+            }
+            None => vec![1.0; modes],
+        };
+        check_cut_off(m.max_frequency_hz)?;
+        let kept = m
+            .frequencies_hz
+            .iter()
+            .take_while(|f| m.max_frequency_hz.is_none_or(|max| **f <= max))
+            .count();
+        if kept == 0 {
+            return Err(crate::error::invalid(
+                "modal.max_frequency_hz",
+                m.max_frequency_hz.unwrap_or(0.0),
+                &format!(
+                    "keeps no mode: the lowest is {} Hz",
+                    m.frequencies_hz[0]
+                ),
+            ));
+        }
+        let lines: Vec<usize> = rows.iter().map(|r| r.0).collect();
+        let positions: Vec<f64> = rows.iter().map(|r| r.1[0]).collect();
+        let ordinates = Mat::from_fn(rows.len(), kept, |s, j| {
+            rows[s].1[j + 1] / masses[j].sqrt()
+        });
+        let line = stations(&path, &lines, positions, ordinates, m.interpolation)?;
+        let omega: Vec<f64> = m.frequencies_hz[..kept].iter().map(|f| 2.0 * PI * f).collect();
+        let zeta = |j: usize| m.damping_ratios[j.min(m.damping_ratios.len() - 1)];
+        let response_position_m = check_response(m.response_position_m, line.deck_length_m())?;
+        Ok(Bridge {
+            name: self.name.clone(),
+            line: WalkingLine::Stations(line),
+            mass: Mat::identity(kept, kept),
+            stiffness: Mat::from_fn(kept, kept, |i, j| if i == j { omega[i] * omega[i] } else { 0.0 }),
+            damping: Mat::from_fn(kept, kept, |i, j| {
+                if i == j {
+                    2.0 * zeta(i) * omega[i]
+                } else {
+                    0.0
+                }
+            }),
+            modes: Modes {
+                omega,
+                shapes: Mat::identity(kept, kept),
+            },
+            response_position_m,
+            origin: Origin::Modal {
+                modes_in_file: modes,
+            },
+        })
+    }
+}
+
+/// A dense matrix read from a Matrix Market file (`coordinate` or `array`, `real` or `integer`,
+/// `general` or `symmetric`).
+pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| file_error(path, None, format!("cannot read: {e}")))?;
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
+    let (_, banner) = lines
+        .next()
+        .ok_or_else(|| file_error(path, Some(1), "empty file"))?;
+    let words: Vec<String> = banner.split_whitespace().map(str::to_lowercase).collect();
+    if words.len() != 5 || words[0] != "%%matrixmarket" || words[1] != "matrix" {
+        return Err(file_error(
+            path,
+            Some(1),
+            "not a Matrix Market file: the first line must be `%%MatrixMarket matrix \
+             coordinate|array real|integer general|symmetric`",
+        ));
+    }
+    let coordinate = match words[2].as_str() {
+        "coordinate" => true,
+        "array" => false,
+        other => return Err(file_error(path, Some(1), format!("format `{other}`: use coordinate or array"))),
+    };
+    if !matches!(words[3].as_str(), "real" | "integer" | "double") {
+        return Err(file_error(
+            path,
+            Some(1),
+            format!("field `{}`: only real matrices are read", words[3]),
+        ));
+    }
+    let symmetric = match words[4].as_str() {
+        "general" => false,
+        "symmetric" => true,
+        other => {
+            return Err(file_error(
+                path,
+                Some(1),
+                format!("symmetry `{other}`: use general or symmetric"),
+            ));
+        }
+    };
+    let mut data = lines.filter(|(_, l)| !l.is_empty() && !l.starts_with('%'));
+    let (size_line, size) = data
+        .next()
+        .ok_or_else(|| file_error(path, None, "no size line"))?;
+    let parse_usize = |line: usize, w: &str| {
+        w.parse::<usize>()
+            .map_err(|_| file_error(path, Some(line), format!("`{w}` is not a whole number")))
+    };
+    let parse_f64 = |line: usize, w: &str| {
+        w.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| file_error(path, Some(line), format!("`{w}` is not a finite number")))
+    };
+    let sizes: Vec<&str> = size.split_whitespace().collect();
+    let expected = if coordinate { 3 } else { 2 };
+    if sizes.len() != expected {
+        return Err(file_error(
+            path,
+            Some(size_line),
+            format!("the size line needs {expected} numbers"),
+        ));
+    }
+    let (rows, cols) = (parse_usize(size_line, sizes[0])?, parse_usize(size_line, sizes[1])?);
+    if rows != cols || rows == 0 {
+        return Err(file_error(
+            path,
+            Some(size_line),
+            format!("a {rows} × {cols} matrix: bridge matrices are square and not empty"),
+        ));
+    }
+    let mut a = Mat::zeros(rows, cols);
+    if coordinate {
+        let entries = parse_usize(size_line, sizes[2])?;
+        let mut count = 0;
+        for (line, text) in data {
+            let w: Vec<&str> = text.split_whitespace().collect();
+            if w.len() != 3 {
+                return Err(file_error(path, Some(line), "an entry is `row column value`"));
+            }
+            let (i, j, v) = (parse_usize(line, w[0])?, parse_usize(line, w[1])?, parse_f64(line, w[2])?);
+            if !(1..=rows).contains(&i) || !(1..=cols).contains(&j) {
+                return Err(file_error(
+                    path,
+                    Some(line),
+                    format!("entry ({i}, {j}) is outside the {rows} × {cols} matrix (indices from 1)"),
+                ));
+            }
+            a[(i - 1, j - 1)] += v;
+            if symmetric && i != j {
+                a[(j - 1, i - 1)] += v;
+            }
+            count += 1;
+        }
+        if count != entries {
+            return Err(file_error(
+                path,
+                Some(size_line),
+                format!("the size line announces {entries} entries, the file has {count}"),
+            ));
+        }
+    } else {
+        // Column-major; a symmetric array lists the lower triangle.
+        let mut cells = Vec::new();
+        for (line, text) in data {
+            for w in text.split_whitespace() {
+                cells.push((line, parse_f64(line, w)?));
+            }
+        }
+        let want = if symmetric { rows * (rows + 1) / 2 } else { rows * cols };
+        if cells.len() != want {
+            return Err(file_error(
+                path,
+                Some(size_line),
+                format!("an array of {rows} × {cols} needs {want} values, the file has {}", cells.len()),
+            ));
+        }
+        let mut it = cells.into_iter();
+        for j in 0..cols {
+            for i in (if symmetric { j } else { 0 })..rows {
+                let v = it.next().expect("counted").1;
+                a[(i, j)] = v;
+                if symmetric {
+                    a[(j, i)] = v;
+                }
+            }
+        }
+    }
+    Ok(a)
+}
+
+/// Checks that `a` is symmetric to 1e-9 of its largest entry.
+fn check_symmetric(path: &Path, a: &Mat<f64>) -> Result<(), BeamError> {
+    let n = a.nrows();
+    let big = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .fold(0.0f64, |m, (i, j)| m.max(a[(i, j)].abs()));
+    for j in 0..n {
+        for i in j + 1..n {
+            if (a[(i, j)] - a[(j, i)]).abs() > 1e-9 * big {
+                return Err(file_error(
+                    path,
+                    None,
+                    format!(
+                        "not symmetric: entry ({}, {}) = {:e} but ({}, {}) = {:e}",
+                        i + 1,
+                        j + 1,
+                        a[(i, j)],
+                        j + 1,
+                        i + 1,
+                        a[(j, i)]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_positive_definite(path: &Path, a: &Mat<f64>, what: &str) -> Result<(), BeamError> {
+    a.llt(Side::Lower).map(|_| ()).map_err(|_| {
+        file_error(
+            path,
+            None,
+            format!("the {what} matrix is not positive definite{}", match what {
+                "stiffness" => " (is the structure supported against rigid-body motion?)",
+                _ => "",
+            }),
+        )
+    })
+}
+
+/// Static (Guyan) condensation onto the `masters`: `(K_c, M_c, C_c)`.
+fn condense(
+    K: &Mat<f64>,
+    M: &Mat<f64>,
+    C: Option<&Mat<f64>>,
+    masters: &[usize],
+    path: &Path,
+) -> Result<(Mat<f64>, Mat<f64>, Option<Mat<f64>>), BeamError> {
+    let n = K.nrows();
+    let slaves: Vec<usize> = (0..n).filter(|d| !masters.contains(d)).collect();
+    let (nm, ns) = (masters.len(), slaves.len());
+    let order: Vec<usize> = masters.iter().chain(&slaves).copied().collect();
+    let R = if ns > 0 {
+        let Kss = Mat::from_fn(ns, ns, |i, j| K[(slaves[i], slaves[j])]);
+        let Ksm = Mat::from_fn(ns, nm, |i, j| K[(slaves[i], masters[j])]);
+        let llt = Kss.llt(Side::Lower).map_err(|_| {
+            file_error(
+                path,
+                None,
+                "the stiffness of the DOFs off the walking line is not positive definite: they \
+                 are not restrained once the walking line is held",
+            )
+        })?;
+        -llt.solve(&Ksm)
+    } else {
+        Mat::zeros(0, nm)
+    };
+    let T = Mat::from_fn(nm + ns, nm, |i, j| {
+        if i < nm {
+            f64::from(i == j)
+        } else {
+            R[(i - nm, j)]
+        }
+    });
+    let reorder = |A: &Mat<f64>| Mat::from_fn(n, n, |i, j| A[(order[i], order[j])]);
+    let project = |A: &Mat<f64>| {
+        let P = T.transpose() * reorder(A) * &T;
+        Mat::from_fn(nm, nm, |i, j| 0.5 * (P[(i, j)] + P[(j, i)]))
+    };
+    let out = (project(K), project(M), C.map(project));
+    crate::simd::clear_upper_state();
+    Ok(out)
+}
+
+impl MatrixBridgeSpec {
+    /// Reads the matrices and the walking line (relative to `dir`), checks them, condenses
+    /// and builds the bridge.
+    pub fn build(&self, dir: &Path) -> Result<Bridge, BeamError> {
+        let m = &self.matrices;
+        let read = |p: &PathBuf| -> Result<(PathBuf, Mat<f64>), BeamError> {
+            let path = dir.join(p);
+            let a = read_matrix_market(&path)?;
+            check_symmetric(&path, &a)?;
+            Ok((path, a))
+        };
+        let (mass_path, M) = read(&m.mass)?;
+        let (stiffness_path, K) = read(&m.stiffness)?;
+        let n = M.nrows();
+        if K.nrows() != n {
+            return Err(file_error(
+                &stiffness_path,
+                None,
+                format!("{} × {0}, but the mass matrix is {n} × {n}", K.nrows()),
+            ));
+        }
+        check_positive_definite(&mass_path, &M, "mass")?;
+        check_positive_definite(&stiffness_path, &K, "stiffness")?;
+        let C = match &m.damping {
+            Some(p) => {
+                let (path, C) = read(p)?;
+                if C.nrows() != n {
+                    return Err(file_error(
+                        &path,
+                        None,
+                        format!("{} × {0}, but the mass matrix is {n} × {n}", C.nrows()),
+                    ));
+                }
+                if self.damping.is_some() {
+                    return Err(crate::error::invalid(
+                        "damping",
+                        "[damping] and matrices.damping",
+                        "give a damping matrix or a [damping] table, not both",
+                    ));
+                }
+                Some(C)
+            }
+            None => None,
+        };
+        let line_path = dir.join(&m.walking_line);
+        let (header, rows) = read_numbers(&line_path)?;
+        if header.len() != 2 {
+            return Err(file_error(
+                &line_path,
+                Some(1),
+                "the walking line has two columns: `dof, position_m`",
+            ));
+        }
+        let mut masters = Vec::new();
+        let mut station_dof = Vec::new();
+        for (line, r) in &rows {
+            let d = r[0];
+            if !(d.fract() == 0.0 && d >= 0.0 && d <= n as f64) {
+                return Err(file_error(
+                    &line_path,
+                    Some(*line),
+                    format!("DOF {d}: give a DOF number in 1..={n} (0 for a fixed point)"),
+                ));
+            }
+            let d = d as usize;
+            if d == 0 {
+                station_dof.push(None);
+                continue;
+            }
+            if masters.contains(&(d - 1)) {
+                return Err(file_error(
+                    &line_path,
+                    Some(*line),
+                    format!("DOF {d} is named twice"),
+                ));
+            }
+            station_dof.push(Some(masters.len()));
+            masters.push(d - 1);
+        }
+        if masters.is_empty() {
+            return Err(file_error(&line_path, None, "the walking line names no DOF"));
+        }
+        check_cut_off(m.max_frequency_hz)?;
+        let (Kc, Mc, Cc) = condense(&K, &M, C.as_ref(), &masters, &stiffness_path)?;
+        let all = Modes::solve(&Kc, &Mc)?;
+        let damping = match Cc {
+            Some(c) => c,
+            None => self
+                .damping
+                .clone()
+                .unwrap_or(Damping::None)
+                .matrix_of(&Mc, &Kc, &all)?,
+        };
+        let freqs = all.frequencies_hz();
+        let kept = freqs
+            .iter()
+            .take_while(|f| m.max_frequency_hz.is_none_or(|max| **f <= max))
+            .count();
+        if kept == 0 {
+            return Err(crate::error::invalid(
+                "matrices.max_frequency_hz",
+                m.max_frequency_hz.unwrap_or(0.0),
+                &format!("keeps no mode: the lowest is {} Hz", freqs[0]),
+            ));
+        }
+        let full = Modes::solve(&K, &M)?.frequencies_hz();
+        let nm = masters.len();
+        let ordinates = Mat::from_fn(rows.len(), nm, |s, d| f64::from(station_dof[s] == Some(d)));
+        let lines: Vec<usize> = rows.iter().map(|r| r.0).collect();
+        let positions: Vec<f64> = rows.iter().map(|r| r.1[1]).collect();
+        let line = stations(&line_path, &lines, positions, ordinates, m.interpolation)?;
+        let response_position_m = check_response(m.response_position_m, line.deck_length_m())?;
+        Ok(Bridge {
+            name: self.name.clone(),
+            line: WalkingLine::Stations(line),
+            modes: Modes {
+                omega: all.omega[..kept].to_vec(),
+                shapes: all.shapes.subcols(0, kept).to_owned(),
+            },
+            mass: Mc,
+            stiffness: Kc,
+            damping,
+            response_position_m,
+            origin: Origin::Matrices {
+                dofs_in_files: n,
+                full_frequencies_hz: full[..kept.min(full.len())].to_vec(),
+            },
+        })
+    }
+}
+
+/// `a` as a Matrix Market file (`coordinate real symmetric`: the nonzero lower triangle).
+pub fn matrix_market(a: &Mat<f64>) -> String {
+    let n = a.nrows();
+    let mut entries = Vec::new();
+    for j in 0..n {
+        for i in j..n {
+            if a[(i, j)] != 0.0 {
+                entries.push(format!("{} {} {:e}", i + 1, j + 1, a[(i, j)]));
+            }
+        }
+    }
+    format!(
+        "%%MatrixMarket matrix coordinate real symmetric\n% written by pbi (fe-beam)\n{n} {n} {}\n{}\n",
+        entries.len(),
+        entries.join("\n")
+    )
+}
+
+/// The first `modes` modes of a bridge as a modal bridge: the shapes CSV (stations at the
+/// beam's nodes, mass-normalised ordinates) and the `[modal]` values (its `shapes` named
+/// `shapes_file`).
+pub fn export_modal(
+    bridge: &Bridge,
+    modes: usize,
+    shapes_file: &Path,
+) -> Result<(ModalBridgeSpec, String), BeamError> {
+    let k = modes.min(bridge.modes.len());
+    let (positions, rows): (Vec<f64>, Vec<Vec<f64>>) = match &bridge.line {
+        WalkingLine::Beam(b) => {
+            let x = &b.beam.node_positions_m;
+            let rows = x
+                .iter()
+                .map(|&p| {
+                    let r = b.interpolation_row(p)?;
+                    Ok((0..k)
+                        .map(|j| (0..r.len()).map(|d| r[d] * bridge.modes.shapes[(d, j)]).sum())
+                        .collect())
+                })
+                .collect::<Result<Vec<Vec<f64>>, BeamError>>()?;
+            (x.clone(), rows)
+        }
+        WalkingLine::Stations(s) => {
+            let y = s.ordinates() * bridge.modes.shapes.subcols(0, k);
+            (
+                s.positions_m().to_vec(),
+                (0..y.nrows()).map(|i| (0..k).map(|j| y[(i, j)]).collect()).collect(),
+            )
+        }
+    };
+    let mut csv = String::from("position_m");
+    for j in 0..k {
+        csv.push_str(&format!(",mode_{}", j + 1));
+    }
+    csv.push('\n');
+    for (p, r) in positions.iter().zip(&rows) {
+        csv.push_str(&format!("{p:e}"));
+        for v in r {
+            csv.push_str(&format!(",{v:e}"));
+        }
+        csv.push('\n');
+    }
+    let spec = ModalBridgeSpec {
+        name: bridge.name.clone(),
+        modal: ModalSection {
+            shapes: shapes_file.to_path_buf(),
+            frequencies_hz: bridge.modes.frequencies_hz()[..k].to_vec(),
+            damping_ratios: bridge.damping_ratios()[..k].to_vec(),
+            modal_masses_kg: None,
+            max_frequency_hz: None,
+            interpolation: Interpolation::Cubic,
+            response_position_m: Some(bridge.response_position_m),
+        },
+    };
+    Ok((spec, csv))
+}
+
+/// An fe-beam bridge's full model (all free DOFs, rotations included, before condensation, EI
+/// as tuned) as Matrix Market mass and stiffness, and its walking-line CSV (the nodes, the
+/// vertical DOF of each, 0 at a rigid support). Damping is left to the bridge file's
+/// `[damping]` (a full-model C that condenses to C_B is not unique).
+pub fn export_full_matrices(
+    spec: &crate::bridge::BridgeSpec,
+) -> Result<(String, String, String), BeamError> {
+    let bridge = spec.build()?;
+    let tuned = bridge.beam_spec().expect("built from a spec").beam.build()?;
+    let full = FullModel::assemble(&tuned);
+    let mut line = String::from("dof,position_m\n");
+    for (node, x) in tuned.node_positions_m.iter().enumerate() {
+        let dof = full
+            .dofs
+            .iter()
+            .position(|d| d.node == node && d.kind == DofKind::Vertical)
+            .map_or(0, |d| d + 1);
+        line.push_str(&format!("{dof},{x:e}\n"));
+    }
+    Ok((matrix_market(&full.mass), matrix_market(&full.stiffness), line))
+}
