@@ -6,8 +6,8 @@
 
 use crate::damping::Damping;
 use crate::error::{BeamError, invalid, positive};
-use crate::modal::Modes;
 use crate::line::WalkingLine;
+use crate::modal::Modes;
 use crate::model::CondensedBeam;
 use crate::spec::{BeamSpec, Mesh, Support};
 use faer::Mat;
@@ -90,7 +90,7 @@ pub enum Origin {
     /// An fe-beam bridge file.
     Beam {
         /// The specification it was built from, after tuning (EI as used).
-        spec: BridgeSpec,
+        spec: Box<BridgeSpec>,
         /// The factor the tuning applied to every flexural rigidity (1 without tuning).
         flexural_rigidity_factor: f64,
     },
@@ -162,11 +162,11 @@ impl BridgeSpec {
             response_position_m: spec.beam.overhang_left_m + 0.5 * spec.beam.spans_m[0],
             mass: beam.mass.clone(),
             stiffness: beam.stiffness.clone(),
-            line: WalkingLine::Beam(beam),
+            line: WalkingLine::Beam(Box::new(beam)),
             modes,
             damping,
             origin: Origin::Beam {
-                spec,
+                spec: Box::new(spec),
                 flexural_rigidity_factor: factor,
             },
         })

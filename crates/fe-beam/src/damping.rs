@@ -101,7 +101,12 @@ impl Damping {
 
     /// The damping matrix [N·s/m] of mass and stiffness matrices `M`, `K` with their modes
     /// (all of them: modal damping needs a complete set).
-    pub fn matrix_of(&self, M: &Mat<f64>, K: &Mat<f64>, modes: &Modes) -> Result<Mat<f64>, BeamError> {
+    pub fn matrix_of(
+        &self,
+        M: &Mat<f64>,
+        K: &Mat<f64>,
+        modes: &Modes,
+    ) -> Result<Mat<f64>, BeamError> {
         self.validate()?;
         let n = M.nrows();
         Ok(match self {

@@ -63,6 +63,10 @@ pub struct ModalSection {
     /// mass-normalised [1/√kg].
     #[serde(default)]
     pub modal_masses_kg: Option<Vec<f64>>,
+    /// The mode columns to use, numbered from 1 in file order (default: all): e.g. to leave
+    /// out modes that do not move the walking line vertically, or to study their effect.
+    #[serde(default)]
+    pub columns: Option<Vec<usize>>,
     /// Keep only the modes up to this frequency [Hz] (default: all).
     #[serde(default)]
     pub max_frequency_hz: Option<f64>,
@@ -114,9 +118,14 @@ pub struct MatrixSection {
     pub response_position_m: Option<f64>,
 }
 
-/// Reads a CSV of numbers with a header row; `#` lines are comments. Rows with their line
-/// numbers.
-fn read_numbers(path: &Path) -> Result<(Vec<String>, Vec<(usize, Vec<f64>)>), BeamError> {
+/// The header and the rows of a CSV of numbers, each row with its line number.
+type Table = (Vec<String>, Vec<(usize, Vec<f64>)>);
+
+/// Condensed stiffness, mass and damping matrices.
+type Condensed = (Mat<f64>, Mat<f64>, Option<Mat<f64>>);
+
+/// Reads a CSV of numbers with a header row; `#` lines are comments.
+fn read_numbers(path: &Path) -> Result<Table, BeamError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| file_error(path, None, format!("cannot read: {e}")))?;
     let mut reader = csv::ReaderBuilder::new()
@@ -296,36 +305,63 @@ impl ModalBridgeSpec {
             }
             None => vec![1.0; modes],
         };
+        let columns: Vec<usize> = match &m.columns {
+            None => (0..modes).collect(),
+            Some(c) => {
+                for (i, &col) in c.iter().enumerate() {
+                    if !(1..=modes).contains(&col) || c[..i].contains(&col) {
+                        return Err(crate::error::invalid(
+                            &format!("modal.columns[{i}]"),
+                            col,
+                            &format!("name each mode column once, from 1 to {modes}"),
+                        ));
+                    }
+                }
+                let mut c: Vec<usize> = c.iter().map(|col| col - 1).collect();
+                c.sort_unstable(); // file order: ascending frequency
+                c
+            }
+        };
         check_cut_off(m.max_frequency_hz)?;
-        let kept = m
-            .frequencies_hz
-            .iter()
-            .take_while(|f| m.max_frequency_hz.is_none_or(|max| **f <= max))
-            .count();
-        if kept == 0 {
+        let columns: Vec<usize> = columns
+            .into_iter()
+            .filter(|&j| {
+                m.max_frequency_hz
+                    .is_none_or(|max| m.frequencies_hz[j] <= max)
+            })
+            .collect();
+        if columns.is_empty() {
             return Err(crate::error::invalid(
                 "modal.max_frequency_hz",
                 m.max_frequency_hz.unwrap_or(0.0),
-                &format!(
-                    "keeps no mode: the lowest is {} Hz",
-                    m.frequencies_hz[0]
-                ),
+                &format!("keeps no mode: the lowest is {} Hz", m.frequencies_hz[0]),
             ));
         }
+        let kept = columns.len();
         let lines: Vec<usize> = rows.iter().map(|r| r.0).collect();
         let positions: Vec<f64> = rows.iter().map(|r| r.1[0]).collect();
         let ordinates = Mat::from_fn(rows.len(), kept, |s, j| {
-            rows[s].1[j + 1] / masses[j].sqrt()
+            rows[s].1[columns[j] + 1] / masses[columns[j]].sqrt()
         });
         let line = stations(&path, &lines, positions, ordinates, m.interpolation)?;
-        let omega: Vec<f64> = m.frequencies_hz[..kept].iter().map(|f| 2.0 * PI * f).collect();
-        let zeta = |j: usize| m.damping_ratios[j.min(m.damping_ratios.len() - 1)];
+        let omega: Vec<f64> = columns
+            .iter()
+            .map(|&j| 2.0 * PI * m.frequencies_hz[j])
+            .collect();
+        let zeta = |j: usize| {
+            let c = columns[j];
+            m.damping_ratios[c.min(m.damping_ratios.len() - 1)]
+        };
         let response_position_m = check_response(m.response_position_m, line.deck_length_m())?;
         Ok(Bridge {
             name: self.name.clone(),
             line: WalkingLine::Stations(line),
             mass: Mat::identity(kept, kept),
-            stiffness: Mat::from_fn(kept, kept, |i, j| if i == j { omega[i] * omega[i] } else { 0.0 }),
+            stiffness: Mat::from_fn(
+                kept,
+                kept,
+                |i, j| if i == j { omega[i] * omega[i] } else { 0.0 },
+            ),
             damping: Mat::from_fn(kept, kept, |i, j| {
                 if i == j {
                     2.0 * zeta(i) * omega[i]
@@ -366,7 +402,13 @@ pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
     let coordinate = match words[2].as_str() {
         "coordinate" => true,
         "array" => false,
-        other => return Err(file_error(path, Some(1), format!("format `{other}`: use coordinate or array"))),
+        other => {
+            return Err(file_error(
+                path,
+                Some(1),
+                format!("format `{other}`: use coordinate or array"),
+            ));
+        }
     };
     if !matches!(words[3].as_str(), "real" | "integer" | "double") {
         return Err(file_error(
@@ -409,7 +451,10 @@ pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
             format!("the size line needs {expected} numbers"),
         ));
     }
-    let (rows, cols) = (parse_usize(size_line, sizes[0])?, parse_usize(size_line, sizes[1])?);
+    let (rows, cols) = (
+        parse_usize(size_line, sizes[0])?,
+        parse_usize(size_line, sizes[1])?,
+    );
     if rows != cols || rows == 0 {
         return Err(file_error(
             path,
@@ -424,14 +469,24 @@ pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
         for (line, text) in data {
             let w: Vec<&str> = text.split_whitespace().collect();
             if w.len() != 3 {
-                return Err(file_error(path, Some(line), "an entry is `row column value`"));
+                return Err(file_error(
+                    path,
+                    Some(line),
+                    "an entry is `row column value`",
+                ));
             }
-            let (i, j, v) = (parse_usize(line, w[0])?, parse_usize(line, w[1])?, parse_f64(line, w[2])?);
+            let (i, j, v) = (
+                parse_usize(line, w[0])?,
+                parse_usize(line, w[1])?,
+                parse_f64(line, w[2])?,
+            );
             if !(1..=rows).contains(&i) || !(1..=cols).contains(&j) {
                 return Err(file_error(
                     path,
                     Some(line),
-                    format!("entry ({i}, {j}) is outside the {rows} × {cols} matrix (indices from 1)"),
+                    format!(
+                        "entry ({i}, {j}) is outside the {rows} × {cols} matrix (indices from 1)"
+                    ),
                 ));
             }
             a[(i - 1, j - 1)] += v;
@@ -455,12 +510,19 @@ pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
                 cells.push((line, parse_f64(line, w)?));
             }
         }
-        let want = if symmetric { rows * (rows + 1) / 2 } else { rows * cols };
+        let want = if symmetric {
+            rows * (rows + 1) / 2
+        } else {
+            rows * cols
+        };
         if cells.len() != want {
             return Err(file_error(
                 path,
                 Some(size_line),
-                format!("an array of {rows} × {cols} needs {want} values, the file has {}", cells.len()),
+                format!(
+                    "an array of {rows} × {cols} needs {want} values, the file has {}",
+                    cells.len()
+                ),
             ));
         }
         let mut it = cells.into_iter();
@@ -510,10 +572,13 @@ fn check_positive_definite(path: &Path, a: &Mat<f64>, what: &str) -> Result<(), 
         file_error(
             path,
             None,
-            format!("the {what} matrix is not positive definite{}", match what {
-                "stiffness" => " (is the structure supported against rigid-body motion?)",
-                _ => "",
-            }),
+            format!(
+                "the {what} matrix is not positive definite{}",
+                match what {
+                    "stiffness" => " (is the structure supported against rigid-body motion?)",
+                    _ => "",
+                }
+            ),
         )
     })
 }
@@ -525,7 +590,7 @@ fn condense(
     C: Option<&Mat<f64>>,
     masters: &[usize],
     path: &Path,
-) -> Result<(Mat<f64>, Mat<f64>, Option<Mat<f64>>), BeamError> {
+) -> Result<Condensed, BeamError> {
     let n = K.nrows();
     let slaves: Vec<usize> = (0..n).filter(|d| !masters.contains(d)).collect();
     let (nm, ns) = (masters.len(), slaves.len());
@@ -642,7 +707,11 @@ impl MatrixBridgeSpec {
             masters.push(d - 1);
         }
         if masters.is_empty() {
-            return Err(file_error(&line_path, None, "the walking line names no DOF"));
+            return Err(file_error(
+                &line_path,
+                None,
+                "the walking line names no DOF",
+            ));
         }
         check_cut_off(m.max_frequency_hz)?;
         let (Kc, Mc, Cc) = condense(&K, &M, C.as_ref(), &masters, &stiffness_path)?;
@@ -728,7 +797,11 @@ pub fn export_modal(
                 .map(|&p| {
                     let r = b.interpolation_row(p)?;
                     Ok((0..k)
-                        .map(|j| (0..r.len()).map(|d| r[d] * bridge.modes.shapes[(d, j)]).sum())
+                        .map(|j| {
+                            (0..r.len())
+                                .map(|d| r[d] * bridge.modes.shapes[(d, j)])
+                                .sum()
+                        })
                         .collect())
                 })
                 .collect::<Result<Vec<Vec<f64>>, BeamError>>()?;
@@ -738,7 +811,9 @@ pub fn export_modal(
             let y = s.ordinates() * bridge.modes.shapes.subcols(0, k);
             (
                 s.positions_m().to_vec(),
-                (0..y.nrows()).map(|i| (0..k).map(|j| y[(i, j)]).collect()).collect(),
+                (0..y.nrows())
+                    .map(|i| (0..k).map(|j| y[(i, j)]).collect())
+                    .collect(),
             )
         }
     };
@@ -761,6 +836,7 @@ pub fn export_modal(
             frequencies_hz: bridge.modes.frequencies_hz()[..k].to_vec(),
             damping_ratios: bridge.damping_ratios()[..k].to_vec(),
             modal_masses_kg: None,
+            columns: None,
             max_frequency_hz: None,
             interpolation: Interpolation::Cubic,
             response_position_m: Some(bridge.response_position_m),
@@ -777,7 +853,11 @@ pub fn export_full_matrices(
     spec: &crate::bridge::BridgeSpec,
 ) -> Result<(String, String, String), BeamError> {
     let bridge = spec.build()?;
-    let tuned = bridge.beam_spec().expect("built from a spec").beam.build()?;
+    let tuned = bridge
+        .beam_spec()
+        .expect("built from a spec")
+        .beam
+        .build()?;
     let full = FullModel::assemble(&tuned);
     let mut line = String::from("dof,position_m\n");
     for (node, x) in tuned.node_positions_m.iter().enumerate() {
@@ -788,5 +868,9 @@ pub fn export_full_matrices(
             .map_or(0, |d| d + 1);
         line.push_str(&format!("{dof},{x:e}\n"));
     }
-    Ok((matrix_market(&full.mass), matrix_market(&full.stiffness), line))
+    Ok((
+        matrix_market(&full.mass),
+        matrix_market(&full.stiffness),
+        line,
+    ))
 }

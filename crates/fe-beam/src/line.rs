@@ -62,7 +62,12 @@ fn weights(x: &[f64], interpolation: Interpolation, x_m: f64) -> Weights {
         },
         Interpolation::Cubic => Weights {
             i,
-            value: [a, b, (a * a * a - a) * h * h / 6.0, (b * b * b - b) * h * h / 6.0],
+            value: [
+                a,
+                b,
+                (a * a * a - a) * h * h / 6.0,
+                (b * b * b - b) * h * h / 6.0,
+            ],
             slope: [
                 -1.0 / h,
                 1.0 / h,
@@ -181,7 +186,11 @@ impl Stations {
         let n = self.positions_m.len();
         let mut w = vec![0.0; n];
         // A station within rounding of x gets its unit weight exactly.
-        if let Some(s) = self.positions_m.iter().position(|&p| (p - x_m).abs() <= tol) {
+        if let Some(s) = self
+            .positions_m
+            .iter()
+            .position(|&p| (p - x_m).abs() <= tol)
+        {
             w[s] = 1.0;
             return Ok(w);
         }
@@ -258,7 +267,7 @@ fn natural_spline_curvatures(x: &[f64]) -> Mat<f64> {
 pub enum WalkingLine {
     /// The FE beam: Hermite interpolation on its elements, rotations recovered from the
     /// condensed DOFs.
-    Beam(CondensedBeam),
+    Beam(Box<CondensedBeam>),
     /// Ordinates at stations (a modal or matrix bridge from another program).
     Stations(Stations),
 }

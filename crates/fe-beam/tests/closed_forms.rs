@@ -181,7 +181,7 @@ fn uniform_load_deflection_matches_closed_form() {
 fn first_modal_mass_is_half_the_total_mass() {
     let beam = ss(40, MassMatrix::Consistent);
     let modes = Modes::of(&beam).unwrap();
-    let beam = fe_beam::WalkingLine::Beam(beam);
+    let beam = fe_beam::WalkingLine::Beam(Box::new(beam));
     for norm in [Normalisation::UnitMaximum, Normalisation::UnitAt(L / 2.0)] {
         let m1 = modes.modal_mass_kg(&beam, 0, norm).unwrap().unwrap();
         assert!((m1 / (M * L / 2.0) - 1.0).abs() < 1e-6, "{norm:?}: {m1}");

@@ -1,11 +1,11 @@
 //! Bridges from other programs: the paper's beam exported to the modal and the matrix form and
 //! read back, the station interpolation against closed forms, and bad input.
 
+use faer::Mat;
 use fe_beam::external::{export_full_matrices, export_modal, read_matrix_market};
 use fe_beam::{
     BridgeSpec, Damping, Interpolation, MatrixBridgeSpec, ModalBridgeSpec, Stations, WalkingLine,
 };
-use faer::Mat;
 use std::path::Path;
 
 fn write(dir: &Path, name: &str, text: &str) {
@@ -60,8 +60,18 @@ fn the_paper_beam_read_back_from_modes_and_matrices_has_its_modes() {
         let (fo, zo) = (other.modes.frequencies_hz(), other.damping_ratios());
         assert_eq!(fo.len(), 20);
         for j in 0..20 {
-            assert!((fo[j] / f[j] - 1.0).abs() < 1e-9, "mode {j}: {} vs {}", fo[j], f[j]);
-            assert!((zo[j] - z[j]).abs() < 1e-9 * z[j], "mode {j}: ζ {} vs {}", zo[j], z[j]);
+            assert!(
+                (fo[j] / f[j] - 1.0).abs() < 1e-9,
+                "mode {j}: {} vs {}",
+                fo[j],
+                f[j]
+            );
+            assert!(
+                (zo[j] - z[j]).abs() < 1e-9 * z[j],
+                "mode {j}: ζ {} vs {}",
+                zo[j],
+                z[j]
+            );
         }
         // The shapes along the walking line, at every node: ψⱼ(x) = r(x)·φⱼ up to sign.
         for x in native.line.footfall_nodes_m() {
@@ -74,7 +84,10 @@ fn the_paper_beam_read_back_from_modes_and_matrices_has_its_modes() {
                     (0..r.len()).map(|d| r[d] * b.modes.shapes[(d, j)]).sum()
                 };
                 let (a, b) = (psi(&rn, &native), psi(&ro, other));
-                assert!((a.abs() - b.abs()).abs() < 1e-9 * 0.03, "x {x}, mode {j}: {a} vs {b}");
+                assert!(
+                    (a.abs() - b.abs()).abs() < 1e-9 * 0.03,
+                    "x {x}, mode {j}: {a} vs {b}"
+                );
             }
         }
     }
@@ -88,7 +101,12 @@ fn the_paper_beam_read_back_from_modes_and_matrices_has_its_modes() {
     };
     assert_eq!(*dofs_in_files, 42);
     assert!((full_frequencies_hz[0] / f[0] - 1.0).abs() < 1e-4);
-    assert!(full_frequencies_hz.iter().zip(&f).all(|(a, b)| *a <= b * (1.0 + 1e-12)));
+    assert!(
+        full_frequencies_hz
+            .iter()
+            .zip(&f)
+            .all(|(a, b)| *a <= b * (1.0 + 1e-12))
+    );
 }
 
 #[test]
@@ -105,7 +123,10 @@ fn a_frequency_cut_off_keeps_the_modes_below_it() {
     assert_eq!(m.build(dir.path()).unwrap().modes.len(), 3);
     spec.modal.max_frequency_hz = Some(1.0);
     let err = spec.build(dir.path()).unwrap_err().to_string();
-    assert!(err.contains("max_frequency_hz") && err.contains("keeps no mode"), "{err}");
+    assert!(
+        err.contains("max_frequency_hz") && err.contains("keeps no mode"),
+        "{err}"
+    );
 }
 
 /// The natural cubic spline reproduces straight lines exactly, and converges as h⁴ to a
@@ -142,7 +163,10 @@ fn station_interpolation_matches_closed_forms() {
     let (c1, c2) = rate(Interpolation::Cubic);
     let (l1, l2) = rate(Interpolation::Linear);
     assert!(c1 > 12.0 && c2 > 12.0, "cubic: {errors:?}");
-    assert!((3.5..4.5).contains(&l1) && (3.5..4.5).contains(&l2), "linear: {errors:?}");
+    assert!(
+        (3.5..4.5).contains(&l1) && (3.5..4.5).contains(&l2),
+        "linear: {errors:?}"
+    );
 }
 
 #[test]
@@ -183,17 +207,38 @@ fn bad_input_names_the_file_and_the_row() {
     };
     let good = "position_m,mode_1,mode_2\n0,0,0\n5,0.01,0.02\n10,0,0\n";
     let e = modal("position_m,mode_1,mode_2\n0,0,0\n5,0.01,0.02\n4,0,0\n", "");
-    assert!(e.contains("bad.csv") && e.contains("line 4") && e.contains("increasing"), "{e}");
+    assert!(
+        e.contains("bad.csv") && e.contains("line 4") && e.contains("increasing"),
+        "{e}"
+    );
     let e = modal("position_m,mode_1\n0,0\n5,0.01\n10,0\n", "");
-    assert!(e.contains("bad.csv") && e.contains("1 mode columns") && e.contains("2 frequencies"), "{e}");
+    assert!(
+        e.contains("bad.csv") && e.contains("1 mode columns") && e.contains("2 frequencies"),
+        "{e}"
+    );
     let e = modal(good, "modal_masses_kg = [1000.0, -5.0]");
-    assert!(e.contains("modal.modal_masses_kg[1]") && e.contains("-5"), "{e}");
+    assert!(
+        e.contains("modal.modal_masses_kg[1]") && e.contains("-5"),
+        "{e}"
+    );
     let e = modal("position_m,mode_1,mode_2\n0,0,0\n5,0.01,x\n10,0,0\n", "");
-    assert!(e.contains("line 3") && e.contains("`x` is not a number"), "{e}");
-    let e = modal("position_m,mode_1,mode_2\n0.5,0,0\n5,0.01,0.02\n10,0,0\n", "");
+    assert!(
+        e.contains("line 3") && e.contains("`x` is not a number"),
+        "{e}"
+    );
+    let e = modal(
+        "position_m,mode_1,mode_2\n0.5,0,0\n5,0.01,0.02\n10,0,0\n",
+        "",
+    );
     assert!(e.contains("line 2") && e.contains("starts at 0 m"), "{e}");
-    let e = modal(good, "interpolation = \"cubic\"\nresponse_position_m = 12.0");
-    assert!(e.contains("response_position_m") && e.contains("[0, 10] m"), "{e}");
+    let e = modal(
+        good,
+        "interpolation = \"cubic\"\nresponse_position_m = 12.0",
+    );
+    assert!(
+        e.contains("response_position_m") && e.contains("[0, 10] m"),
+        "{e}"
+    );
 
     // Matrices: not symmetric, not positive definite, a DOF out of range.
     let k = std::fs::read_to_string(d.join("K.mtx")).unwrap();
@@ -210,16 +255,29 @@ fn bad_input_names_the_file_and_the_row() {
         "%%MatrixMarket matrix coordinate real symmetric\n42 42 1\n1 1 1.0\n",
     );
     let e = matrix_spec(None).build(d).unwrap_err().to_string();
-    assert!(e.contains("K.mtx") && e.contains("not positive definite"), "{e}");
+    assert!(
+        e.contains("K.mtx") && e.contains("not positive definite"),
+        "{e}"
+    );
     write(d, "K.mtx", &k);
     let line = std::fs::read_to_string(d.join("line.csv")).unwrap();
     write(d, "line.csv", &line.replacen("\n2,", "\n99,", 1));
     let e = matrix_spec(None).build(d).unwrap_err().to_string();
-    assert!(e.contains("line.csv") && e.contains("line 3") && e.contains("DOF 99"), "{e}");
-    write(d, "K.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 1\n3 1 1.0\n");
+    assert!(
+        e.contains("line.csv") && e.contains("line 3") && e.contains("DOF 99"),
+        "{e}"
+    );
+    write(
+        d,
+        "K.mtx",
+        "%%MatrixMarket matrix coordinate real symmetric\n2 2 1\n3 1 1.0\n",
+    );
     write(d, "line.csv", &line);
     let e = matrix_spec(None).build(d).unwrap_err().to_string();
-    assert!(e.contains("K.mtx") && e.contains("line 3") && e.contains("outside"), "{e}");
+    assert!(
+        e.contains("K.mtx") && e.contains("line 3") && e.contains("outside"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -229,7 +287,13 @@ fn a_walking_line_is_at_least_two_increasing_stations() {
         .to_string();
     assert!(e.contains("f.csv") && e.contains("two stations"), "{e}");
     let line = WalkingLine::Stations(
-        Stations::new(vec![0.0, 4.0], Mat::identity(2, 2), Interpolation::Linear, "f").unwrap(),
+        Stations::new(
+            vec![0.0, 4.0],
+            Mat::identity(2, 2),
+            Interpolation::Linear,
+            "f",
+        )
+        .unwrap(),
     );
     assert_eq!(line.interpolation_row(1.0).unwrap(), vec![0.75, 0.25]);
     assert!(line.interpolation_row(4.5).is_err());

@@ -1,6 +1,6 @@
 //! `pbi`: pedestrian-bridge interaction from the command line.
 
-use anyhow::{Result, anyhow, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::{Parser, Subcommand};
 use fe_beam::{Bridge, BridgeSpec, Normalisation, Origin, UpdateParameter};
 use pbi_cli::output::write_csv;
@@ -10,7 +10,7 @@ use pbi_cli::summary::RunSummary;
 use pbi_core::frozen::frozen_modes;
 use pbi_core::{Placement, Solver, SolverOptions, Walker};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(
@@ -25,7 +25,21 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Frequencies, damping ratios and modal masses of the condensed bridge model.
+    /// Write a bridge in the forms other programs exchange: `DIR/modal.toml` with
+    /// `DIR/shapes.csv` (any bridge), and for an fe-beam bridge also `DIR/matrices.toml` with
+    /// the full model's `M.mtx`, `K.mtx` and `line.csv` (docs/external-bridges.md).
+    Export {
+        /// Bridge file (TOML); the paper's beam when omitted.
+        bridge: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Number of modes in the modal form (default: all).
+        #[arg(long)]
+        modes: Option<usize>,
+    },
+    /// Frequencies, damping ratios and modal masses of the bridge model (an fe-beam, modal or
+    /// matrix bridge file).
     Modes {
         /// Bridge file (TOML); the paper's beam when omitted.
         bridge: Option<PathBuf>,
@@ -159,6 +173,7 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Export { bridge, out, modes } => cmd_export(bridge, &out, modes),
         Command::Modes {
             bridge,
             modes,
@@ -232,6 +247,49 @@ fn run(cli: Cli) -> Result<()> {
             plot,
         ),
     }
+}
+
+fn cmd_export(path: Option<PathBuf>, out: &Path, modes: Option<usize>) -> Result<()> {
+    let bridge = match &path {
+        Some(p) => load_bridge(p)?,
+        None => BridgeSpec::paper_beam().build()?,
+    };
+    if modes == Some(0) {
+        bail!("`--modes` = 0: export at least one mode");
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
+    let write = |name: &str, text: &str| {
+        let p = out.join(name);
+        std::fs::write(&p, text).with_context(|| format!("cannot write `{}`", p.display()))
+    };
+    let k = modes.unwrap_or(bridge.modes.len());
+    let (modal, shapes) = fe_beam::external::export_modal(&bridge, k, Path::new("shapes.csv"))?;
+    write("shapes.csv", &shapes)?;
+    write("modal.toml", &toml::to_string(&modal)?)?;
+    let mut written = vec!["modal.toml", "shapes.csv"];
+    if let Some(spec) = bridge.beam_spec() {
+        let (m, k, line) = fe_beam::external::export_full_matrices(spec)?;
+        let matrices = fe_beam::MatrixBridgeSpec {
+            name: format!("{} (full model)", bridge.name),
+            matrices: fe_beam::external::MatrixSection {
+                mass: "M.mtx".into(),
+                stiffness: "K.mtx".into(),
+                damping: None,
+                walking_line: "line.csv".into(),
+                max_frequency_hz: None,
+                interpolation: fe_beam::Interpolation::Cubic,
+                response_position_m: Some(bridge.response_position_m),
+            },
+            damping: Some(spec.damping.clone()),
+        };
+        write("M.mtx", &m)?;
+        write("K.mtx", &k)?;
+        write("line.csv", &line)?;
+        write("matrices.toml", &toml::to_string(&matrices)?)?;
+        written.extend(["matrices.toml", "M.mtx", "K.mtx", "line.csv"]);
+    }
+    println!("wrote {} in `{}`", written.join(", "), out.display());
+    Ok(())
 }
 
 /// What a bridge is made of, in one line.
@@ -339,7 +397,8 @@ fn cmd_modes(
             bail!(
                 "`--update` fits the parameters of an fe-beam bridge file; `{}` gives its modes \
                  or matrices directly: update them in the program they come from",
-                path.as_ref().map_or(String::new(), |p| p.display().to_string())
+                path.as_ref()
+                    .map_or(String::new(), |p| p.display().to_string())
             );
         };
         Some(fe_beam::update(spec, &parameters).map_err(|e| {
@@ -407,7 +466,14 @@ fn cmd_modes(
         "{:>4} {:>12} {:>10} {:>22} {:>18}",
         "mode", "f [Hz]", "ζ [%]", "modal mass [kg] (mid)", "(unit max) [kg]"
     );
-    println!("{}", if full.is_some() { "  f uncondensed [Hz]" } else { "" });
+    println!(
+        "{}",
+        if full.is_some() {
+            "  f uncondensed [Hz]"
+        } else {
+            ""
+        }
+    );
     for j in 0..count {
         let m = masses[j].map_or("—".to_string(), |m| format!("{m:.1}"));
         print!(

@@ -691,3 +691,61 @@ fn sweep_file_and_its_errors() {
         &["step_time_cv", "-0.1"],
     );
 }
+
+/// A bridge exported to the modal and the matrix forms reads back through `pbi modes` and runs
+/// through a scenario's `[bridge] file`, with the native frequencies and responses; a bad
+/// shapes file is refused naming the file and the line.
+#[test]
+fn export_then_modes_and_run_on_modal_and_matrix_bridges() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    assert!(pbi(&["export", "--out", d]).status.success());
+    let native = ok_json(&["modes", "--json"]);
+    for file in ["modal.toml", "matrices.toml"] {
+        let path = dir.path().join(file);
+        let v = ok_json(&["modes", "--json", path.to_str().unwrap()]);
+        let (a, b) = (&v["frequencies_hz"], &native["frequencies_hz"]);
+        for j in 0..5 {
+            let (a, b) = (a[j].as_f64().unwrap(), b[j].as_f64().unwrap());
+            assert!((a / b - 1.0).abs() < 1e-9, "{file}, mode {j}: {a} vs {b}");
+        }
+        assert_eq!(v["origin"]["kind"], file.trim_end_matches(".toml"));
+    }
+    let peak = |bridge: &str| {
+        let s = scenario(
+            &dir,
+            "scenario.toml",
+            &format!(
+                "[bridge]\nfile = \"{bridge}\"\n[output]\nresponse_position_m = 6.971428571428572\n"
+            ),
+        );
+        let v = ok_json(&["run", &s, "--json", "--model", "pbi"]);
+        v["models"][0]["peak_accel_m_s2"].as_f64().unwrap()
+    };
+    let built_in = {
+        let s = scenario(
+            &dir,
+            "native.toml",
+            "[output]\nresponse_position_m = 6.971428571428572\n",
+        );
+        ok_json(&["run", &s, "--json", "--model", "pbi"])["models"][0]["peak_accel_m_s2"]
+            .as_f64()
+            .unwrap()
+    };
+    for bridge in ["modal.toml", "matrices.toml"] {
+        let p = peak(bridge);
+        assert!(
+            (p / built_in - 1.0).abs() < 1e-9,
+            "{bridge}: {p} vs {built_in}"
+        );
+    }
+    let shapes = std::fs::read_to_string(dir.path().join("shapes.csv")).unwrap();
+    let mut lines: Vec<&str> = shapes.lines().collect();
+    lines.swap(3, 4);
+    std::fs::write(dir.path().join("shapes.csv"), lines.join("\n")).unwrap();
+    let modal = dir.path().join("modal.toml");
+    fails_with(
+        &["modes", modal.to_str().unwrap()],
+        &["shapes.csv", "line 5", "strictly increasing"],
+    );
+}
