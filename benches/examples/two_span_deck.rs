@@ -57,11 +57,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let peak = phi.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let scaled = phi.iter().map(|v| v / peak).collect();
         // A mass-normalised shape has modal mass 1 kg; scaled by 1/peak, 1/peak².
-        columns.push((freqs[j], format!("vertical_{}", j + 1), 1.0 / (peak * peak), scaled));
+        columns.push((
+            freqs[j],
+            format!("vertical_{}", j + 1),
+            1.0 / (peak * peak),
+            scaled,
+        ));
     }
     let modal_mass = POLAR_MASS_KG_M2_PER_M * 2.0 * SPAN_M / 2.0;
-    for (f, label, sign) in [(2.25, "torsion_antisymmetric", -1.0), (2.40, "torsion_symmetric", 1.0)]
-    {
+    for (f, label, sign) in [
+        (2.25, "torsion_antisymmetric", -1.0),
+        (2.40, "torsion_symmetric", 1.0),
+    ] {
         let ordinates = rows
             .iter()
             .map(|r| {
@@ -101,7 +108,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|(i, _)| (i + 1).to_string())
         .collect();
     for (file, name, extra) in [
-        ("deck.toml", "two-span deck, torsional pair kept", String::new()),
+        (
+            "deck.toml",
+            "two-span deck, torsional pair kept",
+            String::new(),
+        ),
         (
             "deck-vertical.toml",
             "two-span deck, torsional pair ignored",

@@ -266,33 +266,72 @@ fn axpy2_lanes(x: &mut [f64], alpha: f64, a: &[f64], beta: f64, b: &[f64]) {
 fn dots_lanes(re: &[f64], im: &[f64], size: usize, x: &[f64]) -> Vec<C64> {
     let x = &x[..size];
     let split = size - size % 4;
-    re.chunks_exact(size)
-        .zip(im.chunks_exact(size))
-        .map(|(re, im)| {
-            let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
-            for c in (0..split).step_by(4) {
-                for l in 0..4 {
-                    ar[l] += re[c + l] * x[c + l];
-                    ai[l] += im[c + l] * x[c + l];
-                }
+    let count = re.len() / size;
+    let mut out = Vec::with_capacity(count);
+    for j in 0..count {
+        let (re, im) = (&re[j * size..(j + 1) * size], &im[j * size..(j + 1) * size]);
+        let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
+        let mut c = 0;
+        while c < split {
+            for l in 0..4 {
+                ar[l] += re[c + l] * x[c + l];
+                ai[l] += im[c + l] * x[c + l];
             }
-            let (mut tr, mut ti) = (0.0, 0.0);
-            for i in split..size {
-                tr += re[i] * x[i];
-                ti += im[i] * x[i];
-            }
-            C64::new(
-                (ar[0] + ar[1]) + (ar[2] + ar[3]) + tr,
-                (ai[0] + ai[1]) + (ai[2] + ai[3]) + ti,
-            )
-        })
-        .collect()
+            c += 4;
+        }
+        let (mut tr, mut ti) = (0.0, 0.0);
+        for i in split..size {
+            tr += re[i] * x[i];
+            ti += im[i] * x[i];
+        }
+        out.push(C64::new(
+            (ar[0] + ar[1]) + (ar[2] + ar[3]) + tr,
+            (ai[0] + ai[1]) + (ai[2] + ai[3]) + ti,
+        ));
+    }
+    out
 }
 
+/// [`dots_lanes`] in AVX2 intrinsics (the compiler's own vectorisation of it shuffles and
+/// spills); the same products and sums in the same order.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn dots_avx2(re: &[f64], im: &[f64], size: usize, x: &[f64]) -> Vec<C64> {
-    dots_lanes(re, im, size, x)
+    use std::arch::x86_64::*;
+    let x = &x[..size];
+    let split = size - size % 4;
+    let count = re.len() / size;
+    assert!(re.len() == count * size && im.len() == count * size);
+    let sum = |v: __m256d| {
+        let mut a = [0.0; 4];
+        // SAFETY: `a` holds four f64.
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        (a[0] + a[1]) + (a[2] + a[3])
+    };
+    let mut out = Vec::with_capacity(count);
+    for j in 0..count {
+        let (re, im) = (&re[j * size..(j + 1) * size], &im[j * size..(j + 1) * size]);
+        let (mut ar, mut ai) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        for c in (0..split).step_by(4) {
+            // SAFETY: c + 4 ≤ split ≤ size, the length of `re`, `im` and `x`.
+            let (r, i, xv) = unsafe {
+                (
+                    _mm256_loadu_pd(re.as_ptr().add(c)),
+                    _mm256_loadu_pd(im.as_ptr().add(c)),
+                    _mm256_loadu_pd(x.as_ptr().add(c)),
+                )
+            };
+            ar = _mm256_add_pd(ar, _mm256_mul_pd(r, xv));
+            ai = _mm256_add_pd(ai, _mm256_mul_pd(i, xv));
+        }
+        let (mut tr, mut ti) = (0.0, 0.0);
+        for c in split..size {
+            tr += re[c] * x[c];
+            ti += im[c] * x[c];
+        }
+        out.push(C64::new(sum(ar) + tr, sum(ai) + ti));
+    }
+    out
 }
 
 /// Lanes of the sample kernel.
@@ -341,15 +380,15 @@ impl ModalChannel {
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the features the function is compiled for were just detected.
-            unsafe { run_avx2(&mut self.lanes, &mut self.acc) };
-            finish(offset, &self.acc, out);
+            unsafe { run_avx2(&mut self.lanes, &mut self.acc, offset, out) };
             return;
         }
-        run_lanes(&mut self.lanes, &mut self.acc);
+        run_lanes::<false>(&mut self.lanes, &mut self.acc);
         finish(offset, &self.acc, out);
     }
 }
 
+#[inline(always)]
 fn finish(offset: f64, acc: &[[f64; LANES]], out: &mut [f64]) {
     for (o, a) in out.iter_mut().zip(acc) {
         *o = offset + ((a[0] + a[1]) + (a[2] + a[3]));
@@ -358,8 +397,9 @@ fn finish(offset: f64, acc: &[[f64; LANES]], out: &mut [f64]) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn run_avx2(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
-    run_lanes(lanes, acc)
+fn run_avx2(lanes: &mut [Lane], acc: &mut [[f64; LANES]], offset: f64, out: &mut [f64]) {
+    run_lanes::<true>(lanes, acc);
+    finish(offset, acc, out);
 }
 
 /// Values below this magnitude are flushed to zero between blocks of samples: a fast, lightly
@@ -372,9 +412,9 @@ const BLOCK: usize = 512;
 
 /// The sample loop, block by block, flushing vanishing values to zero between blocks.
 #[inline(always)]
-fn run_lanes(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
+fn run_lanes<const FMA: bool>(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
     for block in acc.chunks_mut(BLOCK) {
-        run_block(lanes, block);
+        run_block::<FMA>(lanes, block);
         for lane in lanes.iter_mut() {
             for l in 0..LANES {
                 if lane.zr[l].abs() < FLUSH && lane.zi[l].abs() < FLUSH {
@@ -392,19 +432,19 @@ const GROUP: usize = 6;
 
 /// The sample loop over groups of up to [`GROUP`] lanes.
 #[inline(always)]
-fn run_block(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
+fn run_block<const FMA: bool>(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
     if lanes.is_empty() {
         acc.fill([0.0; LANES]);
     }
     let mut first = true;
     for group in lanes.chunks_mut(GROUP) {
         match group.len() {
-            1 => run_group::<1>(group, acc, first),
-            2 => run_group::<2>(group, acc, first),
-            3 => run_group::<3>(group, acc, first),
-            4 => run_group::<4>(group, acc, first),
-            5 => run_group::<5>(group, acc, first),
-            _ => run_group::<GROUP>(group, acc, first),
+            1 => run_group::<1, FMA>(group, acc, first),
+            2 => run_group::<2, FMA>(group, acc, first),
+            3 => run_group::<3, FMA>(group, acc, first),
+            4 => run_group::<4, FMA>(group, acc, first),
+            5 => run_group::<5, FMA>(group, acc, first),
+            _ => run_group::<GROUP, FMA>(group, acc, first),
         }
         first = false;
     }
@@ -413,7 +453,11 @@ fn run_block(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
 /// `acc[s] (=|+=) Σ_g z_g`, then `z_g ← z_g ⊙ μ_g`, for each sample s, with the `G` lanes'
 /// z held in registers; `first` overwrites `acc` instead of adding to it.
 #[inline(always)]
-fn run_group<const G: usize>(group: &mut [Lane], acc: &mut [[f64; LANES]], first: bool) {
+fn run_group<const G: usize, const FMA: bool>(
+    group: &mut [Lane],
+    acc: &mut [[f64; LANES]],
+    first: bool,
+) {
     let mut zr = [[0.0; LANES]; G];
     let mut zi = [[0.0; LANES]; G];
     let mut mr = [[0.0; LANES]; G];
@@ -426,10 +470,19 @@ fn run_group<const G: usize>(group: &mut [Lane], acc: &mut [[f64; LANES]], first
         for g in 0..G {
             for l in 0..LANES {
                 sum[l] += zr[g][l];
-                let (r, i) = (
-                    zr[g][l] * mr[g][l] - zi[g][l] * mi[g][l],
-                    zr[g][l] * mi[g][l] + zi[g][l] * mr[g][l],
-                );
+                // FMA (where the processor has it): two fused multiply-adds and two products
+                // instead of four products and two sums, on the latency chain of z.
+                let (r, i) = if FMA {
+                    (
+                        zr[g][l].mul_add(mr[g][l], -(zi[g][l] * mi[g][l])),
+                        zr[g][l].mul_add(mi[g][l], zi[g][l] * mr[g][l]),
+                    )
+                } else {
+                    (
+                        zr[g][l] * mr[g][l] - zi[g][l] * mi[g][l],
+                        zr[g][l] * mi[g][l] + zi[g][l] * mr[g][l],
+                    )
+                };
                 zr[g][l] = r;
                 zi[g][l] = i;
             }

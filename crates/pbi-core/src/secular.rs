@@ -168,57 +168,39 @@ fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
 #[cfg(target_arch = "x86_64")]
 use avx2::{pole_sums as pole_sums_avx2, repulsion as repulsion_avx2};
 
-/// `|δⱼ|² / |δⱼ'|²` at z for every (padded) pole: the squared Newton distance to the pole's
-/// roots.
-#[inline(always)]
-fn pole_distances(problem: &Problem, z: C64, out: &mut [f64]) {
+/// The pole nearest z by its Newton distance `|δⱼ/δⱼ'|` (compared squared; ties to the lowest
+/// index, NaN never), `None` when there is none.
+fn nearest_pole(problem: &Problem, z: C64) -> Option<usize> {
     let (zr, zi) = (z.re, z.im);
     let (ar, ai) = (zr * zr - zi * zi, 2.0 * zr * zi);
-    for ((o, om2), dmp) in out.iter_mut().zip(&problem.omega2).zip(&problem.damping) {
+    let mut nearest = None;
+    let mut best = f64::INFINITY;
+    for j in 0..problem.poles {
+        let (om2, dmp) = (problem.omega2[j], problem.damping[j]);
         let (dr, di) = (ar + dmp * zr + om2, ai + dmp * zi);
         let (er, ei) = (2.0 * zr + dmp, 2.0 * zi);
-        *o = (dr * dr + di * di) / (er * er + ei * ei);
+        let d = (dr * dr + di * di) / (er * er + ei * ei);
+        if d < best {
+            (best, nearest) = (d, Some(j));
+        }
     }
+    nearest
 }
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn pole_distances_avx2(problem: &Problem, z: C64, out: &mut [f64]) {
-    pole_distances(problem, z, out)
-}
-
-/// Poles handled on the stack by [`Problem::nearest_pole`]; more use the heap.
-const STACK_POLES: usize = 64;
 
 impl Problem {
-    /// The pole nearest z by its Newton distance `|δ/δ'|` (ties and NaN to the lowest index);
-    /// `None` without poles.
+    /// See [`nearest_pole`]; `Some(0)` where every distance is NaN.
     fn nearest_pole(&self, z: C64) -> Option<usize> {
-        let mut stack = [0.0; STACK_POLES];
-        let mut heap = Vec::new();
-        let out = if self.omega2.len() <= STACK_POLES {
-            &mut stack[..self.omega2.len()]
-        } else {
-            heap.resize(self.omega2.len(), 0.0);
-            &mut heap[..]
-        };
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        let nearest = if std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the features the function is compiled for were just detected.
-            unsafe { pole_distances_avx2(self, z, out) };
+            unsafe { avx2::nearest_pole(self, z) }
         } else {
-            pole_distances(self, z, out);
-        }
+            nearest_pole(self, z)
+        };
         #[cfg(not(target_arch = "x86_64"))]
-        pole_distances(self, z, out);
-        let mut nearest = None;
-        let mut best = f64::INFINITY;
-        for (j, &d) in out[..self.poles].iter().enumerate() {
-            if d < best {
-                (best, nearest) = (d, Some(j));
-            }
-        }
+        let nearest = nearest_pole(self, z);
         nearest.or((self.poles > 0).then_some(0))
     }
 
@@ -758,6 +740,58 @@ mod avx2 {
     }
 
     #[target_feature(enable = "avx2,fma")]
+    pub(super) fn nearest_pole(problem: &Problem, z: C64) -> Option<usize> {
+        let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
+        let (ar, ai) = (
+            _mm256_set1_pd(z.re * z.re - z.im * z.im),
+            _mm256_set1_pd(2.0 * z.re * z.im),
+        );
+        let two = _mm256_set1_pd(2.0);
+        let ei = _mm256_set1_pd(2.0 * z.im);
+        let poles = _mm256_set1_pd(problem.poles as f64);
+        let inf = _mm256_set1_pd(f64::INFINITY);
+        let (mut best, mut at) = (inf, _mm256_set1_pd(-1.0));
+        for base in (0..problem.omega2.len()).step_by(LANES) {
+            // SAFETY: the pole data are padded to whole lanes.
+            let (om2, dmp) = unsafe {
+                (
+                    _mm256_loadu_pd(problem.omega2.as_ptr().add(base)),
+                    _mm256_loadu_pd(problem.damping.as_ptr().add(base)),
+                )
+            };
+            let j = indices(base);
+            let dr = _mm256_add_pd(_mm256_add_pd(ar, _mm256_mul_pd(dmp, zr)), om2);
+            let di = _mm256_add_pd(ai, _mm256_mul_pd(dmp, zi));
+            let er = _mm256_add_pd(_mm256_mul_pd(two, zr), dmp);
+            let d = _mm256_div_pd(
+                _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di)),
+                _mm256_add_pd(_mm256_mul_pd(er, er), _mm256_mul_pd(ei, ei)),
+            );
+            let d = _mm256_blendv_pd(inf, d, _mm256_cmp_pd::<_CMP_LT_OQ>(j, poles));
+            let closer = _mm256_cmp_pd::<_CMP_LT_OQ>(d, best);
+            best = _mm256_blendv_pd(best, d, closer);
+            at = _mm256_blendv_pd(at, j, closer);
+        }
+        let (mut b, mut a) = ([0.0; LANES], [0.0; LANES]);
+        // SAFETY: `b` and `a` hold four f64.
+        unsafe {
+            _mm256_storeu_pd(b.as_mut_ptr(), best);
+            _mm256_storeu_pd(a.as_mut_ptr(), at);
+        }
+        let mut nearest: Option<(f64, f64)> = None;
+        for l in 0..LANES {
+            if a[l] < 0.0 {
+                continue;
+            }
+            nearest = match nearest {
+                Some((bb, aa)) if bb < b[l] || (bb == b[l] && aa < a[l]) => Some((bb, aa)),
+                _ => Some((b[l], a[l])),
+            };
+        }
+        nearest.map(|(_, a)| a as usize)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
     pub(super) fn repulsion(roots: &Roots, i: usize, z: C64) -> C64 {
         let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
         let one = _mm256_set1_pd(1.0);
@@ -863,6 +897,9 @@ mod tests {
                     }
                     assert!((fast_abs - plain_abs).abs() <= 1e-13 * plain_abs);
                 }
+                // SAFETY: as above.
+                let fast = unsafe { avx2::nearest_pole(&problem, z) };
+                assert_eq!(fast, nearest_pole(&problem, z), "k {k}, z {z}");
                 for i in 0..roots.len() {
                     // SAFETY: as above.
                     let fast = unsafe { repulsion_avx2(&soa, i, z) };
