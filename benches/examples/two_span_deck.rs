@@ -20,6 +20,9 @@ const SPAN_M: f64 = 22.0;
 const ECCENTRICITY_M: f64 = 1.2;
 const POLAR_MASS_KG_M2_PER_M: f64 = 900.0;
 
+/// A mode column: frequency [Hz], label, modal mass [kg or kg·m²], ordinate at each station.
+type Column = (f64, String, f64, Vec<f64>);
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir: PathBuf = std::env::args()
         .nth(1)
@@ -50,8 +53,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .skip(1)
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    // Columns: (frequency, label, modal mass, ordinate at each station).
-    let mut columns: Vec<(f64, String, f64, Vec<f64>)> = Vec::new();
+    let mut columns: Vec<Column> = Vec::new();
     for j in 0..vertical {
         let phi: Vec<f64> = rows.iter().map(|r| r[j + 1]).collect();
         let peak = phi.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -98,9 +100,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         out.push('\n');
     }
     std::fs::write(dir.join("shapes.csv"), out)?;
-    let list = |f: &dyn Fn(&(f64, String, f64, Vec<f64>)) -> String| {
-        columns.iter().map(f).collect::<Vec<_>>().join(", ")
-    };
+    let list = |f: &dyn Fn(&Column) -> String| columns.iter().map(f).collect::<Vec<_>>().join(", ");
     let vertical_columns: Vec<String> = columns
         .iter()
         .enumerate()
