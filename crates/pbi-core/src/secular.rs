@@ -235,6 +235,7 @@ impl Problem {
         pole_sums(self, skip, z)
     }
 
+    #[inline(always)]
     fn evaluate(&self, z: C64) -> Evaluation {
         let (inv_m, c, k) = self.walker;
         let z2 = z * z;
