@@ -47,6 +47,19 @@ struct Weights {
     curvature: [f64; 4],
 }
 
+/// `Ok(tolerance)` when `x_m` lies on a deck of `length_m` to within rounding (the tolerance,
+/// 1e-12 of the length, within which a position counts as a node or station).
+pub(crate) fn on_deck(x_m: f64, length_m: f64) -> Result<f64, BeamError> {
+    let tol = 1e-12 * length_m;
+    if !(x_m.is_finite() && x_m >= -tol && x_m <= length_m + tol) {
+        return Err(BeamError::OffDeck {
+            position_m: x_m,
+            length_m,
+        });
+    }
+    Ok(tol)
+}
+
 /// The interpolation weights at `x_m` among stations `x`.
 fn weights(x: &[f64], interpolation: Interpolation, x_m: f64) -> Weights {
     let i = x.partition_point(|&xi| xi <= x_m).clamp(1, x.len() - 1) - 1;
@@ -175,14 +188,7 @@ impl Stations {
     /// Weights of every station's value in the interpolated value at x (off the walking line:
     /// an error).
     fn station_weights(&self, x_m: f64) -> Result<Vec<f64>, BeamError> {
-        let length = self.deck_length_m();
-        let tol = 1e-12 * length;
-        if !(x_m.is_finite() && x_m >= -tol && x_m <= length + tol) {
-            return Err(BeamError::OffDeck {
-                position_m: x_m,
-                length_m: length,
-            });
-        }
+        let tol = on_deck(x_m, self.deck_length_m())?;
         let n = self.positions_m.len();
         let mut w = vec![0.0; n];
         // A station within rounding of x gets its unit weight exactly.

@@ -192,14 +192,7 @@ impl CondensedBeam {
     /// of that node's DOF (zero at a rigid support).
     pub fn interpolation_row(&self, x_m: f64) -> Result<Vec<f64>, BeamError> {
         let x = &self.beam.node_positions_m;
-        let length = self.deck_length_m();
-        let tol = 1e-12 * length;
-        if !(x_m.is_finite() && x_m >= -tol && x_m <= length + tol) {
-            return Err(BeamError::OffDeck {
-                position_m: x_m,
-                length_m: length,
-            });
-        }
+        let tol = crate::line::on_deck(x_m, self.deck_length_m())?;
         let mut row = vec![0.0; self.dofs()];
         // A node within rounding of x gets its unit row exactly.
         if let Some(i) = x.iter().position(|&xi| (xi - x_m).abs() <= tol) {
