@@ -304,7 +304,8 @@ impl WalkingLine {
     }
 
     /// Where a walker stepping "on the nodes" puts its feet: the interior nodes that are not
-    /// supports (beam), or the interior stations.
+    /// supports (beam), or the interior stations that move (not fixed points, whose ordinates
+    /// are all zero).
     pub fn footfall_nodes_m(&self) -> Vec<f64> {
         match self {
             WalkingLine::Beam(b) => {
@@ -317,7 +318,11 @@ impl WalkingLine {
             }
             WalkingLine::Stations(s) => {
                 let x = s.positions_m();
-                x[1..x.len() - 1].to_vec()
+                let fixed = |i: usize| (0..s.dofs()).all(|d| s.ordinates[(i, d)] == 0.0);
+                (1..x.len() - 1)
+                    .filter(|&i| !fixed(i))
+                    .map(|i| x[i])
+                    .collect()
             }
         }
     }

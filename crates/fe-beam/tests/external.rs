@@ -296,5 +296,16 @@ fn a_walking_line_is_at_least_two_increasing_stations() {
         .unwrap(),
     );
     assert_eq!(line.interpolation_row(1.0).unwrap(), vec![0.75, 0.25]);
+    // Footfalls "on the nodes": interior stations that move, not fixed points.
+    let three = WalkingLine::Stations(
+        Stations::new(
+            vec![0.0, 1.0, 2.0, 3.0, 4.0],
+            Mat::from_fn(5, 1, |s, _| [0.0, 0.5, 0.0, 0.5, 0.0][s]),
+            Interpolation::Cubic,
+            "f",
+        )
+        .unwrap(),
+    );
+    assert_eq!(three.footfall_nodes_m(), vec![1.0, 3.0]);
     assert!(line.interpolation_row(4.5).is_err());
 }
