@@ -2,7 +2,8 @@
 //!
 //! ```toml
 //! [bridge]            # one of: preset = "paper-beam" (default), file = "bridge.toml", [bridge.inline]
-//! file = "../bridges/paper-beam.toml"
+//! file = "../bridges/paper-beam.toml"   # an fe-beam, modal or matrix bridge file
+//!                                       # (docs/external-bridges.md)
 //!
 //! [pedestrian]        # a Table 1 preset, optionally with parameters overridden, or all four
 //! preset = "SA"
