@@ -377,6 +377,16 @@ impl ModalChannel {
         // Every element is written by the first group of lanes before it is read.
         self.acc.resize(out.len(), [0.0; LANES]);
         #[cfg(target_arch = "x86_64")]
+        if self.lanes.len() <= 2 * avx512::PAIRS
+            && !self.lanes.is_empty()
+            && std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the features the function is compiled for were just detected.
+            unsafe { avx512::run(&mut self.lanes, &mut self.acc, offset, out) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the features the function is compiled for were just detected.
@@ -493,6 +503,93 @@ fn run_group<const G: usize, const FMA: bool>(
     }
     for (g, lane) in group.iter_mut().enumerate() {
         (lane.zr, lane.zi) = (zr[g], zi[g]);
+    }
+}
+
+/// The sample loop in AVX-512 intrinsics for up to 32 eigenvalues: two lanes of four per
+/// 512-bit register, all of them held in registers, with FMA. The lane sums are added in
+/// another order than the AVX2 path's (rounding differs at 1e-16).
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{BLOCK, FLUSH, LANES, Lane, finish};
+    use std::arch::x86_64::*;
+
+    /// Registers (pairs of lanes) this path handles.
+    pub(super) const PAIRS: usize = 4;
+
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    pub(super) fn run(lanes: &mut [Lane], acc: &mut [[f64; LANES]], offset: f64, out: &mut [f64]) {
+        match lanes.len().div_ceil(2) {
+            1 => pairs::<1>(lanes, acc),
+            2 => pairs::<2>(lanes, acc),
+            3 => pairs::<3>(lanes, acc),
+            _ => pairs::<PAIRS>(lanes, acc),
+        }
+        finish(offset, acc, out);
+    }
+
+    /// Lanes 2p and 2p + 1 (zero when absent) of one field as one register.
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn join(lo: &[f64; LANES], hi: Option<&[f64; LANES]>) -> __m512d {
+        // SAFETY: each array holds four f64.
+        unsafe {
+            let lo = _mm256_loadu_pd(lo.as_ptr());
+            let hi = hi.map_or(_mm256_setzero_pd(), |h| _mm256_loadu_pd(h.as_ptr()));
+            _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(lo), hi)
+        }
+    }
+
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn pairs<const P: usize>(lanes: &mut [Lane], acc: &mut [[f64; LANES]]) {
+        let zero = _mm512_setzero_pd();
+        let (mut zr, mut zi, mut mr, mut mi) = ([zero; P], [zero; P], [zero; P], [zero; P]);
+        for p in 0..P {
+            let (lo, hi) = (&lanes[2 * p], lanes.get(2 * p + 1));
+            zr[p] = join(&lo.zr, hi.map(|h| &h.zr));
+            zi[p] = join(&lo.zi, hi.map(|h| &h.zi));
+            mr[p] = join(&lo.mr, hi.map(|h| &h.mr));
+            mi[p] = join(&lo.mi, hi.map(|h| &h.mi));
+        }
+        let flush = _mm512_set1_pd(FLUSH);
+        let magnitude = |v: __m512d| _mm512_abs_pd(v);
+        for block in acc.chunks_mut(BLOCK) {
+            for s in block.iter_mut() {
+                let mut sum = zr[0];
+                for z in &zr[1..] {
+                    sum = _mm512_add_pd(sum, *z);
+                }
+                let half = _mm256_add_pd(
+                    _mm512_castpd512_pd256(sum),
+                    _mm512_extractf64x4_pd::<1>(sum),
+                );
+                // SAFETY: `s` holds four f64.
+                unsafe { _mm256_storeu_pd(s.as_mut_ptr(), half) };
+                for p in 0..P {
+                    let r = _mm512_fmsub_pd(zr[p], mr[p], _mm512_mul_pd(zi[p], mi[p]));
+                    let i = _mm512_fmadd_pd(zr[p], mi[p], _mm512_mul_pd(zi[p], mr[p]));
+                    zr[p] = r;
+                    zi[p] = i;
+                }
+            }
+            for p in 0..P {
+                let small = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(magnitude(zr[p]), flush)
+                    & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(magnitude(zi[p]), flush);
+                zr[p] = _mm512_mask_blend_pd(small, zr[p], zero);
+                zi[p] = _mm512_mask_blend_pd(small, zi[p], zero);
+            }
+        }
+        for p in 0..P {
+            let (mut r, mut i) = ([0.0; 2 * LANES], [0.0; 2 * LANES]);
+            // SAFETY: each array holds eight f64.
+            unsafe {
+                _mm512_storeu_pd(r.as_mut_ptr(), zr[p]);
+                _mm512_storeu_pd(i.as_mut_ptr(), zi[p]);
+            }
+            for (h, lane) in lanes[2 * p..].iter_mut().take(2).enumerate() {
+                lane.zr.copy_from_slice(&r[h * LANES..(h + 1) * LANES]);
+                lane.zi.copy_from_slice(&i[h * LANES..(h + 1) * LANES]);
+            }
+        }
     }
 }
 
