@@ -195,20 +195,27 @@ impl Bridge {
     pub fn dofs(&self) -> usize {
         self.line.dofs()
     }
-    /// Damping ratio of each mode kept, `φⱼᵀ C φⱼ / (2ωⱼ)`.
-    pub fn damping_ratios(&self) -> Vec<f64> {
+    /// Damping ratio of mode `j` (0-based): as specified for an fe-beam bridge, else
+    /// `φⱼᵀ C φⱼ / (2ωⱼ)` (O(DOFs²)).
+    pub fn damping_ratio(&self, j: usize) -> f64 {
+        let omega = self.modes.omega[j];
+        if let Origin::Beam { spec, .. } = &self.origin {
+            return spec.damping.ratio_of_mode(j, omega);
+        }
         let n = self.dofs();
+        let mut d = 0.0;
+        for b in 0..n {
+            let cb: f64 = (0..n)
+                .map(|a| self.modes.shapes[(a, j)] * self.damping[(a, b)])
+                .sum();
+            d += cb * self.modes.shapes[(b, j)];
+        }
+        d / (2.0 * omega)
+    }
+    /// Damping ratio of every mode kept.
+    pub fn damping_ratios(&self) -> Vec<f64> {
         (0..self.modes.len())
-            .map(|j| {
-                let phi = self.modes.shape(j);
-                let mut d = 0.0;
-                for a in 0..n {
-                    for b in 0..n {
-                        d += phi[a] * self.damping[(a, b)] * phi[b];
-                    }
-                }
-                d / (2.0 * self.modes.omega[j])
-            })
+            .map(|j| self.damping_ratio(j))
             .collect()
     }
     /// The default response point [m] (see [`Bridge::response_position_m`]; the name is

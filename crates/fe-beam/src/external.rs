@@ -834,7 +834,7 @@ pub fn export_modal(
         modal: ModalSection {
             shapes: shapes_file.to_path_buf(),
             frequencies_hz: bridge.modes.frequencies_hz()[..k].to_vec(),
-            damping_ratios: bridge.damping_ratios()[..k].to_vec(),
+            damping_ratios: (0..k).map(|j| bridge.damping_ratio(j)).collect(),
             modal_masses_kg: None,
             columns: None,
             max_frequency_hz: None,

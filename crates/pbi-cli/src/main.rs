@@ -373,7 +373,7 @@ fn cmd_modes(
     let count = count.min(bridge.modes.len());
     let mid = bridge.midspan_m();
     let freqs = bridge.modes.frequencies_hz();
-    let ratios = bridge.damping_ratios();
+    let ratios: Vec<f64> = (0..count).map(|j| bridge.damping_ratio(j)).collect();
     let mut masses = Vec::new();
     let mut masses_max = Vec::new();
     for j in 0..count {
