@@ -182,30 +182,8 @@ fn stations(
     ordinates: Mat<f64>,
     interpolation: Interpolation,
 ) -> Result<Stations, BeamError> {
-    for s in 0..positions.len() {
-        let p = positions[s];
-        let bad = if s == 0 {
-            p != 0.0
-        } else {
-            !(p.is_finite() && p > positions[s - 1])
-        };
-        if bad {
-            let line = lines.get(s).copied();
-            return Err(file_error(
-                path,
-                line,
-                match s {
-                    0 => format!(
-                        "the first station is at {p} m; the walking line starts at 0 m (shift \
-                         the positions)"
-                    ),
-                    _ => format!(
-                        "station at {p} m after {} m: positions must be strictly increasing",
-                        positions[s - 1]
-                    ),
-                },
-            ));
-        }
+    if let Some((s, problem)) = crate::line::position_problem(&positions) {
+        return Err(file_error(path, lines.get(s).copied(), problem));
     }
     Stations::new(
         positions,

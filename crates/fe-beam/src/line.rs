@@ -47,6 +47,33 @@ struct Weights {
     curvature: [f64; 4],
 }
 
+/// The first station whose position is wrong, and why: the first must be at 0 m, the others
+/// finite and strictly increasing.
+pub(crate) fn position_problem(positions_m: &[f64]) -> Option<(usize, String)> {
+    let first = positions_m.first()?;
+    if *first != 0.0 {
+        return Some((
+            0,
+            format!(
+                "the walking line starts at 0 m, the first station is at {first} m (shift the \
+                 positions)"
+            ),
+        ));
+    }
+    (1..positions_m.len())
+        .find(|&s| !(positions_m[s].is_finite() && positions_m[s] > positions_m[s - 1]))
+        .map(|s| {
+            (
+                s,
+                format!(
+                    "station at {} m after {} m: positions must be strictly increasing",
+                    positions_m[s],
+                    positions_m[s - 1]
+                ),
+            )
+        })
+}
+
 /// `Ok(tolerance)` when `x_m` lies on a deck of `length_m` to within rounding (the tolerance,
 /// 1e-12 of the length, within which a position counts as a node or station).
 pub(crate) fn on_deck(x_m: f64, length_m: f64) -> Result<f64, BeamError> {
@@ -109,26 +136,12 @@ impl Stations {
                 "give at least two stations along the walking line",
             ));
         }
-        if positions_m[0] != 0.0 {
+        if let Some((s, problem)) = position_problem(&positions_m) {
             return Err(invalid(
-                &format!("{what}: station 1 position_m"),
-                positions_m[0],
-                "the walking line starts at the first station, which must be at 0 m (shift \
-                 the positions)",
+                &format!("{what}: station {} position_m", s + 1),
+                positions_m[s],
+                &problem,
             ));
-        }
-        for s in 1..n {
-            if !(positions_m[s].is_finite() && positions_m[s] > positions_m[s - 1]) {
-                return Err(invalid(
-                    &format!("{what}: station {} position_m", s + 1),
-                    positions_m[s],
-                    &format!(
-                        "stations must be strictly increasing (station {} is at {} m)",
-                        s,
-                        positions_m[s - 1]
-                    ),
-                ));
-            }
         }
         if ordinates.nrows() != n {
             return Err(invalid(
