@@ -21,7 +21,6 @@ use crate::error::BeamError;
 use crate::line::{Interpolation, Stations, WalkingLine};
 use crate::modal::Modes;
 use crate::model::{DofKind, FullModel};
-use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -569,40 +568,20 @@ fn condense(
     masters: &[usize],
     path: &Path,
 ) -> Result<Condensed, BeamError> {
-    let n = K.nrows();
-    let slaves: Vec<usize> = (0..n).filter(|d| !masters.contains(d)).collect();
-    let (nm, ns) = (masters.len(), slaves.len());
-    let order: Vec<usize> = masters.iter().chain(&slaves).copied().collect();
-    let R = if ns > 0 {
-        let Kss = Mat::from_fn(ns, ns, |i, j| K[(slaves[i], slaves[j])]);
-        let Ksm = Mat::from_fn(ns, nm, |i, j| K[(slaves[i], masters[j])]);
-        let llt = Kss.llt(Side::Lower).map_err(|_| {
-            file_error(
-                path,
-                None,
-                "the stiffness of the DOFs off the walking line is not positive definite: they \
-                 are not restrained once the walking line is held",
-            )
-        })?;
-        -llt.solve(&Ksm)
-    } else {
-        Mat::zeros(0, nm)
-    };
-    let T = Mat::from_fn(nm + ns, nm, |i, j| {
-        if i < nm {
-            f64::from(i == j)
-        } else {
-            R[(i - nm, j)]
-        }
-    });
-    let reorder = |A: &Mat<f64>| Mat::from_fn(n, n, |i, j| A[(order[i], order[j])]);
-    let project = |A: &Mat<f64>| {
-        let P = T.transpose() * reorder(A) * &T;
-        Mat::from_fn(nm, nm, |i, j| 0.5 * (P[(i, j)] + P[(j, i)]))
-    };
-    let out = (project(K), project(M), C.map(project));
-    crate::simd::clear_upper_state();
-    Ok(out)
+    let slaves: Vec<usize> = (0..K.nrows()).filter(|d| !masters.contains(d)).collect();
+    let guyan = crate::model::Guyan::new(K, masters, &slaves).map_err(|_| {
+        file_error(
+            path,
+            None,
+            "the stiffness of the DOFs off the walking line is not positive definite: they \
+             are not restrained once the walking line is held",
+        )
+    })?;
+    Ok((
+        guyan.project(K),
+        guyan.project(M),
+        C.map(|c| guyan.project(c)),
+    ))
 }
 
 impl MatrixBridgeSpec {

@@ -230,6 +230,54 @@ impl CondensedBeam {
     }
 }
 
+/// Static (Guyan) condensation of a symmetric model onto its `masters`: the slaves follow
+/// statically, `x_s = R x_m` with `R = −K_ss⁻¹ K_sm`, and a matrix A condenses to `Tᵀ A T` with
+/// `T = [I; R]` in the (masters, slaves) order.
+pub(crate) struct Guyan {
+    /// `R` (slaves × masters).
+    pub recovery: Mat<f64>,
+    t: Mat<f64>,
+    order: Vec<usize>,
+}
+
+impl Guyan {
+    /// The condensation of stiffness `K`; an error when `K_ss` is not positive definite.
+    pub fn new(
+        K: &Mat<f64>,
+        masters: &[usize],
+        slaves: &[usize],
+    ) -> Result<Guyan, faer::linalg::cholesky::llt::factor::LltError> {
+        let (nm, ns) = (masters.len(), slaves.len());
+        let recovery = if ns > 0 {
+            let Kss = Mat::from_fn(ns, ns, |i, j| K[(slaves[i], slaves[j])]);
+            let Ksm = Mat::from_fn(ns, nm, |i, j| K[(slaves[i], masters[j])]);
+            -Kss.llt(Side::Lower)?.solve(&Ksm)
+        } else {
+            Mat::zeros(0, nm)
+        };
+        let t = Mat::from_fn(nm + ns, nm, |i, j| {
+            if i < nm {
+                f64::from(i == j)
+            } else {
+                recovery[(i - nm, j)]
+            }
+        });
+        let order = masters.iter().chain(slaves).copied().collect();
+        Ok(Guyan { recovery, t, order })
+    }
+
+    /// `Tᵀ A T`, symmetrised.
+    pub fn project(&self, A: &Mat<f64>) -> Mat<f64> {
+        let n = self.order.len();
+        let nm = self.t.ncols();
+        let reordered = Mat::from_fn(n, n, |i, j| A[(self.order[i], self.order[j])]);
+        let P = self.t.transpose() * &reordered * &self.t;
+        let out = Mat::from_fn(nm, nm, |i, j| 0.5 * (P[(i, j)] + P[(j, i)]));
+        crate::simd::clear_upper_state();
+        out
+    }
+}
+
 impl FullModel {
     /// Condenses the rotational DOFs onto the vertical ones.
     pub fn condense(&self) -> Result<CondensedBeam, BeamError> {
@@ -239,38 +287,15 @@ impl FullModel {
         let t: Vec<usize> = (0..self.dofs.len())
             .filter(|&i| self.dofs[i].kind == DofKind::Rotation)
             .collect();
-        let (nv, nt) = (v.len(), t.len());
+        let nv = v.len();
         if nv == 0 {
             return Err(BeamError::Numerical(
                 "the beam has no free vertical DOF to condense onto".into(),
             ));
         }
-        let K = &self.stiffness;
-        let M = &self.mass;
-        let Ktt = Mat::from_fn(nt, nt, |i, j| K[(t[i], t[j])]);
-        let Ktv = Mat::from_fn(nt, nv, |i, j| K[(t[i], v[j])]);
-        let R = if nt > 0 {
-            let llt = Ktt.llt(Side::Lower).map_err(|e| {
-                BeamError::Numerical(format!("rotational stiffness not positive definite: {e:?}"))
-            })?;
-            -llt.solve(&Ktv)
-        } else {
-            Mat::zeros(0, nv)
-        };
-        // T = [I; R] maps y to the full free DOFs in the (v, θ) partition.
-        let T = Mat::from_fn(nv + nt, nv, |i, j| {
-            if i < nv {
-                f64::from(i == j)
-            } else {
-                R[(i - nv, j)]
-            }
-        });
-        let order: Vec<usize> = v.iter().chain(&t).copied().collect();
-        let Kp = Mat::from_fn(nv + nt, nv + nt, |i, j| K[(order[i], order[j])]);
-        let Mp = Mat::from_fn(nv + nt, nv + nt, |i, j| M[(order[i], order[j])]);
-        let KB = T.transpose() * &Kp * &T;
-        let MB = T.transpose() * &Mp * &T;
-        let symmetrise = |A: Mat<f64>| Mat::from_fn(nv, nv, |i, j| 0.5 * (A[(i, j)] + A[(j, i)]));
+        let guyan = Guyan::new(&self.stiffness, &v, &t).map_err(|e| {
+            BeamError::Numerical(format!("rotational stiffness not positive definite: {e:?}"))
+        })?;
         let nodes = self.beam.node_positions_m.len();
         let mut vertical_dof = vec![None; nodes];
         let mut rotation_row = vec![None; nodes];
@@ -289,9 +314,9 @@ impl FullModel {
                 .map(|&n| self.beam.node_positions_m[n])
                 .collect(),
             dof_nodes,
-            mass: symmetrise(MB),
-            stiffness: symmetrise(KB),
-            recovery: R,
+            mass: guyan.project(&self.mass),
+            stiffness: guyan.project(&self.stiffness),
+            recovery: guyan.recovery,
             rotation_row,
             vertical_dof,
         })
