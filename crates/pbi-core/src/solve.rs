@@ -658,7 +658,16 @@ impl Solver {
             + self.options.free_vibration_s;
         let samples = (end * fs).floor() as usize + 1;
         let mut data: Vec<Vec<f64>> = vec![vec![f64::NAN; samples]; channels.len()];
-        let mut tracks = vec![Track::default(); walkers.len()];
+        // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
+        let mut tracks: Vec<Track> = walkers
+            .iter()
+            .map(|w| Track {
+                first_sample: 0,
+                position_m: Vec::with_capacity(
+                    ((w.exit_time_s - w.entry_time_s()) * fs).ceil() as usize + 2,
+                ),
+            })
+            .collect();
 
         // Events: (time, walker, Some((position, heel-strike velocity)) for a footfall, None for
         // an exit).
