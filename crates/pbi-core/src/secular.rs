@@ -117,13 +117,27 @@ struct Problem {
     walker: (f64, f64, f64),
 }
 
-/// Sums over the poles j < `poles`, j ≠ `skip`, at z: `[S, S', Σ δ'/δ]` as (re, im) pairs and
-/// `Σ |ψ²/δ|₁`, with `S = Σ ψ²/δ`, `S' = −Σ ψ² δ'/δ²`.
+/// The pole sums at one z (see [`pole_sums`]).
+struct Sums {
+    /// `[S, S', Σ δ'/δ]`, with `S = Σ ψ²/δ`, `S' = −Σ ψ² δ'/δ²`, over the poles but `skip`.
+    terms: [C64; 3],
+    /// `Σ |ψ²/δ|₁` over the same poles.
+    magnitude: f64,
+    /// The pole nearest z by its Newton distance `|δⱼ/δⱼ'|` over all poles, found as the
+    /// largest `|δⱼ'|²/|δⱼ|²` (ties to the lowest index, NaN never); `None` when there is no
+    /// pole or every such ratio is 0 or NaN.
+    nearest: Option<usize>,
+}
+
+/// Sums over the poles j < `poles`, j ≠ `skip`, at z, and the nearest pole (in the same pass,
+/// from the same `1/|δ|²`, so that finding it costs no division of its own).
 #[inline(always)]
-fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
+fn pole_sums(problem: &Problem, skip: usize, z: C64) -> Sums {
     let (zr, zi) = (z.re, z.im);
     let (ar, ai) = (zr * zr - zi * zi, 2.0 * zr * zi);
     let mut acc = [[0.0f64; LANES]; 7];
+    let mut best = [0.0f64; LANES];
+    let mut at = [usize::MAX; LANES];
     let chunks = problem.omega2.len() / LANES;
     for ch in 0..chunks {
         let base = ch * LANES;
@@ -135,9 +149,13 @@ fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
             // δ = z² + d z + ω², δ' = 2z + d, 1/δ = conj(δ)/|δ|².
             let (dr, di) = (ar + dmp[l] * zr + om2[l], ai + dmp[l] * zi);
             let (er, ei) = (2.0 * zr + dmp[l], 2.0 * zi);
-            let n2 = dr * dr + di * di;
+            let inv = 1.0 / (dr * dr + di * di);
+            let closeness = (er * er + ei * ei) * inv;
+            if j < problem.poles && closeness > best[l] {
+                (best[l], at[l]) = (closeness, j);
+            }
             let r = if j != skip && j < problem.poles {
-                1.0 / n2
+                inv
             } else {
                 0.0
             };
@@ -155,55 +173,37 @@ fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
         }
     }
     let sum = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
-    (
-        [
+    Sums {
+        terms: [
             C64::new(sum(&acc[0]), sum(&acc[1])),
             C64::new(sum(&acc[2]), sum(&acc[3])),
             C64::new(sum(&acc[4]), sum(&acc[5])),
         ],
-        sum(&acc[6]),
-    )
+        magnitude: sum(&acc[6]),
+        nearest: nearest_of_lanes(&best, &at),
+    }
+}
+
+/// The lanes' nearest poles combined: the largest closeness, ties to the lowest index.
+#[inline(always)]
+fn nearest_of_lanes(best: &[f64; LANES], at: &[usize; LANES]) -> Option<usize> {
+    let mut nearest: Option<(f64, usize)> = None;
+    for l in 0..LANES {
+        if at[l] == usize::MAX {
+            continue;
+        }
+        nearest = match nearest {
+            Some((b, a)) if b > best[l] || (b == best[l] && a < at[l]) => Some((b, a)),
+            _ => Some((best[l], at[l])),
+        };
+    }
+    nearest.map(|(_, a)| a)
 }
 
 #[cfg(target_arch = "x86_64")]
 use avx2::{pole_sums as pole_sums_avx2, repulsion as repulsion_avx2};
 
-/// The pole nearest z by its Newton distance `|δⱼ/δⱼ'|` (compared squared; ties to the lowest
-/// index, NaN never), `None` when there is none.
-fn nearest_pole(problem: &Problem, z: C64) -> Option<usize> {
-    let (zr, zi) = (z.re, z.im);
-    let (ar, ai) = (zr * zr - zi * zi, 2.0 * zr * zi);
-    let mut nearest = None;
-    let mut best = f64::INFINITY;
-    for j in 0..problem.poles {
-        let (om2, dmp) = (problem.omega2[j], problem.damping[j]);
-        let (dr, di) = (ar + dmp * zr + om2, ai + dmp * zi);
-        let (er, ei) = (2.0 * zr + dmp, 2.0 * zi);
-        let d = (dr * dr + di * di) / (er * er + ei * ei);
-        if d < best {
-            (best, nearest) = (d, Some(j));
-        }
-    }
-    nearest
-}
-
 impl Problem {
-    /// See [`nearest_pole`]; `Some(0)` where every distance is NaN.
-    fn nearest_pole(&self, z: C64) -> Option<usize> {
-        #[cfg(target_arch = "x86_64")]
-        let nearest = if std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the features the function is compiled for were just detected.
-            unsafe { avx2::nearest_pole(self, z) }
-        } else {
-            nearest_pole(self, z)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let nearest = nearest_pole(self, z);
-        nearest.or((self.poles > 0).then_some(0))
-    }
-
     fn new(omega: &[f64], damping: &[f64], walker: &WalkerCoupling) -> Problem {
         let poles = omega.len();
         let padded = poles.div_ceil(LANES) * LANES;
@@ -225,7 +225,7 @@ impl Problem {
         }
     }
 
-    fn sums(&self, skip: usize, z: C64) -> ([C64; 3], f64) {
+    fn sums(&self, skip: usize, z: C64) -> Sums {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
@@ -235,15 +235,23 @@ impl Problem {
         pole_sums(self, skip, z)
     }
 
+    /// The secular equation at z; `guess` is the pole expected nearest (the one of the last
+    /// evaluation nearby): when it is not, the sums are formed again without the nearest.
     #[inline(always)]
-    fn evaluate(&self, z: C64) -> Evaluation {
+    fn evaluate(&self, z: C64, guess: usize) -> Evaluation {
         let (inv_m, c, k) = self.walker;
         let z2 = z * z;
         let g = C64::new(k, 0.0) + z * c;
         let h = z2 * g;
         let dh = z * g * 2.0 + z2 * c;
-        let nearest = self.nearest_pole(z);
-        let ([s, ds, log_poles], s_abs) = self.sums(nearest.unwrap_or(usize::MAX), z);
+        let mut sums = self.sums(guess, z);
+        // Every Newton distance NaN: pole 0, as good as any.
+        let nearest = sums.nearest.or((self.poles > 0).then_some(0));
+        let skip = nearest.unwrap_or(usize::MAX);
+        if skip != guess {
+            sums = self.sums(skip, z);
+        }
+        let ([s, ds, log_poles], s_abs) = (sums.terms, sums.magnitude);
         let f_rest = z2 + g * inv_m + h * s;
         let df_rest = z * 2.0 + C64::new(c * inv_m, 0.0) + dh * s + h * ds;
         // Scales for the backward error, in the 1-norm |re| + |im| (no square roots).
@@ -293,8 +301,11 @@ pub fn decompose(
         Some(w) => {
             let problem = Problem::new(omega, damping, &w);
             let mut roots = Vec::with_capacity(omega.len() + 2);
+            // Each root's expected nearest pole: its own mode's to begin with.
+            let mut nearest = Vec::with_capacity(omega.len() + 2);
             for j in 0..omega.len() {
                 push_quadratic_roots(1.0, damping[j], problem.omega2[j], &mut roots);
+                nearest.resize(roots.len(), j);
             }
             push_quadratic_roots(
                 w.mass_kg,
@@ -302,15 +313,19 @@ pub fn decompose(
                 w.stiffness_n_per_m,
                 &mut roots,
             );
+            nearest.resize(roots.len(), 0);
             // Coupling can merge two real roots into a complex pair (or split one), which the
-            // representatives held to the real axis cannot follow: then all roots again, free.
+            // representatives held to the real axis cannot follow: then all roots again, free
+            // (the guesses of the nearest poles are then only hints).
             let uncoupled = roots.clone();
-            if aberth(&problem, &mut roots).is_none() {
+            if aberth(&problem, &mut roots, &mut nearest).is_none() {
                 roots = free_roots(&uncoupled);
-                aberth(&problem, &mut roots)?;
+                nearest = vec![0; roots.len()];
+                aberth(&problem, &mut roots, &mut nearest)?;
                 roots = pair_up(&roots)?;
+                nearest = vec![0; roots.len()];
             }
-            with_walker(&problem, w, &roots, scale)
+            with_walker(&problem, w, &roots, &nearest, scale)
         }
     }
 }
@@ -399,8 +414,9 @@ fn repel(roots: &Roots, i: usize, z: C64) -> C64 {
 }
 
 /// Aberth–Ehrlich iteration on the representatives (Gauss–Seidel order); conjugates of the
-/// complex representatives are the implicit other roots. `None` when it does not converge.
-fn aberth(problem: &Problem, roots: &mut [(C64, Kind)]) -> Option<()> {
+/// complex representatives are the implicit other roots; `nearest` holds each root's expected
+/// nearest pole and is kept up to date. `None` when it does not converge.
+fn aberth(problem: &Problem, roots: &mut [(C64, Kind)], nearest: &mut [usize]) -> Option<()> {
     let n = roots.len();
     let padded = n.div_ceil(LANES) * LANES;
     let mut soa = Roots {
@@ -423,7 +439,8 @@ fn aberth(problem: &Problem, roots: &mut [(C64, Kind)]) -> Option<()> {
                 continue;
             }
             let (z, kind) = roots[i];
-            let e = problem.evaluate(z);
+            let e = problem.evaluate(z, nearest[i]);
+            nearest[i] = e.nearest.unwrap_or(usize::MAX);
             let mut repulsion = repel(&soa, i, z);
             if kind == Kind::Pair {
                 repulsion += (z - z.conj()).inv();
@@ -534,6 +551,7 @@ fn with_walker(
     problem: &Problem,
     walker: WalkerCoupling,
     roots: &[(C64, Kind)],
+    nearest: &[usize],
     scale: &DVector<f64>,
 ) -> Option<Modal> {
     let k = problem.poles;
@@ -555,8 +573,8 @@ fn with_walker(
     };
     let mut modal = Modal::with_capacity(size, roots.len());
     let mut backward = 0.0f64;
-    for &(lambda, kind) in roots {
-        let e = problem.evaluate(lambda);
+    for (&(lambda, kind), &guess) in roots.iter().zip(nearest) {
+        let e = problem.evaluate(lambda, guess);
         backward = backward.max(e.backward_error);
         if !(backward <= TOLERANCE) {
             return None;
@@ -651,7 +669,7 @@ fn with_walker(
 /// tests.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{C64, LANES, Problem, Roots};
+    use super::{C64, LANES, Problem, Roots, Sums, nearest_of_lanes};
     use std::arch::x86_64::*;
 
     /// The four lanes' sum, in the order `(l0 + l1) + (l2 + l3)` of the portable versions.
@@ -671,7 +689,7 @@ mod avx2 {
     }
 
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn pole_sums(problem: &Problem, skip: usize, z: C64) -> ([C64; 3], f64) {
+    pub(super) fn pole_sums(problem: &Problem, skip: usize, z: C64) -> Sums {
         let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
         let (ar, ai) = (
             _mm256_set1_pd(z.re * z.re - z.im * z.im),
@@ -685,6 +703,7 @@ mod avx2 {
         let zero = _mm256_setzero_pd();
         let (mut s_r, mut s_i, mut ds_r, mut ds_i) = (zero, zero, zero, zero);
         let (mut lp_r, mut lp_i, mut abs) = (zero, zero, zero);
+        let (mut best, mut at) = (zero, _mm256_set1_pd(-1.0));
         for base in (0..problem.omega2.len()).step_by(LANES) {
             // SAFETY: the pole data are padded to whole lanes.
             let (om2, dmp, psi2) = unsafe {
@@ -695,16 +714,20 @@ mod avx2 {
                 )
             };
             let j = indices(base);
-            let active = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_NEQ_OQ>(j, skip),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(j, poles),
-            );
+            let valid = _mm256_cmp_pd::<_CMP_LT_OQ>(j, poles);
+            let active = _mm256_and_pd(_mm256_cmp_pd::<_CMP_NEQ_OQ>(j, skip), valid);
             // δ = z² + d z + ω², δ' = 2z + d, 1/δ = conj(δ)/|δ|².
             let dr = _mm256_add_pd(_mm256_add_pd(ar, _mm256_mul_pd(dmp, zr)), om2);
             let di = _mm256_add_pd(ai, _mm256_mul_pd(dmp, zi));
             let er = _mm256_add_pd(_mm256_mul_pd(two, zr), dmp);
             let n2 = _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di));
-            let r = _mm256_and_pd(_mm256_div_pd(one, n2), active);
+            let inv = _mm256_div_pd(one, n2);
+            let e2 = _mm256_add_pd(_mm256_mul_pd(er, er), _mm256_mul_pd(ei, ei));
+            let closeness = _mm256_mul_pd(e2, inv);
+            let closer = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(closeness, best), valid);
+            best = _mm256_blendv_pd(best, closeness, closer);
+            at = _mm256_blendv_pd(at, j, closer);
+            let r = _mm256_and_pd(inv, active);
             let (ir, ii) = (
                 _mm256_mul_pd(dr, r),
                 _mm256_xor_pd(_mm256_mul_pd(di, r), sign),
@@ -730,66 +753,24 @@ mod avx2 {
                 _mm256_add_pd(_mm256_andnot_pd(sign, tr), _mm256_andnot_pd(sign, ti)),
             );
         }
-        (
-            [
-                C64::new(sum(s_r), sum(s_i)),
-                C64::new(sum(ds_r), sum(ds_i)),
-                C64::new(sum(lp_r), sum(lp_i)),
-            ],
-            sum(abs),
-        )
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn nearest_pole(problem: &Problem, z: C64) -> Option<usize> {
-        let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
-        let (ar, ai) = (
-            _mm256_set1_pd(z.re * z.re - z.im * z.im),
-            _mm256_set1_pd(2.0 * z.re * z.im),
-        );
-        let two = _mm256_set1_pd(2.0);
-        let ei = _mm256_set1_pd(2.0 * z.im);
-        let poles = _mm256_set1_pd(problem.poles as f64);
-        let inf = _mm256_set1_pd(f64::INFINITY);
-        let (mut best, mut at) = (inf, _mm256_set1_pd(-1.0));
-        for base in (0..problem.omega2.len()).step_by(LANES) {
-            // SAFETY: the pole data are padded to whole lanes.
-            let (om2, dmp) = unsafe {
-                (
-                    _mm256_loadu_pd(problem.omega2.as_ptr().add(base)),
-                    _mm256_loadu_pd(problem.damping.as_ptr().add(base)),
-                )
-            };
-            let j = indices(base);
-            let dr = _mm256_add_pd(_mm256_add_pd(ar, _mm256_mul_pd(dmp, zr)), om2);
-            let di = _mm256_add_pd(ai, _mm256_mul_pd(dmp, zi));
-            let er = _mm256_add_pd(_mm256_mul_pd(two, zr), dmp);
-            let d = _mm256_div_pd(
-                _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di)),
-                _mm256_add_pd(_mm256_mul_pd(er, er), _mm256_mul_pd(ei, ei)),
-            );
-            let d = _mm256_blendv_pd(inf, d, _mm256_cmp_pd::<_CMP_LT_OQ>(j, poles));
-            let closer = _mm256_cmp_pd::<_CMP_LT_OQ>(d, best);
-            best = _mm256_blendv_pd(best, d, closer);
-            at = _mm256_blendv_pd(at, j, closer);
-        }
         let (mut b, mut a) = ([0.0; LANES], [0.0; LANES]);
         // SAFETY: `b` and `a` hold four f64.
         unsafe {
             _mm256_storeu_pd(b.as_mut_ptr(), best);
             _mm256_storeu_pd(a.as_mut_ptr(), at);
         }
-        let mut nearest: Option<(f64, f64)> = None;
-        for l in 0..LANES {
-            if a[l] < 0.0 {
-                continue;
-            }
-            nearest = match nearest {
-                Some((bb, aa)) if bb < b[l] || (bb == b[l] && aa < a[l]) => Some((bb, aa)),
-                _ => Some((b[l], a[l])),
-            };
+        Sums {
+            terms: [
+                C64::new(sum(s_r), sum(s_i)),
+                C64::new(sum(ds_r), sum(ds_i)),
+                C64::new(sum(lp_r), sum(lp_i)),
+            ],
+            magnitude: sum(abs),
+            nearest: nearest_of_lanes(
+                &b,
+                &a.map(|a| if a < 0.0 { usize::MAX } else { a as usize }),
+            ),
         }
-        nearest.map(|(_, a)| a as usize)
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -848,6 +829,15 @@ mod avx2 {
 mod tests {
     use super::*;
 
+    /// The pole nearest z by its Newton distance `|δⱼ/δⱼ'|`, plainly (ties to the lowest index).
+    fn nearest_by_distance(problem: &Problem, z: C64) -> Option<usize> {
+        let distance = |j: usize| {
+            let delta = z * z + z * problem.damping[j] + problem.omega2[j];
+            (delta / (z * 2.0 + problem.damping[j])).norm()
+        };
+        (0..problem.poles).reduce(|a, b| if distance(b) < distance(a) { b } else { a })
+    }
+
     /// The AVX2 sums against the portable ones, for pole counts that fill whole lanes and
     /// not, with every pole skipped in turn and none.
     #[cfg(target_arch = "x86_64")]
@@ -891,16 +881,20 @@ mod tests {
             ] {
                 for skip in (0..k).chain([usize::MAX]) {
                     // SAFETY: the features were detected above.
-                    let (fast, fast_abs) = unsafe { pole_sums_avx2(&problem, skip, z) };
-                    let (plain, plain_abs) = pole_sums(&problem, skip, z);
-                    for (a, b) in fast.iter().zip(&plain) {
+                    let fast = unsafe { pole_sums_avx2(&problem, skip, z) };
+                    let plain = pole_sums(&problem, skip, z);
+                    for (a, b) in fast.terms.iter().zip(&plain.terms) {
                         assert!(close(*a, *b), "k {k}, skip {skip}: {a} vs {b}");
                     }
-                    assert!((fast_abs - plain_abs).abs() <= 1e-13 * plain_abs);
+                    let (a, b) = (fast.magnitude, plain.magnitude);
+                    assert!((a - b).abs() <= 1e-13 * b);
+                    assert_eq!(fast.nearest, plain.nearest, "k {k}, z {z}");
+                    assert_eq!(
+                        plain.nearest,
+                        nearest_by_distance(&problem, z),
+                        "k {k}, z {z}"
+                    );
                 }
-                // SAFETY: as above.
-                let fast = unsafe { avx2::nearest_pole(&problem, z) };
-                assert_eq!(fast, nearest_pole(&problem, z), "k {k}, z {z}");
                 for i in 0..roots.len() {
                     // SAFETY: as above.
                     let fast = unsafe { repulsion_avx2(&soa, i, z) };
