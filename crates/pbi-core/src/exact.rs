@@ -119,14 +119,26 @@ impl Modal {
         self.w.extend_from_slice(w);
     }
 
-    /// [`Modal::push`] with the vectors given as real and imaginary parts.
-    pub(crate) fn push_split(&mut self, lambda: C64, weight: f64, v: [&[f64]; 2], w: [&[f64]; 2]) {
+    /// Adds a kept eigenvalue and returns its right eigenvector and its row of V⁻¹ to be
+    /// filled in place, as real and imaginary parts `[v_re, v_im, w_re, w_im]` (zeroed).
+    pub(crate) fn push_zeroed(&mut self, lambda: C64, weight: f64) -> [&mut [f64]; 4] {
         self.lambda.push(lambda);
         self.weight.push(weight);
-        self.v.re.extend_from_slice(v[0]);
-        self.v.im.extend_from_slice(v[1]);
-        self.w.re.extend_from_slice(w[0]);
-        self.w.im.extend_from_slice(w[1]);
+        let (start, end) = (self.v.re.len(), self.v.re.len() + self.size);
+        for part in [
+            &mut self.v.re,
+            &mut self.v.im,
+            &mut self.w.re,
+            &mut self.w.im,
+        ] {
+            part.resize(end, 0.0);
+        }
+        [
+            &mut self.v.re[start..end],
+            &mut self.v.im[start..end],
+            &mut self.w.re[start..end],
+            &mut self.w.im[start..end],
+        ]
     }
 
     /// Checks that `V V⁻¹ x = x` for a fixed pseudo-random state `x` of unit scaled size (a

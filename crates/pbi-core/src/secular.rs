@@ -515,12 +515,11 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
-/// Buffers of [`with_walker`], over the padded poles, real and imaginary parts apart.
+/// The bridge part η of an eigenvector in [`with_walker`], over the padded poles, real and
+/// imaginary parts apart.
 struct Vectors {
     eta_re: Vec<f64>,
     eta_im: Vec<f64>,
-    v: [Vec<f64>; 2],
-    row: [Vec<f64>; 2],
 }
 
 /// `ηⱼ = gw ψⱼ / δⱼ(λ)` for every (padded) pole: the bridge part of the eigenvector of the
@@ -540,14 +539,37 @@ fn bridge_part(problem: &Problem, psi: &[f64], lambda: C64, gw: C64, out: &mut V
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn bridge_part_avx2(problem: &Problem, psi: &[f64], lambda: C64, gw: C64, out: &mut Vectors) {
-    bridge_part(problem, psi, lambda, gw, out)
+/// Eigenvectors and left eigenvectors of the coupled roots (`nearest`: each root's expected
+/// nearest pole), compiled for AVX2 and FMA where the processor has them.
+fn with_walker(
+    problem: &Problem,
+    walker: WalkerCoupling,
+    roots: &[(C64, Kind)],
+    nearest: &[usize],
+    scale: &DVector<f64>,
+) -> Option<Modal> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the features the function is compiled for were just detected.
+        return unsafe { with_walker_avx2(problem, walker, roots, nearest, scale) };
+    }
+    with_walker_body(problem, walker, roots, nearest, scale)
 }
 
-/// Eigenvectors and left eigenvectors of the coupled roots.
-fn with_walker(
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn with_walker_avx2(
+    problem: &Problem,
+    walker: WalkerCoupling,
+    roots: &[(C64, Kind)],
+    nearest: &[usize],
+    scale: &DVector<f64>,
+) -> Option<Modal> {
+    with_walker_body(problem, walker, roots, nearest, scale)
+}
+
+#[inline(always)]
+fn with_walker_body(
     problem: &Problem,
     walker: WalkerCoupling,
     roots: &[(C64, Kind)],
@@ -564,12 +586,9 @@ fn with_walker(
     );
     let mut psi = walker.psi.to_vec();
     psi.resize(padded, 0.0);
-    let zeros = vec![0.0; padded];
     let mut buf = Vectors {
-        eta_re: zeros.clone(),
-        eta_im: zeros.clone(),
-        v: [vec![0.0; size], vec![0.0; size]],
-        row: [vec![0.0; size], vec![0.0; size]],
+        eta_re: vec![0.0; padded],
+        eta_im: vec![0.0; padded],
     };
     let mut modal = Modal::with_capacity(size, roots.len());
     let mut backward = 0.0f64;
@@ -595,16 +614,6 @@ fn with_walker(
                     };
                 let size = eta0.l1_norm().max(w.l1_norm());
                 let (eta0, w) = (eta0 / size, w / size);
-                #[cfg(target_arch = "x86_64")]
-                if std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-                {
-                    // SAFETY: the features the function is compiled for were just detected.
-                    unsafe { bridge_part_avx2(problem, &psi, lambda, g * w, &mut buf) };
-                } else {
-                    bridge_part(problem, &psi, lambda, g * w, &mut buf);
-                }
-                #[cfg(not(target_arch = "x86_64"))]
                 bridge_part(problem, &psi, lambda, g * w, &mut buf);
                 (buf.eta_re[j0], buf.eta_im[j0]) = (eta0.re, eta0.im);
                 w
@@ -639,8 +648,7 @@ fn with_walker(
         // Rows of V⁻¹: ((λ + dⱼ) ηⱼ − w c ψⱼ + a_u ψⱼ, ηⱼ + b_u ψⱼ) / norm; columns of V:
         // (ηⱼ, λ ηⱼ).
         let (wc, iv) = (w * c, inv);
-        let [row_re, row_im] = &mut buf.row;
-        let [v_re, v_im] = &mut buf.v;
+        let [v_re, v_im, row_re, row_im] = modal.push_zeroed(lambda, weight(kind));
         for j in 0..k {
             let eta = C64::new(er[j], ei[j]);
             let a = (lambda + problem.damping[j]) * eta + (a_u - wc) * psi[j];
@@ -658,7 +666,6 @@ fn with_walker(
         let lw = lambda * w;
         (v_re[2 * k], v_im[2 * k]) = (w.re, w.im);
         (v_re[2 * k + 1], v_im[2 * k + 1]) = (lw.re, lw.im);
-        modal.push_split(lambda, weight(kind), [v_re, v_im], [row_re, row_im]);
     }
     modal.finish_checked(scale, backward, TOLERANCE)
 }
