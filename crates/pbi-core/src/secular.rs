@@ -89,6 +89,11 @@ fn push_quadratic_roots(a: f64, b: f64, c: f64, out: &mut Vec<(C64, Kind)>) {
 /// Lanes of the vectorised sums.
 const LANES: usize = 4;
 
+/// Where the padding of the poles (ω²) and of the roots (real part) to whole lanes sits: so
+/// far out that `1/|δ|²` and `1/|z − zⱼ|²` are exactly 0 there, and every term it would add
+/// is 0 (its ψ² and pair flags are 0 as well).
+const PADDING: f64 = 1e300;
+
 /// The secular equation at one λ.
 struct Evaluation {
     /// Index of the pole nearest λ (its factor is multiplied into f).
@@ -214,7 +219,7 @@ impl Problem {
         };
         Problem {
             poles,
-            omega2: pad(omega.iter().map(|o| o * o).collect(), 1.0),
+            omega2: pad(omega.iter().map(|o| o * o).collect(), PADDING),
             damping: pad(damping.to_vec(), 0.0),
             psi2: pad(walker.psi.iter().map(|p| p * p).collect(), 0.0),
             walker: (
@@ -428,7 +433,7 @@ fn aberth(problem: &Problem, roots: &mut [(C64, Kind)], nearest: &mut [usize]) -
             .collect(),
         len: n,
     };
-    soa.re.resize(padded, 0.0);
+    soa.re.resize(padded, PADDING);
     soa.im.resize(padded, 0.0);
     soa.pair.resize(padded, 0.0);
     let mut converged = vec![false; n];
@@ -670,44 +675,46 @@ fn with_walker_body(
     modal.finish_checked(scale, backward, TOLERANCE)
 }
 
-/// [`pole_sums`] and [`repulsion`] in AVX2 intrinsics, four poles or roots per register: the
-/// compiler's own vectorisation of the portable versions spills their seven accumulators.
-/// Same arithmetic, same order within a lane; the portable versions are the reference of the
-/// tests.
+/// [`pole_sums`] and [`repulsion`] in AVX2 and FMA intrinsics, four poles or roots per
+/// register: the compiler's own vectorisation of the portable versions spills their seven
+/// accumulators. The padding adds exactly nothing (see [`PADDING`]), so the only lane mask is
+/// the skipped index. The same sums in the same order within and across lanes as the portable
+/// versions, with fused multiply-adds; the portable versions are the reference of the tests.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{C64, LANES, Problem, Roots, Sums, nearest_of_lanes};
     use std::arch::x86_64::*;
 
-    /// The four lanes' sum, in the order `(l0 + l1) + (l2 + l3)` of the portable versions.
+    /// `[Σa, Σb, Σc, Σd]`, each in the order `(l0 + l1) + (l2 + l3)` of the portable versions.
     #[target_feature(enable = "avx2,fma")]
-    fn sum(v: __m256d) -> f64 {
+    fn sum4(a: __m256d, b: __m256d, c: __m256d, d: __m256d) -> [f64; LANES] {
+        let ab = _mm256_hadd_pd(a, b); // [a0 + a1, b0 + b1, a2 + a3, b2 + b3]
+        let cd = _mm256_hadd_pd(c, d);
+        let low = _mm256_permute2f128_pd::<0x20>(ab, cd); // [a0 + a1, b0 + b1, c0 + c1, d0 + d1]
+        let high = _mm256_permute2f128_pd::<0x31>(ab, cd);
+        lanes(_mm256_add_pd(low, high))
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    fn lanes(v: __m256d) -> [f64; LANES] {
         let mut a = [0.0; LANES];
         // SAFETY: `a` holds four f64.
         unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
-        (a[0] + a[1]) + (a[2] + a[3])
-    }
-
-    /// Lane indices `base + (0, 1, 2, 3)` as f64.
-    #[target_feature(enable = "avx2,fma")]
-    fn indices(base: usize) -> __m256d {
-        let b = base as f64;
-        _mm256_setr_pd(b, b + 1.0, b + 2.0, b + 3.0)
+        a
     }
 
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn pole_sums(problem: &Problem, skip: usize, z: C64) -> Sums {
         let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
-        let (ar, ai) = (
-            _mm256_set1_pd(z.re * z.re - z.im * z.im),
-            _mm256_set1_pd(2.0 * z.re * z.im),
-        );
-        let (one, two) = (_mm256_set1_pd(1.0), _mm256_set1_pd(2.0));
-        let ei = _mm256_set1_pd(2.0 * z.im);
-        let sign = _mm256_set1_pd(-0.0);
+        let ar = _mm256_set1_pd(z.re * z.re - z.im * z.im);
+        let ai = _mm256_set1_pd(2.0 * z.re * z.im);
+        let (two_zr, ei) = (_mm256_set1_pd(2.0 * z.re), _mm256_set1_pd(2.0 * z.im));
+        let (one, sign) = (_mm256_set1_pd(1.0), _mm256_set1_pd(-0.0));
+        // usize::MAX (no pole skipped) is no index as f64 either.
         let skip = _mm256_set1_pd(skip as f64);
-        let poles = _mm256_set1_pd(problem.poles as f64);
+        let step = _mm256_set1_pd(LANES as f64);
         let zero = _mm256_setzero_pd();
+        let mut j = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
         let (mut s_r, mut s_i, mut ds_r, mut ds_i) = (zero, zero, zero, zero);
         let (mut lp_r, mut lp_i, mut abs) = (zero, zero, zero);
         let (mut best, mut at) = (zero, _mm256_set1_pd(-1.0));
@@ -720,39 +727,29 @@ mod avx2 {
                     _mm256_loadu_pd(problem.psi2.as_ptr().add(base)),
                 )
             };
-            let j = indices(base);
-            let valid = _mm256_cmp_pd::<_CMP_LT_OQ>(j, poles);
-            let active = _mm256_and_pd(_mm256_cmp_pd::<_CMP_NEQ_OQ>(j, skip), valid);
             // δ = z² + d z + ω², δ' = 2z + d, 1/δ = conj(δ)/|δ|².
-            let dr = _mm256_add_pd(_mm256_add_pd(ar, _mm256_mul_pd(dmp, zr)), om2);
-            let di = _mm256_add_pd(ai, _mm256_mul_pd(dmp, zi));
-            let er = _mm256_add_pd(_mm256_mul_pd(two, zr), dmp);
-            let n2 = _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di));
-            let inv = _mm256_div_pd(one, n2);
-            let e2 = _mm256_add_pd(_mm256_mul_pd(er, er), _mm256_mul_pd(ei, ei));
-            let closeness = _mm256_mul_pd(e2, inv);
-            let closer = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(closeness, best), valid);
+            let dr = _mm256_add_pd(_mm256_fmadd_pd(dmp, zr, ar), om2);
+            let di = _mm256_fmadd_pd(dmp, zi, ai);
+            let er = _mm256_add_pd(two_zr, dmp);
+            let inv = _mm256_div_pd(one, _mm256_fmadd_pd(dr, dr, _mm256_mul_pd(di, di)));
+            let closeness = _mm256_mul_pd(_mm256_fmadd_pd(er, er, _mm256_mul_pd(ei, ei)), inv);
+            let closer = _mm256_cmp_pd::<_CMP_GT_OQ>(closeness, best);
             best = _mm256_blendv_pd(best, closeness, closer);
             at = _mm256_blendv_pd(at, j, closer);
-            let r = _mm256_and_pd(inv, active);
+            let r = _mm256_andnot_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(j, skip), inv);
+            j = _mm256_add_pd(j, step);
             let (ir, ii) = (
                 _mm256_mul_pd(dr, r),
                 _mm256_xor_pd(_mm256_mul_pd(di, r), sign),
             );
             // t = ψ²/δ, u = δ'/δ.
             let (tr, ti) = (_mm256_mul_pd(psi2, ir), _mm256_mul_pd(psi2, ii));
-            let ur = _mm256_sub_pd(_mm256_mul_pd(er, ir), _mm256_mul_pd(ei, ii));
-            let ui = _mm256_add_pd(_mm256_mul_pd(er, ii), _mm256_mul_pd(ei, ir));
+            let ur = _mm256_fmsub_pd(er, ir, _mm256_mul_pd(ei, ii));
+            let ui = _mm256_fmadd_pd(er, ii, _mm256_mul_pd(ei, ir));
             s_r = _mm256_add_pd(s_r, tr);
             s_i = _mm256_add_pd(s_i, ti);
-            ds_r = _mm256_sub_pd(
-                ds_r,
-                _mm256_sub_pd(_mm256_mul_pd(tr, ur), _mm256_mul_pd(ti, ui)),
-            );
-            ds_i = _mm256_sub_pd(
-                ds_i,
-                _mm256_add_pd(_mm256_mul_pd(tr, ui), _mm256_mul_pd(ti, ur)),
-            );
+            ds_r = _mm256_sub_pd(ds_r, _mm256_fmsub_pd(tr, ur, _mm256_mul_pd(ti, ui)));
+            ds_i = _mm256_sub_pd(ds_i, _mm256_fmadd_pd(tr, ui, _mm256_mul_pd(ti, ur)));
             lp_r = _mm256_add_pd(lp_r, ur);
             lp_i = _mm256_add_pd(lp_i, ui);
             abs = _mm256_add_pd(
@@ -760,23 +757,17 @@ mod avx2 {
                 _mm256_add_pd(_mm256_andnot_pd(sign, tr), _mm256_andnot_pd(sign, ti)),
             );
         }
-        let (mut b, mut a) = ([0.0; LANES], [0.0; LANES]);
-        // SAFETY: `b` and `a` hold four f64.
-        unsafe {
-            _mm256_storeu_pd(b.as_mut_ptr(), best);
-            _mm256_storeu_pd(a.as_mut_ptr(), at);
-        }
+        let [s_r, s_i, ds_r, ds_i] = sum4(s_r, s_i, ds_r, ds_i);
+        let [lp_r, lp_i, abs, _] = sum4(lp_r, lp_i, abs, zero);
+        let at = lanes(at).map(|a| if a < 0.0 { usize::MAX } else { a as usize });
         Sums {
             terms: [
-                C64::new(sum(s_r), sum(s_i)),
-                C64::new(sum(ds_r), sum(ds_i)),
-                C64::new(sum(lp_r), sum(lp_i)),
+                C64::new(s_r, s_i),
+                C64::new(ds_r, ds_i),
+                C64::new(lp_r, lp_i),
             ],
-            magnitude: sum(abs),
-            nearest: nearest_of_lanes(
-                &b,
-                &a.map(|a| if a < 0.0 { usize::MAX } else { a as usize }),
-            ),
+            magnitude: abs,
+            nearest: nearest_of_lanes(&lanes(best), &at),
         }
     }
 
@@ -785,8 +776,9 @@ mod avx2 {
         let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
         let one = _mm256_set1_pd(1.0);
         let own = _mm256_set1_pd(i as f64);
-        let len = _mm256_set1_pd(roots.len as f64);
+        let step = _mm256_set1_pd(LANES as f64);
         let zero = _mm256_setzero_pd();
+        let mut j = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
         let (mut acc_r, mut acc_i) = (zero, zero);
         for base in (0..roots.re.len()).step_by(LANES) {
             // SAFETY: the roots are padded to whole lanes.
@@ -797,38 +789,24 @@ mod avx2 {
                     _mm256_loadu_pd(roots.pair.as_ptr().add(base)),
                 )
             };
-            let j = indices(base);
-            let active = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_NEQ_OQ>(j, own),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(j, len),
+            let other = _mm256_cmp_pd::<_CMP_NEQ_OQ>(j, own);
+            // Not only a zero numerator: z − z̄ⱼ is 0 where a free root meets its conjugate.
+            let paired = _mm256_and_pd(other, _mm256_cmp_pd::<_CMP_NEQ_OQ>(pair, zero));
+            j = _mm256_add_pd(j, step);
+            // z − zⱼ and z − z̄ⱼ share the real part.
+            let (dr, di, ci) = (
+                _mm256_sub_pd(zr, re),
+                _mm256_sub_pd(zi, im),
+                _mm256_add_pd(zi, im),
             );
-            let paired = _mm256_and_pd(active, _mm256_cmp_pd::<_CMP_NEQ_OQ>(pair, zero));
-            let (dr, di) = (_mm256_sub_pd(zr, re), _mm256_sub_pd(zi, im));
-            let (cr, ci) = (dr, _mm256_add_pd(zi, im));
-            let r1 = _mm256_and_pd(
-                _mm256_div_pd(
-                    one,
-                    _mm256_add_pd(_mm256_mul_pd(dr, dr), _mm256_mul_pd(di, di)),
-                ),
-                active,
-            );
-            let r2 = _mm256_and_pd(
-                _mm256_div_pd(
-                    pair,
-                    _mm256_add_pd(_mm256_mul_pd(cr, cr), _mm256_mul_pd(ci, ci)),
-                ),
-                paired,
-            );
-            acc_r = _mm256_add_pd(
-                acc_r,
-                _mm256_add_pd(_mm256_mul_pd(dr, r1), _mm256_mul_pd(cr, r2)),
-            );
-            acc_i = _mm256_sub_pd(
-                acc_i,
-                _mm256_add_pd(_mm256_mul_pd(di, r1), _mm256_mul_pd(ci, r2)),
-            );
+            let dr2 = _mm256_mul_pd(dr, dr);
+            let r1 = _mm256_and_pd(_mm256_div_pd(one, _mm256_fmadd_pd(di, di, dr2)), other);
+            let r2 = _mm256_and_pd(_mm256_div_pd(pair, _mm256_fmadd_pd(ci, ci, dr2)), paired);
+            acc_r = _mm256_add_pd(acc_r, _mm256_fmadd_pd(dr, r1, _mm256_mul_pd(dr, r2)));
+            acc_i = _mm256_sub_pd(acc_i, _mm256_fmadd_pd(di, r1, _mm256_mul_pd(ci, r2)));
         }
-        C64::new(sum(acc_r), sum(acc_i))
+        let [re, im, _, _] = sum4(acc_r, acc_i, zero, zero);
+        C64::new(re, im)
     }
 }
 
@@ -877,9 +855,19 @@ mod tests {
                 pair: vec![1.0; roots.len()],
                 len: roots.len(),
             };
-            soa.re.resize(padded, 0.0);
+            soa.re.resize(padded, PADDING);
             soa.im.resize(padded, 0.0);
             soa.pair.resize(padded, 0.0);
+            let free: Vec<C64> = roots.iter().flat_map(|r| [r.0, r.0.conj()]).collect();
+            let padded_free = free.len().div_ceil(LANES) * LANES;
+            let mut free_soa = Roots {
+                re: free.iter().map(|z| z.re).collect(),
+                im: free.iter().map(|z| z.im).collect(),
+                pair: vec![0.0; padded_free],
+                len: free.len(),
+            };
+            free_soa.re.resize(padded_free, PADDING);
+            free_soa.im.resize(padded_free, 0.0);
             let close = |a: C64, b: C64| (a - b).norm() <= 1e-13 * (1.0 + b.norm());
             for z in [
                 C64::new(-0.3, 11.0),
@@ -906,6 +894,17 @@ mod tests {
                     // SAFETY: as above.
                     let fast = unsafe { repulsion_avx2(&soa, i, z) };
                     assert!(close(fast, repulsion(&soa, i, z)), "k {k}, root {i}");
+                }
+                // Free roots (no implicit partners), each pair's members both present: a root
+                // meets the conjugate of its partner.
+                for (i, z) in free.iter().enumerate() {
+                    // SAFETY: as above.
+                    let fast = unsafe { repulsion_avx2(&free_soa, i, *z) };
+                    let plain = repulsion(&free_soa, i, *z);
+                    assert!(
+                        close(fast, plain),
+                        "k {k}, free root {i}: {fast} vs {plain}"
+                    );
                 }
             }
         }
