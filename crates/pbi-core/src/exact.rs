@@ -119,19 +119,40 @@ impl Modal {
         self.w.extend_from_slice(w);
     }
 
+    /// An empty decomposition of a state of `size` whose storage for `kept` eigenvalues is
+    /// zeroed at once, to be filled by [`Modal::push_zeroed`].
+    pub(crate) fn zeroed(size: usize, kept: usize) -> Modal {
+        let zeros = || Split {
+            re: vec![0.0; kept * size],
+            im: vec![0.0; kept * size],
+        };
+        Modal {
+            lambda: Vec::with_capacity(kept),
+            weight: Vec::with_capacity(kept),
+            v: zeros(),
+            w: zeros(),
+            size,
+            residual: 0.0,
+        }
+    }
+
     /// Adds a kept eigenvalue and returns its right eigenvector and its row of V⁻¹ to be
-    /// filled in place, as real and imaginary parts `[v_re, v_im, w_re, w_im]` (zeroed).
+    /// filled in place, as real and imaginary parts `[v_re, v_im, w_re, w_im]` (zeroed: by
+    /// [`Modal::zeroed`] or here).
     pub(crate) fn push_zeroed(&mut self, lambda: C64, weight: f64) -> [&mut [f64]; 4] {
+        let start = self.lambda.len() * self.size;
+        let end = start + self.size;
         self.lambda.push(lambda);
         self.weight.push(weight);
-        let (start, end) = (self.v.re.len(), self.v.re.len() + self.size);
         for part in [
             &mut self.v.re,
             &mut self.v.im,
             &mut self.w.re,
             &mut self.w.im,
         ] {
-            part.resize(end, 0.0);
+            if part.len() < end {
+                part.resize(end, 0.0);
+            }
         }
         [
             &mut self.v.re[start..end],
@@ -150,6 +171,16 @@ impl Modal {
         residual: f64,
         tolerance: f64,
     ) -> Option<Modal> {
+        // Storage zeroed for more eigenvalues than were pushed is not theirs.
+        let filled = self.lambda.len() * self.size;
+        for part in [
+            &mut self.v.re,
+            &mut self.v.im,
+            &mut self.w.re,
+            &mut self.w.im,
+        ] {
+            part.truncate(filled);
+        }
         // A Weyl sequence: deterministic, with no two entries alike.
         let xs = DVector::from_fn(self.size, |i, _| {
             ((i as f64 + 1.0) * 0.618_033_988_749_894_9).fract() - 0.5

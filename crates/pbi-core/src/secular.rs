@@ -89,6 +89,14 @@ fn push_quadratic_roots(a: f64, b: f64, c: f64, out: &mut Vec<(C64, Kind)>) {
 /// Lanes of the vectorised sums.
 const LANES: usize = 4;
 
+/// `values` then `fill` up to `len`, allocated once.
+fn padded_to(values: impl Iterator<Item = f64>, len: usize, fill: f64) -> Vec<f64> {
+    let mut v = Vec::with_capacity(len);
+    v.extend(values);
+    v.resize(len, fill);
+    v
+}
+
 /// Where the padding of the poles (ω²) and of the roots (real part) to whole lanes sits: so
 /// far out that `1/|δ|²` and `1/|z − zⱼ|²` are exactly 0 there, and every term it would add
 /// is 0 (its ψ² and pair flags are 0 as well).
@@ -211,17 +219,12 @@ use avx2::{pole_sums as pole_sums_avx2, repulsion as repulsion_avx2};
 impl Problem {
     fn new(omega: &[f64], damping: &[f64], walker: &WalkerCoupling) -> Problem {
         let poles = omega.len();
-        let padded = poles.div_ceil(LANES) * LANES;
-        let pad = |v: Vec<f64>, fill: f64| {
-            let mut v = v;
-            v.resize(padded, fill);
-            v
-        };
+        let padded_len = poles.div_ceil(LANES) * LANES;
         Problem {
             poles,
-            omega2: pad(omega.iter().map(|o| o * o).collect(), PADDING),
-            damping: pad(damping.to_vec(), 0.0),
-            psi2: pad(walker.psi.iter().map(|p| p * p).collect(), 0.0),
+            omega2: padded_to(omega.iter().map(|o| o * o), padded_len, PADDING),
+            damping: padded_to(damping.iter().copied(), padded_len, 0.0),
+            psi2: padded_to(walker.psi.iter().map(|p| p * p), padded_len, 0.0),
             walker: (
                 1.0 / walker.mass_kg,
                 walker.damping_n_s_per_m,
@@ -423,19 +426,17 @@ fn repel(roots: &Roots, i: usize, z: C64) -> C64 {
 /// nearest pole and is kept up to date. `None` when it does not converge.
 fn aberth(problem: &Problem, roots: &mut [(C64, Kind)], nearest: &mut [usize]) -> Option<()> {
     let n = roots.len();
-    let padded = n.div_ceil(LANES) * LANES;
+    let padded_len = n.div_ceil(LANES) * LANES;
     let mut soa = Roots {
-        re: roots.iter().map(|r| r.0.re).collect(),
-        im: roots.iter().map(|r| r.0.im).collect(),
-        pair: roots
-            .iter()
-            .map(|r| f64::from(u8::from(r.1 == Kind::Pair)))
-            .collect(),
+        re: padded_to(roots.iter().map(|r| r.0.re), padded_len, PADDING),
+        im: padded_to(roots.iter().map(|r| r.0.im), padded_len, 0.0),
+        pair: padded_to(
+            roots.iter().map(|r| f64::from(u8::from(r.1 == Kind::Pair))),
+            padded_len,
+            0.0,
+        ),
         len: n,
     };
-    soa.re.resize(padded, PADDING);
-    soa.im.resize(padded, 0.0);
-    soa.pair.resize(padded, 0.0);
     let mut converged = vec![false; n];
     for _ in 0..MAX_SWEEPS {
         let mut all = true;
@@ -589,13 +590,12 @@ fn with_walker_body(
         walker.damping_n_s_per_m,
         walker.stiffness_n_per_m,
     );
-    let mut psi = walker.psi.to_vec();
-    psi.resize(padded, 0.0);
+    let psi = padded_to(walker.psi.iter().copied(), padded, 0.0);
     let mut buf = Vectors {
         eta_re: vec![0.0; padded],
         eta_im: vec![0.0; padded],
     };
-    let mut modal = Modal::with_capacity(size, roots.len());
+    let mut modal = Modal::zeroed(size, roots.len());
     let mut backward = 0.0f64;
     for (&(lambda, kind), &guess) in roots.iter().zip(nearest) {
         let e = problem.evaluate(lambda, guess);
