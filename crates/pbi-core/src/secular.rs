@@ -650,27 +650,43 @@ fn with_walker_body(
         if !(inv.re.is_finite() && inv.im.is_finite()) {
             return None;
         }
-        // Rows of V⁻¹: ((λ + dⱼ) ηⱼ − w c ψⱼ + a_u ψⱼ, ηⱼ + b_u ψⱼ) / norm; columns of V:
-        // (ηⱼ, λ ηⱼ).
-        let (wc, iv) = (w * c, inv);
+        // Rows of V⁻¹: ((λ + dⱼ) ηⱼ − w c ψⱼ + a_u ψⱼ, ηⱼ + b_u ψⱼ, a_u, b_u) / norm; columns
+        // of V: (ηⱼ, λ ηⱼ, w, λ w).
         let [v_re, v_im, row_re, row_im] = modal.push_zeroed(lambda, weight(kind));
+        // In real arithmetic over equal-length slices, which the compiler vectorises.
+        let (alpha, (lr, li), (ir, ii)) = (a_u - w * c, (lambda.re, lambda.im), (inv.re, inv.im));
+        let (v_re, v_im) = (v_re.split_at_mut(k), v_im.split_at_mut(k));
+        let (row_re, row_im) = (row_re.split_at_mut(k), row_im.split_at_mut(k));
+        let (eta_re, eta_im, lambda_eta_re, lambda_eta_im) =
+            (v_re.0, v_im.0, &mut v_re.1[..k], &mut v_im.1[..k]);
+        let (a_re, a_im, b_re, b_im) = (row_re.0, row_im.0, &mut row_re.1[..k], &mut row_im.1[..k]);
+        let (er, ei, d, p) = (&er[..k], &ei[..k], &problem.damping[..k], &psi[..k]);
         for j in 0..k {
-            let eta = C64::new(er[j], ei[j]);
-            let a = (lambda + problem.damping[j]) * eta + (a_u - wc) * psi[j];
-            let b = eta + b_u * psi[j];
-            let (a, b) = (a * iv, b * iv);
-            (row_re[j], row_im[j]) = (a.re, a.im);
-            (row_re[k + j], row_im[k + j]) = (b.re, b.im);
-            let le = lambda * eta;
-            (v_re[j], v_im[j]) = (eta.re, eta.im);
-            (v_re[k + j], v_im[k + j]) = (le.re, le.im);
+            let (xr, xi) = (er[j], ei[j]);
+            eta_re[j] = xr;
+            eta_im[j] = xi;
+            lambda_eta_re[j] = lr * xr - li * xi;
+            lambda_eta_im[j] = lr * xi + li * xr;
+            // a = (λ + dⱼ) ηⱼ + α ψⱼ, b = ηⱼ + b_u ψⱼ, both over the norm.
+            let (sr, pj) = (lr + d[j], p[j]);
+            let (ar, ai) = (
+                sr * xr - li * xi + alpha.re * pj,
+                sr * xi + li * xr + alpha.im * pj,
+            );
+            let (br, bi) = (xr + b_u.re * pj, xi + b_u.im * pj);
+            a_re[j] = ar * ir - ai * ii;
+            a_im[j] = ar * ii + ai * ir;
+            b_re[j] = br * ir - bi * ii;
+            b_im[j] = br * ii + bi * ir;
         }
+        let (row_re, row_im) = (&mut row_re.1[k..], &mut row_im.1[k..]);
+        let (v_re, v_im) = (&mut v_re.1[k..], &mut v_im.1[k..]);
         let (a, b) = (a_u * inv, b_u * inv);
-        (row_re[2 * k], row_im[2 * k]) = (a.re, a.im);
-        (row_re[2 * k + 1], row_im[2 * k + 1]) = (b.re, b.im);
+        (row_re[0], row_im[0]) = (a.re, a.im);
+        (row_re[1], row_im[1]) = (b.re, b.im);
         let lw = lambda * w;
-        (v_re[2 * k], v_im[2 * k]) = (w.re, w.im);
-        (v_re[2 * k + 1], v_im[2 * k + 1]) = (lw.re, lw.im);
+        (v_re[0], v_im[0]) = (w.re, w.im);
+        (v_re[1], v_im[1]) = (lw.re, lw.im);
     }
     modal.finish_checked(scale, backward, TOLERANCE)
 }
