@@ -698,7 +698,7 @@ fn with_walker_body(
 /// versions, with fused multiply-adds; the portable versions are the reference of the tests.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{C64, LANES, Problem, Roots, Sums, nearest_of_lanes};
+    use super::{C64, LANES, Problem, Roots, Sums};
     use std::arch::x86_64::*;
 
     /// `[Σa, Σb, Σc, Σd]`, each in the order `(l0 + l1) + (l2 + l3)` of the portable versions.
@@ -775,7 +775,6 @@ mod avx2 {
         }
         let [s_r, s_i, ds_r, ds_i] = sum4(s_r, s_i, ds_r, ds_i);
         let [lp_r, lp_i, abs, _] = sum4(lp_r, lp_i, abs, zero);
-        let at = lanes(at).map(|a| if a < 0.0 { usize::MAX } else { a as usize });
         Sums {
             terms: [
                 C64::new(s_r, s_i),
@@ -783,8 +782,29 @@ mod avx2 {
                 C64::new(lp_r, lp_i),
             ],
             magnitude: abs,
-            nearest: nearest_of_lanes(&lanes(best), &at),
+            nearest: nearest_of_lanes(best, at),
         }
+    }
+
+    /// [`super::nearest_of_lanes`] in registers: the largest closeness over the lanes, then the
+    /// lowest index among the lanes that hold it. A lane holds an index exactly when its
+    /// closeness is above 0.
+    #[target_feature(enable = "avx2,fma")]
+    fn nearest_of_lanes(best: __m256d, at: __m256d) -> Option<usize> {
+        let swap_pairs = |v| _mm256_permute4x64_pd::<0b01_00_11_10>(v);
+        let swap_neighbours = |v| _mm256_permute_pd::<0b0101>(v);
+        let most = _mm256_max_pd(best, swap_pairs(best));
+        let most = _mm256_max_pd(most, swap_neighbours(most));
+        let holders = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_EQ_OQ>(best, most),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(best, _mm256_setzero_pd()),
+        );
+        let index = _mm256_blendv_pd(_mm256_set1_pd(f64::INFINITY), at, holders);
+        let index = _mm256_min_pd(index, swap_pairs(index));
+        let index = _mm256_min_pd(index, swap_neighbours(index));
+        let index = _mm256_cvtsd_f64(index);
+        // Indices are small whole numbers, exact as f64.
+        index.is_finite().then_some(index as usize)
     }
 
     #[target_feature(enable = "avx2,fma")]
