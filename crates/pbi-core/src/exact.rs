@@ -3,10 +3,11 @@
 //! With `x = x_eq + x̃`, `x̃(t) = e^{A t} x̃(0)`. Two ways:
 //!
 //! * [`Modal`]: the eigen-decomposition `A = V Λ V⁻¹` (computed once per configuration). In
-//!   modal coordinates `q = V⁻¹ x̃` a sample costs one complex multiplication per eigenvalue,
-//!   `q ← q ⊙ e^{λΔt}`, and an output channel `c·x` is `Σ Re(gⱼ qⱼ)` with `g = c V`. Of each
-//!   complex-conjugate pair only one member is kept, with weight 2. Output channels are formed
-//!   directly in modal coordinates, O(states) per channel and sample.
+//!   modal coordinates `q = V⁻¹ x̃` the state moves as `q ← q ⊙ e^{λΔt}` a sample, and an
+//!   output channel `c·x` is `Σ Re(gⱼ qⱼ)` with `g = c V`. Of each complex-conjugate pair only
+//!   one member is kept, with weight 2. Output channels are formed directly in modal
+//!   coordinates, O(states) per channel and sample: each term `Re(gⱼ qⱼ)` follows a real
+//!   two-term recurrence, two flops a sample ([`ModalChannel`]).
 //! * [`Dense`]: the matrix exponential `Φ = e^{AΔt}` (nalgebra's Padé scaling-and-squaring),
 //!   O(states²) per sample: the reference, and the fallback where the eigenvectors are
 //!   ill-conditioned.
