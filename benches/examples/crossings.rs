@@ -1,14 +1,25 @@
-//! Runs the default crossing many times (for profilers): `cargo run --release -p pbi-benches --example crossings -- 200`.
-use pbi_benches::{default_walker, paper_beam};
+//! Runs a crossing warm many times (for profilers):
+//! `cargo run --release -p pbi-benches --example crossings -- 200 [DOFS]`. Without DOFS the
+//! default scenario; with it, the beam of DOFS condensed DOFs and the walk of
+//! `per_sample_vs_dofs` (20 footfalls every 0.7 m).
+use pbi_benches::{default_walker, fixed_step_walker, paper_beam};
 use pbi_core::{Channel, Solver, SolverOptions};
 
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(100);
-    let bridge = paper_beam(21);
-    let walkers = [default_walker(&bridge)];
+    let mut args = std::env::args().skip(1).map(|s| s.parse::<usize>().ok());
+    let n = args.next().flatten().unwrap_or(100);
+    let (bridge, walkers) = match args.next().flatten() {
+        Some(dofs) => {
+            let bridge = paper_beam(dofs + 1);
+            let walkers = [fixed_step_walker(&bridge)];
+            (bridge, walkers)
+        }
+        None => {
+            let bridge = paper_beam(21);
+            let walkers = [default_walker(&bridge)];
+            (bridge, walkers)
+        }
+    };
     let options = SolverOptions {
         channels: Some(vec![Channel::ResponseAccel]),
         ..SolverOptions::default()

@@ -333,7 +333,13 @@ pub fn decompose(
                 roots = pair_up(&roots)?;
                 nearest = vec![0; roots.len()];
             }
-            with_walker(&problem, w, &roots, &nearest, scale)
+            let converged = Converged {
+                problem: &problem,
+                walker: w,
+                roots: &roots,
+                nearest: &nearest,
+            };
+            with_walker(&converged, scale)
         }
     }
 }
@@ -545,43 +551,39 @@ fn bridge_part(problem: &Problem, psi: &[f64], lambda: C64, gw: C64, out: &mut V
     }
 }
 
-/// Eigenvectors and left eigenvectors of the coupled roots (`nearest`: each root's expected
-/// nearest pole), compiled for AVX2 and FMA where the processor has them.
-fn with_walker(
-    problem: &Problem,
-    walker: WalkerCoupling,
-    roots: &[(C64, Kind)],
-    nearest: &[usize],
-    scale: &DVector<f64>,
-) -> Option<Modal> {
+/// Converged roots of a problem, each with its expected nearest pole.
+struct Converged<'a> {
+    problem: &'a Problem,
+    walker: WalkerCoupling<'a>,
+    roots: &'a [(C64, Kind)],
+    nearest: &'a [usize],
+}
+
+/// Eigenvectors and left eigenvectors of the coupled roots, compiled for AVX2 and FMA where
+/// the processor has them.
+fn with_walker(converged: &Converged, scale: &DVector<f64>) -> Option<Modal> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the features the function is compiled for were just detected.
-        return unsafe { with_walker_avx2(problem, walker, roots, nearest, scale) };
+        return unsafe { with_walker_avx2(converged, scale) };
     }
-    with_walker_body(problem, walker, roots, nearest, scale)
+    with_walker_body(converged, scale)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn with_walker_avx2(
-    problem: &Problem,
-    walker: WalkerCoupling,
-    roots: &[(C64, Kind)],
-    nearest: &[usize],
-    scale: &DVector<f64>,
-) -> Option<Modal> {
-    with_walker_body(problem, walker, roots, nearest, scale)
+fn with_walker_avx2(converged: &Converged, scale: &DVector<f64>) -> Option<Modal> {
+    with_walker_body(converged, scale)
 }
 
 #[inline(always)]
-fn with_walker_body(
-    problem: &Problem,
-    walker: WalkerCoupling,
-    roots: &[(C64, Kind)],
-    nearest: &[usize],
-    scale: &DVector<f64>,
-) -> Option<Modal> {
+fn with_walker_body(converged: &Converged, scale: &DVector<f64>) -> Option<Modal> {
+    let &Converged {
+        problem,
+        walker,
+        roots,
+        nearest,
+    } = converged;
     let k = problem.poles;
     let padded = problem.omega2.len();
     let size = 2 * k + 2;

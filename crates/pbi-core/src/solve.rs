@@ -239,6 +239,8 @@ struct Configuration {
     engine: Engine,
     /// Every channel this configuration can output, projected once.
     projections: HashMap<Channel, Projection>,
+    /// Estimated memory [bytes].
+    bytes: usize,
 }
 
 /// A channel of one configuration: `value = row · x̃ + constant` with `x̃ = x − x_eq`, and in
@@ -258,11 +260,13 @@ impl Configuration {
         walkers: &[Walker],
         channels: &[Channel],
     ) -> Self {
+        let states = system.size();
         let mut config = Configuration {
             system,
             equilibrium,
             engine,
             projections: HashMap::new(),
+            bytes: BYTES_PER_STATE_SQUARED * states * states,
         };
         config.projections = channels
             .iter()
@@ -318,16 +322,24 @@ struct Built {
     secular: bool,
     dense_fallback: bool,
     residual: f64,
-    /// Estimated memory [bytes].
-    bytes: usize,
 }
 
 /// Memory estimate of a configuration per (state count)²: A, the kept eigenvectors and the
 /// rows of V⁻¹ (split re/im), the projections [bytes].
 const BYTES_PER_STATE_SQUARED: usize = 32;
 
-/// Largest memory the configuration cache holds before it is emptied [bytes].
+/// Default largest memory of the configuration cache [bytes] (see
+/// [`Solver::set_cache_budget_bytes`]).
 pub const CACHE_BUDGET_BYTES: usize = 64 << 20;
+
+/// A cached configuration.
+struct Cached {
+    configuration: Arc<Configuration>,
+    /// Estimated memory [bytes].
+    bytes: usize,
+    /// The run that last used it.
+    last_run: u64,
+}
 
 /// Event groups whose configurations are built together, in parallel, ahead of propagation.
 const PREBUILD_WINDOW: usize = 32;
@@ -340,8 +352,13 @@ pub struct Solver {
     options: SolverOptions,
     response_psi: DVector<f64>,
     response_position_m: f64,
-    cache: HashMap<Key, Arc<Configuration>>,
+    cache: HashMap<Key, Cached>,
     cache_bytes: usize,
+    cache_budget_bytes: usize,
+    /// Configurations built ahead (in parallel) for this run and not used yet.
+    ahead: HashMap<Key, Arc<Configuration>>,
+    /// Runs started.
+    runs: u64,
     stats: SolveStats,
 }
 
@@ -403,6 +420,9 @@ impl Solver {
             response_position_m,
             cache: HashMap::new(),
             cache_bytes: 0,
+            cache_budget_bytes: CACHE_BUDGET_BYTES,
+            ahead: HashMap::new(),
+            runs: 0,
             stats: SolveStats::default(),
         })
     }
@@ -459,12 +479,20 @@ impl Solver {
         channels: &[Channel],
     ) -> Result<Arc<Configuration>, SolverError> {
         let key = configuration_key(walkers, contacts);
-        if let Some(c) = self.cache.get(&key) {
-            return Ok(c.clone());
+        if let Some(c) = self.cache.get_mut(&key) {
+            c.last_run = self.runs;
+            return Ok(c.configuration.clone());
         }
-        let built = self.build(walkers, contacts, channels)?;
-        self.make_room(built.bytes);
-        Ok(self.record(key, built))
+        let configuration = match self.ahead.remove(&key) {
+            Some(c) => c,
+            None => {
+                let built = self.build(walkers, contacts, channels)?;
+                self.count(&built);
+                Arc::new(built.configuration)
+            }
+        };
+        self.offer(key, &configuration);
+        Ok(configuration)
     }
 
     /// Builds, in parallel, the configurations of these contact sets that the cache lacks.
@@ -477,7 +505,8 @@ impl Solver {
         let mut missing: Vec<(Key, &[(usize, f64)])> = Vec::new();
         for set in sets {
             let key = configuration_key(walkers, set);
-            if !self.cache.contains_key(&key) && !missing.iter().any(|(k, _)| *k == key) {
+            let known = self.cache.contains_key(&key) || self.ahead.contains_key(&key);
+            if !known && !missing.iter().any(|(k, _)| *k == key) {
                 missing.push((key, set));
             }
         }
@@ -489,33 +518,65 @@ impl Solver {
             .par_iter()
             .map(|(_, set)| this.build(walkers, set, channels))
             .collect();
-        let built = built.into_iter().collect::<Result<Vec<_>, _>>()?;
-        self.make_room(built.iter().map(|b| b.bytes).sum());
         for ((key, _), b) in missing.into_iter().zip(built) {
-            self.record(key, b);
+            let b = b?;
+            self.count(&b);
+            self.ahead.insert(key, Arc::new(b.configuration));
         }
         Ok(())
     }
 
-    /// Empties the cache when adding `bytes` would take it over [`CACHE_BUDGET_BYTES`]: in a
-    /// stream no configuration repeats, and the cache would otherwise grow with the crowd.
-    fn make_room(&mut self, bytes: usize) {
-        if self.cache_bytes + bytes > CACHE_BUDGET_BYTES {
-            self.cache.clear();
-            self.cache_bytes = 0;
+    /// The largest memory the configuration cache may hold [bytes]; [`CACHE_BUDGET_BYTES`]
+    /// unless set. A configuration is cached only where it fits, and at the start of each run
+    /// the configurations the previous run did not use are dropped: a sweep over pace keeps
+    /// all its walker's configurations that fit (a cache that overflowed would otherwise be
+    /// emptied and refilled on every run), a stream, where nothing repeats, holds at most the
+    /// budget, and a new walker's configurations replace the last one's after one run. 0
+    /// caches nothing.
+    pub fn set_cache_budget_bytes(&mut self, bytes: usize) {
+        self.cache_budget_bytes = bytes;
+        self.drop_cached(|c| c.bytes <= bytes);
+    }
+
+    /// Estimated memory of the cached configurations [bytes].
+    pub fn cache_bytes(&self) -> usize {
+        self.cache_bytes
+    }
+
+    /// Keeps the cached configurations for which `keep` holds.
+    fn drop_cached(&mut self, keep: impl Fn(&Cached) -> bool) {
+        self.cache.retain(|_, c| keep(c));
+        self.cache_bytes = self.cache.values().map(|c| c.bytes).sum();
+        while self.cache_bytes > self.cache_budget_bytes {
+            let Some(key) = self.cache.keys().next().cloned() else {
+                break;
+            };
+            if let Some(c) = self.cache.remove(&key) {
+                self.cache_bytes -= c.bytes;
+            }
         }
     }
 
-    /// Counts a built configuration and caches it.
-    fn record(&mut self, key: Key, built: Built) -> Arc<Configuration> {
+    /// Caches a configuration in use if it fits in the budget.
+    fn offer(&mut self, key: Key, configuration: &Arc<Configuration>) {
+        let bytes = configuration.bytes;
+        if self.cache_bytes + bytes <= self.cache_budget_bytes {
+            self.cache_bytes += bytes;
+            let cached = Cached {
+                configuration: configuration.clone(),
+                bytes,
+                last_run: self.runs,
+            };
+            self.cache.insert(key, cached);
+        }
+    }
+
+    /// Counts a built configuration.
+    fn count(&mut self, built: &Built) {
         self.stats.configurations += 1;
         self.stats.secular_decompositions += usize::from(built.secular);
         self.stats.dense_fallbacks += usize::from(built.dense_fallback);
         self.stats.eigen_residual = self.stats.eigen_residual.max(built.residual);
-        self.cache_bytes += built.bytes;
-        let c = Arc::new(built.configuration);
-        self.cache.insert(key, c.clone());
-        c
     }
 
     /// Builds the configuration of these contacts (no cache, no counters: callable from
@@ -578,13 +639,11 @@ impl Solver {
                 Engine::Rk4(Rk4::new(&system, h))
             }
         };
-        let states = system.size();
         Ok(Built {
             configuration: Configuration::new(system, equilibrium, engine, walkers, channels),
             secular,
             dense_fallback,
             residual,
-            bytes: BYTES_PER_STATE_SQUARED * states * states,
         })
     }
 
@@ -616,6 +675,10 @@ impl Solver {
     /// Simulates the walkers crossing the bridge, then the free vibration.
     pub fn run(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
         crate::error::require_walkers(walkers)?;
+        self.runs += 1;
+        let previous = self.runs - 1;
+        self.drop_cached(|c| c.last_run >= previous);
+        self.ahead.clear();
         let fs = self.options.sample_rate_hz;
         let length = self.bridge.line.deck_length_m();
         for (i, w) in walkers.iter().enumerate() {
