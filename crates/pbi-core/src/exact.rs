@@ -439,11 +439,18 @@ impl ModalChannel {
     /// allocation once the buffers have grown; O(states) per sample. Uses AVX-512 or AVX2/FMA
     /// where the processor has them (detected at run time).
     pub fn run(&mut self, offset: f64, out: &mut [f64]) {
+        let kernel = Kernel::available(self.lanes.len())
+            .next()
+            .unwrap_or(Kernel::Portable);
+        self.run_with(kernel, offset, out);
+    }
+
+    /// [`ModalChannel::run`] with this kernel, one of [`Kernel::available`].
+    fn run_with(&mut self, kernel: Kernel, offset: f64, out: &mut [f64]) {
         // Block by block through a block-sized accumulator, which stays in the L1 cache (one
         // for the whole record would be 32 bytes a sample, fresh pages on a cold run); every
         // element is written by the first group of lanes before it is read.
         self.acc.resize(BLOCK.min(out.len()), [0.0; LANES]);
-        let kernel = Kernel::detect(self.lanes.len());
         for chunk in out.chunks_mut(BLOCK) {
             for (j, (z, m)) in self.z.iter().zip(&self.mu).enumerate() {
                 let lane = &mut self.lanes[j / LANES];
@@ -453,7 +460,7 @@ impl ModalChannel {
             let acc = &mut self.acc[..chunk.len()];
             match kernel {
                 #[cfg(target_arch = "x86_64")]
-                // SAFETY: `detect` chose it because the processor has the features it needs.
+                // SAFETY: `available` lists it only where the processor has its features.
                 Kernel::Avx512 => unsafe { avx512::run(&self.lanes, acc, offset, chunk) },
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: as above.
@@ -474,7 +481,7 @@ impl ModalChannel {
 }
 
 /// The sample loop's instruction set, chosen at run time.
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 enum Kernel {
     #[cfg(target_arch = "x86_64")]
     Avx512,
@@ -484,23 +491,27 @@ enum Kernel {
 }
 
 impl Kernel {
-    fn detect(lanes: usize) -> Kernel {
+    /// The kernels this processor can run for this many lanes, fastest first (the portable
+    /// one always, last).
+    fn available(lanes: usize) -> impl Iterator<Item = Kernel> {
         #[cfg(target_arch = "x86_64")]
-        {
+        let fast = {
             let fma = std::arch::is_x86_feature_detected!("fma");
-            if lanes <= 2 * avx512::PAIRS
-                && lanes > 0
+            let avx512 = (1..=2 * avx512::PAIRS).contains(&lanes)
                 && fma
-                && std::arch::is_x86_feature_detected!("avx512f")
-            {
-                return Kernel::Avx512;
-            }
-            if fma && std::arch::is_x86_feature_detected!("avx2") {
-                return Kernel::Avx2;
-            }
-        }
-        let _ = lanes;
-        Kernel::Portable
+                && std::arch::is_x86_feature_detected!("avx512f");
+            let avx2 = fma && std::arch::is_x86_feature_detected!("avx2");
+            [
+                avx512.then_some(Kernel::Avx512),
+                avx2.then_some(Kernel::Avx2),
+            ]
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let fast: [Option<Kernel>; 0] = {
+            let _ = lanes;
+            []
+        };
+        fast.into_iter().flatten().chain([Kernel::Portable])
     }
 }
 
@@ -736,8 +747,9 @@ mod tests {
         assert!(worst < 1e-11, "largest error {worst:e} of the terms' size");
     }
 
-    /// The sample kernel against the plain sum `offset + Σ Re(gⱼ qⱼ μⱼˢ)`, for every number of
-    /// eigenvalues from none to more than two groups of lanes, across block boundaries.
+    /// Every sample kernel this processor has against the plain sum `offset + Σ Re(gⱼ qⱼ μⱼˢ)`,
+    /// for every number of eigenvalues from none to more than two groups of lanes, across
+    /// block boundaries.
     #[test]
     fn sample_kernel_matches_the_plain_sum() {
         let mut channel = ModalChannel::default();
@@ -751,19 +763,21 @@ mod tests {
             let mu: Vec<C64> = (0..n)
                 .map(|j| C64::from_polar(1.0 - 1e-3 * (1 + j % 5) as f64, 0.01 * (j + 1) as f64))
                 .collect();
-            let mut out = vec![f64::NAN; BLOCK + 77];
-            channel.load(&g, &q, &mu);
-            channel.run(0.25, &mut out);
-            let mut z: Vec<C64> = g.iter().zip(&q).map(|(g, q)| g * q).collect();
-            for (s, o) in out.iter().enumerate() {
-                let plain = 0.25 + z.iter().map(|z| z.re).sum::<f64>();
-                let size = 1.0 + z.iter().map(|z| z.norm()).sum::<f64>();
-                assert!(
-                    (o - plain).abs() <= 1e-12 * size,
-                    "{n} eigenvalues, sample {s}"
-                );
-                for (z, m) in z.iter_mut().zip(&mu) {
-                    *z *= m;
+            for kernel in Kernel::available(n.div_ceil(LANES)) {
+                let mut out = vec![f64::NAN; 2 * BLOCK + 77];
+                channel.load(&g, &q, &mu);
+                channel.run_with(kernel, 0.25, &mut out);
+                let mut z: Vec<C64> = g.iter().zip(&q).map(|(g, q)| g * q).collect();
+                for (s, o) in out.iter().enumerate() {
+                    let plain = 0.25 + z.iter().map(|z| z.re).sum::<f64>();
+                    let size = 1.0 + z.iter().map(|z| z.norm()).sum::<f64>();
+                    assert!(
+                        (o - plain).abs() <= 1e-12 * size,
+                        "{kernel:?}, {n} eigenvalues, sample {s}"
+                    );
+                    for (z, m) in z.iter_mut().zip(&mu) {
+                        *z *= m;
+                    }
                 }
             }
         }
