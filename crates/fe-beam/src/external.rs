@@ -578,7 +578,7 @@ fn condense(
         )
     })?;
     Ok((
-        guyan.project(K),
+        guyan.project_stiffness(K),
         guyan.project(M),
         C.map(|c| guyan.project(c)),
     ))

@@ -19,7 +19,9 @@ use crate::element;
 use crate::error::BeamError;
 use crate::spec::{Beam, MassMatrix};
 use faer::linalg::solvers::Solve;
-use faer::{Mat, Side};
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Accum, Mat, Par, Side};
 
 /// Which displacement a full-model DOF is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -231,13 +233,55 @@ impl CondensedBeam {
 }
 
 /// Static (Guyan) condensation of a symmetric model onto its `masters`: the slaves follow
-/// statically, `x_s = R x_m` with `R = −K_ss⁻¹ K_sm`, and a matrix A condenses to `Tᵀ A T` with
-/// `T = [I; R]` in the (masters, slaves) order.
+/// statically, `x_s = R x_m` with `R = −K_ss⁻¹ K_sm`, and a matrix A condenses to
+///
+/// ```text
+/// Tᵀ A T = A_mm + A_ms R + (A_ms R)ᵀ + Rᵀ (A_ss R),   T = [I; R] (masters, slaves),
+/// ```
+///
+/// and the stiffness, since `K_sm + K_ss R = 0`, to `K_mm + K_ms R`. The blocks of an FE
+/// model's matrices are sparse (a DOF couples only with its elements' DOFs): `K_ss` is
+/// factored by sparse Cholesky and the products with the blocks are sparse, so that only
+/// `Rᵀ (A_ss R)` of the mass and damping is a dense product (R is dense). 2000 DOFs condense
+/// in about a tenth of the time of the dense `Tᵀ A T` (BENCHMARKS.md).
 pub(crate) struct Guyan {
     /// `R` (slaves × masters).
     pub recovery: Mat<f64>,
-    t: Mat<f64>,
-    order: Vec<usize>,
+    masters: Vec<usize>,
+    slaves: Vec<usize>,
+}
+
+/// The block `A[rows, cols]`, its nonzero entries as a sparse matrix.
+fn sparse_block(A: &Mat<f64>, rows: &[usize], cols: &[usize]) -> SparseColMat<usize, f64> {
+    let mut entries = Vec::new();
+    for (j, &c) in cols.iter().enumerate() {
+        for (i, &r) in rows.iter().enumerate() {
+            if A[(r, c)] != 0.0 {
+                entries.push(Triplet::new(i, j, A[(r, c)]));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(rows.len(), cols.len(), &entries)
+        .expect("distinct entries within the block's bounds")
+}
+
+/// `S X` for a sparse S.
+fn sparse_times(S: &SparseColMat<usize, f64>, X: &Mat<f64>) -> Mat<f64> {
+    let mut out = Mat::zeros(S.nrows(), X.ncols());
+    sparse_dense_matmul(
+        out.as_mut(),
+        Accum::Replace,
+        S.as_ref(),
+        X.as_ref(),
+        1.0,
+        Par::Seq,
+    );
+    out
+}
+
+/// `(A + Aᵀ)/2`.
+fn symmetrised(A: &Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(A.nrows(), A.ncols(), |i, j| 0.5 * (A[(i, j)] + A[(j, i)]))
 }
 
 impl Guyan {
@@ -246,35 +290,63 @@ impl Guyan {
         K: &Mat<f64>,
         masters: &[usize],
         slaves: &[usize],
-    ) -> Result<Guyan, faer::linalg::cholesky::llt::factor::LltError> {
-        let (nm, ns) = (masters.len(), slaves.len());
-        let recovery = if ns > 0 {
-            let Kss = Mat::from_fn(ns, ns, |i, j| K[(slaves[i], slaves[j])]);
-            let Ksm = Mat::from_fn(ns, nm, |i, j| K[(slaves[i], masters[j])]);
-            -Kss.llt(Side::Lower)?.solve(&Ksm)
+    ) -> Result<Guyan, faer::sparse::linalg::LltError> {
+        let recovery = if slaves.is_empty() {
+            Mat::zeros(0, masters.len())
         } else {
-            Mat::zeros(0, nm)
+            let Ksm = Mat::from_fn(slaves.len(), masters.len(), |i, j| {
+                K[(slaves[i], masters[j])]
+            });
+            -sparse_block(K, slaves, slaves)
+                .sp_cholesky(Side::Lower)?
+                .solve(&Ksm)
         };
-        let t = Mat::from_fn(nm + ns, nm, |i, j| {
-            if i < nm {
-                f64::from(i == j)
-            } else {
-                recovery[(i - nm, j)]
-            }
-        });
-        let order = masters.iter().chain(slaves).copied().collect();
-        Ok(Guyan { recovery, t, order })
+        crate::simd::clear_upper_state();
+        Ok(Guyan {
+            recovery,
+            masters: masters.to_vec(),
+            slaves: slaves.to_vec(),
+        })
     }
 
     /// `Tᵀ A T`, symmetrised.
     pub fn project(&self, A: &Mat<f64>) -> Mat<f64> {
-        let n = self.order.len();
-        let nm = self.t.ncols();
-        let reordered = Mat::from_fn(n, n, |i, j| A[(self.order[i], self.order[j])]);
-        let P = self.t.transpose() * &reordered * &self.t;
-        let out = Mat::from_fn(nm, nm, |i, j| 0.5 * (P[(i, j)] + P[(j, i)]));
+        let (m, R) = (&self.masters, &self.recovery);
+        let mut out = Mat::from_fn(m.len(), m.len(), |i, j| A[(m[i], m[j])]);
+        if !self.slaves.is_empty() {
+            let ms_r = sparse_times(&sparse_block(A, m, &self.slaves), R);
+            let ss_r = sparse_times(&sparse_block(A, &self.slaves, &self.slaves), R);
+            out = out + &ms_r + ms_r.transpose() + R.transpose() * ss_r;
+        }
+        let out = symmetrised(&out);
         crate::simd::clear_upper_state();
         out
+    }
+
+    /// `Tᵀ K T = K_mm + K_ms R` for the stiffness `K` the condensation was made with,
+    /// symmetrised.
+    pub fn project_stiffness(&self, K: &Mat<f64>) -> Mat<f64> {
+        let m = &self.masters;
+        let mut out = Mat::from_fn(m.len(), m.len(), |i, j| K[(m[i], m[j])]);
+        if !self.slaves.is_empty() {
+            out += sparse_times(&sparse_block(K, m, &self.slaves), &self.recovery);
+        }
+        let out = symmetrised(&out);
+        crate::simd::clear_upper_state();
+        out
+    }
+
+    /// The dense `Tᵀ A T` (symmetrised), the reference of the tests.
+    #[cfg(test)]
+    fn project_dense(&self, A: &Mat<f64>) -> Mat<f64> {
+        let order: Vec<usize> = self.masters.iter().chain(&self.slaves).copied().collect();
+        let (n, nm) = (order.len(), self.masters.len());
+        let t = Mat::from_fn(n, nm, |i, j| match i < nm {
+            true => f64::from(i == j),
+            false => self.recovery[(i - nm, j)],
+        });
+        let reordered = Mat::from_fn(n, n, |i, j| A[(order[i], order[j])]);
+        symmetrised(&(t.transpose() * &reordered * &t))
     }
 }
 
@@ -315,10 +387,68 @@ impl FullModel {
                 .collect(),
             dof_nodes,
             mass: guyan.project(&self.mass),
-            stiffness: guyan.project(&self.stiffness),
+            stiffness: guyan.project_stiffness(&self.stiffness),
             recovery: guyan.recovery,
             rotation_row,
             vertical_dof,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::{BeamSpec, Mesh};
+
+    fn largest(A: &Mat<f64>) -> f64 {
+        (0..A.nrows())
+            .flat_map(|i| (0..A.ncols()).map(move |j| (i, j)))
+            .fold(0.0f64, |m, (i, j)| m.max(A[(i, j)].abs()))
+    }
+
+    /// The sparse block formulas against the dense `Tᵀ A T`, for consistent and lumped mass
+    /// (whose rotational block is empty), and for a stiffness condensed as a general matrix.
+    #[test]
+    fn block_formulas_match_the_dense_projection() {
+        for (elements, mass) in [
+            (8, MassMatrix::Consistent),
+            (30, MassMatrix::Consistent),
+            (30, MassMatrix::Lumped),
+        ] {
+            let mut spec =
+                BeamSpec::simply_supported(14.64, 3e7, 250.0, Mesh::ElementsPerSpan(elements));
+            spec.mass_matrix = mass;
+            let full = FullModel::assemble(&spec.build().unwrap());
+            let kinds = |kind| {
+                (0..full.dofs.len())
+                    .filter(|&i| full.dofs[i].kind == kind)
+                    .collect::<Vec<_>>()
+            };
+            let (v, t) = (kinds(DofKind::Vertical), kinds(DofKind::Rotation));
+            let guyan = Guyan::new(&full.stiffness, &v, &t).unwrap();
+            for (name, fast, dense) in [
+                (
+                    "mass",
+                    guyan.project(&full.mass),
+                    guyan.project_dense(&full.mass),
+                ),
+                (
+                    "stiffness",
+                    guyan.project_stiffness(&full.stiffness),
+                    guyan.project_dense(&full.stiffness),
+                ),
+                (
+                    "stiffness as any matrix",
+                    guyan.project(&full.stiffness),
+                    guyan.project_dense(&full.stiffness),
+                ),
+            ] {
+                let error = largest(&(&fast - &dense)) / largest(&dense);
+                assert!(
+                    error < 1e-12,
+                    "{elements} elements, {mass:?}, {name}: {error:e}"
+                );
+            }
+        }
     }
 }
