@@ -394,12 +394,12 @@ struct Lane {
 /// One output channel in modal coordinates, laid out for the sample loop: `zⱼ = gⱼ qⱼ(t)`, the
 /// per-sample factors `μⱼ = e^{λⱼ Δt}` and the output `offset + Σⱼ Re(zⱼ μⱼˢ)`.
 ///
-/// Within a block of [`BLOCK`] samples each term `yₛ = Re(zⱼ μⱼˢ)` follows the real
+/// Within a block of 512 samples each term `yₛ = Re(zⱼ μⱼˢ)` follows the real
 /// recurrence `yₛ₊₁ = 2 Re(μⱼ) yₛ − |μⱼ|² yₛ₋₁` (whose characteristic roots are μⱼ and its
 /// conjugate): two flops a term and sample instead of a complex product's four. A rounding
 /// error made at sample m reaches sample s multiplied by `|μ|^{s−m} sin((s−m)θ)/sin θ`
 /// (θ = arg μ), at most `s − m`, so each block starts again from the complex `zⱼ`, carried from
-/// block to block by `μⱼ^BLOCK`: the error stays below about `BLOCK²` roundings of the terms'
+/// block to block by `μⱼ⁵¹²`: the error stays below about 512² roundings of the terms'
 /// size whatever the record's length and the modes' frequencies (tested).
 #[derive(Debug, Clone, Default)]
 pub struct ModalChannel {
