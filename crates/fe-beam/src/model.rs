@@ -243,7 +243,7 @@ impl CondensedBeam {
 /// model's matrices are sparse (a DOF couples only with its elements' DOFs): `K_ss` is
 /// factored by sparse Cholesky and the products with the blocks are sparse, so that only
 /// `Rᵀ (A_ss R)` of the mass and damping is a dense product (R is dense). 2000 DOFs condense
-/// in about a tenth of the time of the dense `Tᵀ A T` (BENCHMARKS.md).
+/// in 1.5 s instead of the dense `Tᵀ A T`'s 11.6 s (BENCHMARKS.md).
 pub(crate) struct Guyan {
     /// `R` (slaves × masters).
     pub recovery: Mat<f64>,
@@ -315,8 +315,12 @@ impl Guyan {
         let mut out = Mat::from_fn(m.len(), m.len(), |i, j| A[(m[i], m[j])]);
         if !self.slaves.is_empty() {
             let ms_r = sparse_times(&sparse_block(A, m, &self.slaves), R);
-            let ss_r = sparse_times(&sparse_block(A, &self.slaves, &self.slaves), R);
-            out = out + &ms_r + ms_r.transpose() + R.transpose() * ss_r;
+            out = out + &ms_r + ms_r.transpose();
+            let ss = sparse_block(A, &self.slaves, &self.slaves);
+            // Empty for a lumped mass, which has no rotary terms.
+            if ss.compute_nnz() > 0 {
+                out += R.transpose() * sparse_times(&ss, R);
+            }
         }
         let out = symmetrised(&out);
         crate::simd::clear_upper_state();
