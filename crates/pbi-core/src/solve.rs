@@ -344,8 +344,9 @@ struct Cached {
 /// Event groups whose configurations are built together, in parallel, ahead of propagation.
 const PREBUILD_WINDOW: usize = 32;
 
-/// A solver for one bridge and one set of options; it caches the configurations it builds, so
-/// runs of the same walkers on the same positions (a sweep over pace frequency) reuse them.
+/// A solver for one bridge and one set of options; it caches the configurations it builds
+/// (within a memory budget, [`Solver::set_cache_budget_bytes`]), so runs of the same walkers
+/// on the same positions (a sweep over pace frequency) reuse them.
 pub struct Solver {
     bridge: Bridge,
     ops: BridgeOperators,
