@@ -9,11 +9,13 @@ use anyhow::{Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metrics::ComfortClass;
-use pbi_core::{Channel, Placement, Variability, Walker};
+use pbi_core::{Channel, Placement, Simulate, Variability, Walker};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 use std::path::Path;
 
 /// One row of a sweep: one model on one walk.
@@ -320,16 +322,23 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &ProgressBar) -> Result<Vec
         options,
         ..plan.scenario.clone()
     };
+    // Each worker keeps its models from walk to walk: PBI reuses the contact configurations
+    // of the walker's other paces and repetitions (they depend on the footfall positions and
+    // the body, not on the pace), and a cached configuration gives the same numbers as a
+    // rebuilt one, so the rows do not depend on which worker ran which walk.
     let rows: Vec<Result<Vec<SweepRow>>> = jobs
         .par_iter()
-        .map(|&job| {
+        .map_init(HashMap::<&str, Box<dyn Simulate>>::new, |models, &job| {
             let walkers = plan.walkers(job)?;
             let (name, pace) = (&plan.subjects[job.subject].0, plan.paces_hz[job.pace]);
             let mut out = Vec::new();
             let mut pbi: Option<Vec<f64>> = None;
             for model in &plan.models {
-                let r = scenario
-                    .model(model)?
+                let simulator = match models.entry(model) {
+                    Entry::Occupied(e) => e.into_mut(),
+                    Entry::Vacant(e) => e.insert(scenario.model(model)?),
+                };
+                let r = simulator
                     .simulate(&walkers)
                     .map_err(|e| anyhow!("subject {name}, F_p = {pace} Hz, {model}: {e}"))?;
                 let a = r
