@@ -3,6 +3,7 @@
 use crate::harmonics::HarmonicSet;
 use crate::modal_bank::ModalBank;
 use fe_beam::{Bridge, ModeShapeField};
+use pbi_core::solve::record_buffers;
 use pbi_core::{
     BridgeOperators, Channel, Direction, Response, Simulate, SolveStats, SolverError,
     SolverOptions, Track, Walker,
@@ -48,6 +49,7 @@ impl ModalBridge {
         modes: Option<usize>,
         output: &SolverOptions,
     ) -> Result<ModalBridge, SolverError> {
+        output.check_output()?;
         let ops = BridgeOperators::new(bridge, modes)?;
         let k = ops.modes;
         let d = &ops.modal_damping;
@@ -240,13 +242,12 @@ impl Simulate for MovingForce {
             )?);
         }
         let end = loads.iter().map(|l| l.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
-        let samples = (end * fs).floor() as usize + 1;
         let channels = self.output.channels.clone().unwrap_or_else(|| {
             std::iter::once(Channel::ResponseAccel)
                 .chain((0..walkers.len()).map(Channel::ContactForce))
                 .collect()
         });
-        let mut data = vec![vec![f64::NAN; samples]; channels.len()];
+        let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = &self.options.harmonics;
         let mut psi = vec![0.0; k];

@@ -23,6 +23,7 @@ use crate::modal_bank::ModalBank;
 use crate::moving_force::{Breaks, Load, ModalBridge};
 use fe_beam::Bridge;
 use nalgebra::{DMatrix, DVector};
+use pbi_core::solve::record_buffers;
 use pbi_core::{
     Channel, Response, Simulate, SolveStats, SolverError, SolverOptions, Track, Walker,
 };
@@ -181,7 +182,6 @@ impl Simulate for MovingOscillator {
         }
         let end =
             riders.iter().map(|r| r.load.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
-        let samples = (end * fs).floor() as usize + 1;
         let channels = self.output.channels.clone().unwrap_or_else(|| {
             let mut c = vec![Channel::ResponseAccel];
             for w in 0..walkers.len() {
@@ -190,7 +190,7 @@ impl Simulate for MovingOscillator {
             }
             c
         });
-        let mut data = vec![vec![f64::NAN; samples]; channels.len()];
+        let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = self.options.harmonics.clone();
         let application = self.options.application;

@@ -493,6 +493,94 @@ fn bad_options_are_rejected() {
     );
 }
 
+/// The output options every model reads are checked by the baselines too (they were run
+/// with a negative sample rate as if it were one).
+#[test]
+fn bad_output_options_are_refused_by_every_model() {
+    let bridge = BridgeSpec::paper_beam().build().unwrap();
+    let cases = [
+        (
+            "output.sample_rate_hz",
+            SolverOptions {
+                sample_rate_hz: -1.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "output.sample_rate_hz",
+            SolverOptions {
+                sample_rate_hz: f64::NAN,
+                ..Default::default()
+            },
+        ),
+        (
+            "output.free_vibration_s",
+            SolverOptions {
+                free_vibration_s: -1.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "gravity_m_s2",
+            SolverOptions {
+                gravity_m_s2: 0.0,
+                ..Default::default()
+            },
+        ),
+    ];
+    for (key, options) in cases {
+        let errors = [
+            pbi_core::Solver::new(&bridge, options.clone())
+                .err()
+                .map(|e| e.to_string()),
+            MovingForce::new(&bridge, options.clone(), MovingForceOptions::default())
+                .err()
+                .map(|e| e.to_string()),
+            MovingOscillator::new(&bridge, options, MovingOscillatorOptions::default())
+                .err()
+                .map(|e| e.to_string()),
+        ];
+        for error in errors {
+            let error = error.unwrap_or_default();
+            assert!(error.contains(key), "{key}: {error}");
+        }
+    }
+}
+
+/// A record too long to hold (free vibration of 1e12 s, or 1e300 s, whose sample count is no
+/// integer at all) is refused by every model with the keys to change, not by an abort.
+#[test]
+fn records_too_long_to_hold_are_refused() {
+    let bridge = BridgeSpec::paper_beam().build().unwrap();
+    let walkers = [rider(
+        Pedestrian::SA,
+        1.33,
+        1.9,
+        bridge.line.deck_length_m(),
+    )];
+    for tail in [1e12, 1e300] {
+        let options = out(vec![Channel::ResponseAccel], tail, false);
+        let models: Vec<Box<dyn Simulate>> = vec![
+            Box::new(pbi_core::Solver::new(&bridge, options.clone()).unwrap()),
+            Box::new(
+                MovingForce::new(&bridge, options.clone(), MovingForceOptions::default()).unwrap(),
+            ),
+            Box::new(
+                MovingOscillator::new(&bridge, options, MovingOscillatorOptions::default())
+                    .unwrap(),
+            ),
+        ];
+        for mut model in models {
+            let error = model.simulate(&walkers).unwrap_err().to_string();
+            assert!(
+                error.contains("output.free_vibration_s") && error.contains("samples"),
+                "{}, {tail} s: {error}",
+                model.model()
+            );
+        }
+    }
+}
+
 /// The default MO step (2 Newmark steps per 1/1024 s sample) against 64 steps per sample on the
 /// paper's scenario: the difference (≈ the default's error, Newmark being second order) is
 /// below 1e-4 of the peak acceleration, and falls by about 4 per halving of the step.

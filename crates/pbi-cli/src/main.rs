@@ -602,7 +602,7 @@ fn cmd_run(
     let mut summaries = Vec::new();
     let mut responses = Vec::new();
     for model in models {
-        let response = scenario.model(model)?.simulate(&walkers)?;
+        let response = scenario.simulate(model, &walkers)?;
         if let Some(dir) = &out {
             write_csv(&dir.join(format!("{model}.csv")), &response)?;
         }
@@ -726,7 +726,7 @@ fn cmd_compare(
     }
     let mut simulated = Vec::new();
     for m in &models {
-        let r = scenario.model(m)?.simulate(&scenario.run_walkers()?)?;
+        let r = scenario.simulate(m, &scenario.run_walkers()?)?;
         let a = r
             .channel(pbi_core::Channel::ResponseAccel)
             .expect("always computed");

@@ -2,7 +2,7 @@
 //! per model, and the distribution of what the guides check.
 
 use crate::scenario::Scenario;
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result, anyhow};
 use crowd::{MonteCarlo, Realisation, Statistics};
 use pbi_core::{Channel, SolverOptions};
 use serde::Serialize;
@@ -39,7 +39,9 @@ pub fn realise(
     for &model in models {
         // Built once here for its errors: inside the realisations the same construction
         // cannot fail.
-        scenario.model(model)?;
+        scenario
+            .model(model)
+            .with_context(|| format!("{}, model {model}", scenario.source))?;
         let realisations = mc
             .run(
                 &scenario.bridge,
@@ -53,7 +55,7 @@ pub fn realise(
                 },
                 || bar.inc(1),
             )
-            .map_err(|e| anyhow!("{model}: {e}"))?;
+            .map_err(|e| anyhow!("{}, model {model}: {e}", scenario.source))?;
         let statistics = Statistics::of(&realisations)
             .ok_or_else(|| anyhow!("{model}: a realisation gave a NaN response"))?;
         out.push(ModelRealisations {

@@ -336,6 +336,8 @@ pub struct ScenarioFile {
 pub struct Scenario {
     /// Name for reports.
     pub name: String,
+    /// Where it came from, for errors: the file, or "the default scenario".
+    pub source: String,
     /// The bridge.
     pub bridge: Bridge,
     /// The walkers and groups (the same in every realisation).
@@ -393,6 +395,13 @@ impl Scenario {
             );
         }
         Ok(walkers)
+    }
+
+    /// Runs `model` on these walkers; an error names the scenario and the model.
+    pub fn simulate(&self, model: &str, walkers: &[Walker]) -> Result<pbi_core::Response> {
+        self.model(model)
+            .and_then(|mut m| Ok(m.simulate(walkers)?))
+            .with_context(|| format!("{}, model {model}", self.source))
     }
 
     /// The model of this name, ready to simulate.
@@ -519,6 +528,9 @@ impl ScenarioFile {
         Ok(Scenario {
             mf,
             mo,
+            source: origin.map_or("the default scenario".into(), |p| {
+                format!("`{}`", p.display())
+            }),
             name: if self.name.is_empty() {
                 "default: paper beam, subject SA, F_p = 1.9 Hz".into()
             } else {

@@ -95,6 +95,23 @@ impl Default for SolverOptions {
     }
 }
 
+impl SolverOptions {
+    /// Checks what every model reads: the sample rate, the free vibration and gravity (keys
+    /// as in a scenario file).
+    pub fn check_output(&self) -> Result<(), SolverError> {
+        positive("output.sample_rate_hz", self.sample_rate_hz)?;
+        if !(self.free_vibration_s.is_finite() && self.free_vibration_s >= 0.0) {
+            return Err(invalid(
+                "output.free_vibration_s",
+                self.free_vibration_s,
+                "must be a finite number ≥ 0",
+            ));
+        }
+        positive("gravity_m_s2", self.gravity_m_s2)?;
+        Ok(())
+    }
+}
+
 /// The state just before and just after an event.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EventRecord {
@@ -366,15 +383,7 @@ pub struct Solver {
 impl Solver {
     /// Prepares a solver; checks the options.
     pub fn new(bridge: &Bridge, options: SolverOptions) -> Result<Solver, SolverError> {
-        positive("sample_rate_hz", options.sample_rate_hz)?;
-        if !(options.free_vibration_s.is_finite() && options.free_vibration_s >= 0.0) {
-            return Err(invalid(
-                "free_vibration_s",
-                options.free_vibration_s,
-                "must be a finite number ≥ 0",
-            ));
-        }
-        positive("gravity_m_s2", options.gravity_m_s2)?;
+        options.check_output()?;
         match options.integrator {
             Integrator::Newmark {
                 beta,
@@ -720,8 +729,7 @@ impl Solver {
         });
         let end = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max)
             + self.options.free_vibration_s;
-        let samples = (end * fs).floor() as usize + 1;
-        let mut data: Vec<Vec<f64>> = vec![vec![f64::NAN; samples]; channels.len()];
+        let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
         let mut tracks: Vec<Track> = walkers
             .iter()
@@ -1012,6 +1020,44 @@ fn advance(
 /// Step no longer than `max_s` that divides the output step `dt` into equal parts.
 fn substep(dt: f64, max_s: f64) -> f64 {
     dt / (dt / max_s * (1.0 - 1e-12)).ceil().max(1.0)
+}
+
+/// Most output samples a record may hold (2³¹, 24 days at 1024 Hz; 16 GiB a channel).
+pub const MAX_SAMPLES: usize = 1 << 31;
+
+/// The samples `tₛ = s / fs ≤ end_s` of a record and its buffers, one per channel, NaN until
+/// written; an error that says what to shorten when the record is longer than [`MAX_SAMPLES`]
+/// or does not fit in memory (not an abort).
+pub fn record_buffers(
+    end_s: f64,
+    fs: f64,
+    channels: usize,
+) -> Result<(usize, Vec<Vec<f64>>), SolverError> {
+    let too_long = |samples: f64| {
+        invalid(
+            "output",
+            format!("{samples:e} samples ({end_s} s at {fs} Hz, {channels} channels)"),
+            format!(
+                "a record holds at most {MAX_SAMPLES} samples that fit in memory: shorten \
+                 `output.free_vibration_s` or the walk, or lower `output.sample_rate_hz`"
+            ),
+        )
+    };
+    let count = (end_s * fs).floor() + 1.0;
+    if !(count >= 1.0 && count <= MAX_SAMPLES as f64) {
+        return Err(too_long(count));
+    }
+    let samples = count as usize;
+    let mut data = Vec::with_capacity(channels);
+    for _ in 0..channels {
+        let mut channel = Vec::new();
+        channel
+            .try_reserve_exact(samples)
+            .map_err(|_| too_long(count))?;
+        channel.resize(samples, f64::NAN);
+        data.push(channel);
+    }
+    Ok((samples, data))
 }
 
 /// The number of samples `s` with `s / fs < t` (the first sample at or after `t`).
