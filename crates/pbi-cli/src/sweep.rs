@@ -338,9 +338,12 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &ProgressBar) -> Result<Vec
                     Entry::Occupied(e) => e.into_mut(),
                     Entry::Vacant(e) => e.insert(scenario.model(model)?),
                 };
-                let r = simulator
-                    .simulate(&walkers)
-                    .map_err(|e| anyhow!("subject {name}, F_p = {pace} Hz, {model}: {e}"))?;
+                let r = simulator.simulate(&walkers).map_err(|e| {
+                    anyhow!(
+                        "{}, subject {name}, F_p = {pace} Hz, {model}: {e}",
+                        scenario.source
+                    )
+                })?;
                 let a = r
                     .channel(Channel::ResponseAccel)
                     .expect("asked for")

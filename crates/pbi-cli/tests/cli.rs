@@ -251,6 +251,19 @@ fn bad_input_is_a_clear_error_never_a_panic() {
         let s = scenario(&dir, "s.toml", text);
         fails_with(&["run", &s], &needles);
     }
+    // Solver errors name the file, the model and the key, for every model.
+    let s = scenario(&dir, "long.toml", "[output]\nfree_vibration_s = 1e12\n");
+    for model in ["pbi", "mf", "mo"] {
+        fails_with(
+            &["run", &s, "--model", model],
+            &["long.toml", model, "output.free_vibration_s", "samples"],
+        );
+    }
+    let s = scenario(&dir, "rate.toml", "[output]\nsample_rate_hz = -1.0\n");
+    fails_with(
+        &["run", &s, "--model", "mf"],
+        &["rate.toml", "output.sample_rate_hz", "> 0"],
+    );
     fails_with(&["run", "--model", "xyz"], &["xyz", "pbi, mf, mo"]);
     fails_with(&["run", "/no/such/file.toml"], &["/no/such/file.toml"]);
     let fixture =
