@@ -56,15 +56,18 @@ impl Modal {
         let ac = faer::Mat::from_fn(n, n, |i, j| faer::c64::new(a[(i, j)], 0.0));
         let av = &ac * u;
         let vv = u * &winv;
-        let mut residual = 0.0f64;
+        // The largest moduli, compared squared (a square root per entry cost 8 % of a crowd's
+        // run).
+        let (mut av_residual, mut vv_residual) = (0.0f64, 0.0f64);
         for j in 0..n {
             for i in 0..n {
                 let r = av[(i, j)] - u[(i, j)] * s[j];
-                residual = residual.max(r.norm() / norm_a);
+                av_residual = av_residual.max(r.norm_sqr());
                 let e = vv[(i, j)] - faer::c64::new(f64::from(i == j), 0.0);
-                residual = residual.max(e.norm());
+                vv_residual = vv_residual.max(e.norm_sqr());
             }
         }
+        let residual = (av_residual.sqrt() / norm_a).max(vv_residual.sqrt());
         fe_beam::simd::clear_upper_state();
         if !(residual <= EIGEN_TOLERANCE) {
             return None;
