@@ -388,6 +388,20 @@ struct Roots {
     len: usize,
 }
 
+impl Roots {
+    /// The approximations `(z, 1 for a pair's upper member else 0)`, padded to whole lanes.
+    fn new(roots: impl ExactSizeIterator<Item = (C64, f64)> + Clone) -> Roots {
+        let len = roots.len();
+        let padded = len.div_ceil(LANES) * LANES;
+        Roots {
+            re: padded_to(roots.clone().map(|r| r.0.re), padded, PADDING),
+            im: padded_to(roots.clone().map(|r| r.0.im), padded, 0.0),
+            pair: padded_to(roots.map(|r| r.1), padded, 0.0),
+            len,
+        }
+    }
+}
+
 /// `Σ_{j≠i} 1/(z − zⱼ) + pairⱼ/(z − z̄ⱼ)` over the other roots.
 #[inline(always)]
 fn repulsion(roots: &Roots, i: usize, z: C64) -> C64 {
@@ -432,17 +446,11 @@ fn repel(roots: &Roots, i: usize, z: C64) -> C64 {
 /// nearest pole and is kept up to date. `None` when it does not converge.
 fn aberth(problem: &Problem, roots: &mut [(C64, Kind)], nearest: &mut [usize]) -> Option<()> {
     let n = roots.len();
-    let padded_len = n.div_ceil(LANES) * LANES;
-    let mut soa = Roots {
-        re: padded_to(roots.iter().map(|r| r.0.re), padded_len, PADDING),
-        im: padded_to(roots.iter().map(|r| r.0.im), padded_len, 0.0),
-        pair: padded_to(
-            roots.iter().map(|r| f64::from(u8::from(r.1 == Kind::Pair))),
-            padded_len,
-            0.0,
-        ),
-        len: n,
-    };
+    let mut soa = Roots::new(
+        roots
+            .iter()
+            .map(|r| (r.0, f64::from(u8::from(r.1 == Kind::Pair)))),
+    );
     let mut converged = vec![false; n];
     for _ in 0..MAX_SWEEPS {
         let mut all = true;
@@ -886,26 +894,9 @@ mod tests {
             for j in 0..k {
                 push_quadratic_roots(1.0, damping[j], problem.omega2[j], &mut roots);
             }
-            let padded = roots.len().div_ceil(LANES) * LANES;
-            let mut soa = Roots {
-                re: roots.iter().map(|r| r.0.re).collect(),
-                im: roots.iter().map(|r| r.0.im).collect(),
-                pair: vec![1.0; roots.len()],
-                len: roots.len(),
-            };
-            soa.re.resize(padded, PADDING);
-            soa.im.resize(padded, 0.0);
-            soa.pair.resize(padded, 0.0);
+            let soa = Roots::new(roots.iter().map(|r| (r.0, 1.0)));
             let free: Vec<C64> = roots.iter().flat_map(|r| [r.0, r.0.conj()]).collect();
-            let padded_free = free.len().div_ceil(LANES) * LANES;
-            let mut free_soa = Roots {
-                re: free.iter().map(|z| z.re).collect(),
-                im: free.iter().map(|z| z.im).collect(),
-                pair: vec![0.0; padded_free],
-                len: free.len(),
-            };
-            free_soa.re.resize(padded_free, PADDING);
-            free_soa.im.resize(padded_free, 0.0);
+            let free_soa = Roots::new(free.iter().map(|&z| (z, 0.0)));
             let close = |a: C64, b: C64| (a - b).norm() <= 1e-13 * (1.0 + b.norm());
             for z in [
                 C64::new(-0.3, 11.0),

@@ -545,7 +545,7 @@ impl Solver {
     /// caches nothing.
     pub fn set_cache_budget_bytes(&mut self, bytes: usize) {
         self.cache_budget_bytes = bytes;
-        self.drop_cached(|c| c.bytes <= bytes);
+        self.drop_cached(|_| true);
     }
 
     /// Estimated memory of the cached configurations [bytes].
@@ -553,7 +553,8 @@ impl Solver {
         self.cache_bytes
     }
 
-    /// Keeps the cached configurations for which `keep` holds.
+    /// Keeps the cached configurations for which `keep` holds, then drops more until the
+    /// cache is within its budget.
     fn drop_cached(&mut self, keep: impl Fn(&Cached) -> bool) {
         self.cache.retain(|_, c| keep(c));
         self.cache_bytes = self.cache.values().map(|c| c.bytes).sum();
