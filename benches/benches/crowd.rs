@@ -4,12 +4,16 @@
 use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use pbi_benches::{paper_beam, stream_walkers};
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Simulate, Solver, SolverOptions};
 use std::hint::black_box;
 
 fn only_accel() -> SolverOptions {
     SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     }
 }
@@ -47,13 +51,16 @@ fn crowd(c: &mut Criterion) {
                 modes: None,
                 ..MovingForceOptions::default()
             };
-            let mut m = MovingForce::new(&bridge, only_accel(), options).unwrap();
+            let mut m = MovingForce::new(&bridge, only_accel().output, options).unwrap();
             b.iter(|| black_box(m.simulate(black_box(&walkers)).unwrap()))
         });
         g.bench_function("mo", |b| {
-            let mut m =
-                MovingOscillator::new(&bridge, only_accel(), MovingOscillatorOptions::default())
-                    .unwrap();
+            let mut m = MovingOscillator::new(
+                &bridge,
+                only_accel().output,
+                MovingOscillatorOptions::default(),
+            )
+            .unwrap();
             b.iter(|| black_box(m.simulate(black_box(&walkers)).unwrap()))
         });
         g.finish();

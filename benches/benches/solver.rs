@@ -3,6 +3,7 @@
 use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pbi_benches::{default_walker, fixed_step_walker, paper_beam};
+use pbi_core::OutputOptions;
 use pbi_core::exact::Modal;
 use pbi_core::secular::{self, WalkerCoupling};
 use pbi_core::{Channel, Integrator, Simulate, Solver, SolverOptions};
@@ -10,7 +11,10 @@ use std::hint::black_box;
 
 fn only_accel() -> SolverOptions {
     SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     }
 }
@@ -100,7 +104,8 @@ fn baselines(c: &mut Criterion) {
     g.bench_function("mf_one_mode", |b| {
         b.iter(|| {
             let mut m =
-                MovingForce::new(&bridge, only_accel(), MovingForceOptions::default()).unwrap();
+                MovingForce::new(&bridge, only_accel().output, MovingForceOptions::default())
+                    .unwrap();
             black_box(m.simulate(black_box(&walkers)).unwrap())
         })
     });
@@ -108,7 +113,7 @@ fn baselines(c: &mut Criterion) {
         b.iter(|| {
             let mut m = MovingForce::new(
                 &bridge,
-                only_accel(),
+                only_accel().output,
                 MovingForceOptions {
                     modes: None,
                     ..Default::default()
@@ -120,9 +125,12 @@ fn baselines(c: &mut Criterion) {
     });
     g.bench_function("mo_all_modes", |b| {
         b.iter(|| {
-            let mut m =
-                MovingOscillator::new(&bridge, only_accel(), MovingOscillatorOptions::default())
-                    .unwrap();
+            let mut m = MovingOscillator::new(
+                &bridge,
+                only_accel().output,
+                MovingOscillatorOptions::default(),
+            )
+            .unwrap();
             black_box(m.simulate(black_box(&walkers)).unwrap())
         })
     });

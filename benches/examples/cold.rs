@@ -1,5 +1,6 @@
 //! Runs the default crossing cold many times (for profilers).
 use pbi_benches::{default_walker, paper_beam};
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions};
 
 fn main() {
@@ -10,7 +11,10 @@ fn main() {
     let bridge = paper_beam(21);
     let walkers = [default_walker(&bridge)];
     let options = SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     };
     let mut total = 0.0;

@@ -3,6 +3,7 @@
 //! default scenario; with it, the beam of DOFS condensed DOFs and the walk of
 //! `per_sample_vs_dofs` (20 footfalls every 0.7 m).
 use pbi_benches::{default_walker, fixed_step_walker, paper_beam};
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions};
 
 fn main() {
@@ -21,7 +22,10 @@ fn main() {
         }
     };
     let options = SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     };
     let mut solver = Solver::new(&bridge, options).unwrap();

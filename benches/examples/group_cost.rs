@@ -2,6 +2,7 @@
 //! phase (all on the deck together, 21 configurations whatever P), cold, one thread each
 //! (RAYON_NUM_THREADS=1 to keep the build sequential): `group_cost [RUNS]`.
 use pbi_benches::{default_walker, paper_beam};
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions};
 
 fn main() {
@@ -12,7 +13,10 @@ fn main() {
     let bridge = paper_beam(21);
     let one = default_walker(&bridge);
     let options = SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     };
     println!("walkers,states,configurations,ms_per_run,ms_per_configuration");

@@ -1,14 +1,15 @@
 //! Runs one moving-force and one moving-oscillator crossing (for profilers).
 use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_benches::{default_walker, paper_beam};
-use pbi_core::{Channel, Simulate, SolverOptions};
+use pbi_core::OutputOptions;
+use pbi_core::{Channel, Simulate};
 
 fn main() {
     let bridge = paper_beam(21);
     let walkers = [default_walker(&bridge)];
-    let o = SolverOptions {
+    let o = OutputOptions {
         channels: Some(vec![Channel::ResponseAccel]),
-        ..SolverOptions::default()
+        ..OutputOptions::default()
     };
     let which = std::env::args().nth(1).unwrap_or_default();
     for _ in 0..5 {

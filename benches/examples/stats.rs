@@ -1,5 +1,6 @@
 //! Prints the solver's counters for the fixed walk on meshes of 10 to 160 DOFs.
 use pbi_benches::{fixed_step_walker, paper_beam};
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions};
 
 fn main() {
@@ -7,7 +8,10 @@ fn main() {
         let bridge = paper_beam(dofs + 1);
         let walkers = [fixed_step_walker(&bridge)];
         let options = SolverOptions {
-            channels: Some(vec![Channel::ResponseAccel]),
+            output: OutputOptions {
+                channels: Some(vec![Channel::ResponseAccel]),
+                ..OutputOptions::default()
+            },
             ..SolverOptions::default()
         };
         let mut solver = Solver::new(&bridge, options).unwrap();

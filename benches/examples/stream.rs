@@ -1,6 +1,7 @@
 //! Runs a stream of walkers through PBI cold (for profilers and interleaved timing):
 //! `stream [COUNT] [RUNS] [MODES]`.
 use pbi_benches::{paper_beam, stream_walkers};
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions};
 
 fn main() {
@@ -13,7 +14,10 @@ fn main() {
     let bridge = paper_beam(21);
     let walkers = stream_walkers(&bridge, count, 1);
     let options = SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         modes: arg(3),
         ..SolverOptions::default()
     };

@@ -1,14 +1,15 @@
 //! Error of MF and MO against 64 substeps per sample, for 1 to 16 substeps (BENCHMARKS.md).
 use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_benches::{default_walker, paper_beam};
-use pbi_core::{Channel, Simulate, SolverOptions};
+use pbi_core::OutputOptions;
+use pbi_core::{Channel, Simulate};
 
 fn run(bridge: &fe_beam::Bridge, model: &str, substeps: usize) -> Vec<f64> {
     let bridge = bridge.clone();
     let walkers = [default_walker(&bridge)];
-    let o = SolverOptions {
+    let o = OutputOptions {
         channels: Some(vec![Channel::ResponseAccel]),
-        ..SolverOptions::default()
+        ..OutputOptions::default()
     };
     let mut r = if model == "mo" {
         MovingOscillator::new(

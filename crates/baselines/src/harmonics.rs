@@ -1,6 +1,6 @@
 //! The walking force as a Fourier series of the pace frequency.
 
-use pbi_core::SolverError;
+use pbi_types::{KeyPath, ModelError, ParameterError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 
@@ -52,28 +52,30 @@ impl HarmonicSet {
     }
 
     /// A named preset: `paper` or `design`.
-    pub fn preset(name: &str) -> Result<HarmonicSet, SolverError> {
+    pub fn preset(name: &str) -> Result<HarmonicSet, ModelError> {
         match name {
             "paper" => Ok(Self::paper()),
             "design" => Ok(Self::design()),
-            other => Err(SolverError::InvalidParameter {
-                key: "harmonics".into(),
-                value: other.into(),
-                allowed: "the harmonic presets are `paper` (0.4) and `design` (0.4, 0.1, 0.1)"
-                    .into(),
-            }),
+            other => Err(ParameterError::new(
+                "harmonics",
+                other,
+                "the harmonic presets are `paper` (0.4) and `design` (0.4, 0.1, 0.1)",
+            )
+            .into()),
         }
     }
 
-    /// Checks orders ≥ 1 and finite amplitudes and phases.
-    pub fn validate(&self) -> Result<(), SolverError> {
+    /// Checks orders ≥ 1 and finite amplitudes and phases; a key names the harmonic by its
+    /// index alone (`[2]`): the caller puts the set's key in front.
+    pub fn validate(&self) -> Result<(), ModelError> {
         for (i, h) in self.0.iter().enumerate() {
             if h.order == 0 || !h.amplitude.is_finite() || !h.phase_rad.is_finite() {
-                return Err(SolverError::InvalidParameter {
-                    key: format!("harmonics[{i}]"),
-                    value: format!("{h:?}"),
-                    allowed: "order ≥ 1, finite amplitude and phase".into(),
-                });
+                return Err(ParameterError::new(
+                    KeyPath::root().index(i),
+                    format!("{h:?}"),
+                    "order ≥ 1, finite amplitude and phase",
+                )
+                .into());
             }
         }
         Ok(())

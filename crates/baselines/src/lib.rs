@@ -1,7 +1,7 @@
 //! # baselines
 //!
 //! The two models codes and practice use, on the same footing as PBI: same bridge, same walkers,
-//! same output grid and the same result type through [`pbi_core::Simulate`].
+//! same output grid and the same result type through [`pbi_types::Simulate`].
 //!
 //! * [`MovingForce`] (MF, Eq. 9 of the paper): `F(t) = −W Σₕ αₕ sin(2π h F_p t − φₕ)` (plus the
 //!   weight −W if asked) at `x = c t`, applied to the first mode (default) or to more modes; with
@@ -21,3 +21,4 @@ pub mod moving_oscillator;
 pub use harmonics::{Harmonic, HarmonicSet};
 pub use moving_force::{MovingForce, MovingForceOptions};
 pub use moving_oscillator::{ForceApplication, MovingOscillator, MovingOscillatorOptions};
+pub use pbi_types::{Bridge, Channel, ModelError, OutputOptions, Response, Simulate, Walker};

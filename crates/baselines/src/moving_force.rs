@@ -3,10 +3,9 @@
 use crate::harmonics::HarmonicSet;
 use crate::modal_bank::ModalBank;
 use fe_beam::{Bridge, ModeShapeField};
-use pbi_core::solve::record_buffers;
-use pbi_core::{
-    BridgeOperators, Channel, Direction, Response, Simulate, SolveStats, SolverError,
-    SolverOptions, Track, Walker,
+use pbi_types::{
+    BridgeOperators, Channel, Direction, ModelError, OutputOptions, ParameterError, Response,
+    Simulate, SolveStats, Track, Walker, record_buffers,
 };
 
 /// Options of the moving-force model.
@@ -47,9 +46,9 @@ impl ModalBridge {
     pub fn new(
         bridge: &Bridge,
         modes: Option<usize>,
-        output: &SolverOptions,
-    ) -> Result<ModalBridge, SolverError> {
-        output.check_output()?;
+        output: &OutputOptions,
+    ) -> Result<ModalBridge, ModelError> {
+        output.check()?;
         let ops = BridgeOperators::new(bridge, modes)?;
         let k = ops.modes;
         let d = &ops.modal_damping;
@@ -57,13 +56,13 @@ impl ModalBridge {
         for i in 0..k {
             for j in 0..k {
                 if i != j && d[(i, j)].abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) {
-                    return Err(SolverError::InvalidParameter {
-                        key: "damping".into(),
-                        value: format!("modal damping coupling D[{i}][{j}] = {:e}", d[(i, j)]),
-                        allowed: "the moving-force and moving-oscillator models need proportional \
-                                  damping (diagonal in modal coordinates)"
-                            .into(),
-                    });
+                    return Err(ParameterError::new(
+                        "damping",
+                        format!("modal damping coupling D[{i}][{j}] = {:e}", d[(i, j)]),
+                        "the moving-force and moving-oscillator models need proportional \
+                                  damping (diagonal in modal coordinates)",
+                    )
+                    .into());
                 }
             }
         }
@@ -73,11 +72,12 @@ impl ModalBridge {
         let response_position_m = output.response_position_m.unwrap_or(bridge.midspan_m());
         let length_m = bridge.line.deck_length_m();
         if !(response_position_m.is_finite() && (0.0..=length_m).contains(&response_position_m)) {
-            return Err(SolverError::InvalidParameter {
-                key: "output.response_position_m".into(),
-                value: response_position_m.to_string(),
-                allowed: format!("must lie on the deck, [0, {length_m}] m"),
-            });
+            return Err(ParameterError::new(
+                "output.response_position_m",
+                response_position_m,
+                format!("must lie on the deck, [0, {length_m}] m"),
+            )
+            .into());
         }
         let mut response_psi = vec![0.0; k];
         field.values(response_position_m, &mut response_psi);
@@ -95,7 +95,7 @@ impl ModalBridge {
 /// The moving-force model.
 pub struct MovingForce {
     modal: ModalBridge,
-    output: SolverOptions,
+    output: OutputOptions,
     options: MovingForceOptions,
 }
 
@@ -104,16 +104,15 @@ impl MovingForce {
     /// point, weight and gravity (its integrator is not used).
     pub fn new(
         bridge: &Bridge,
-        output: SolverOptions,
+        output: OutputOptions,
         options: MovingForceOptions,
-    ) -> Result<MovingForce, SolverError> {
-        options.harmonics.validate()?;
+    ) -> Result<MovingForce, ModelError> {
+        options
+            .harmonics
+            .validate()
+            .map_err(|e| e.within("harmonics"))?;
         if options.substeps == 0 {
-            return Err(SolverError::InvalidParameter {
-                key: "mf.substeps".into(),
-                value: "0".into(),
-                allowed: "at least 1".into(),
-            });
+            return Err(ParameterError::new("mf.substeps", "0", "at least 1").into());
         }
         Ok(MovingForce {
             modal: ModalBridge::new(bridge, options.modes, &output)?,
@@ -147,16 +146,10 @@ impl Load {
         index: usize,
         weight_n: f64,
         static_on: bool,
-    ) -> Result<Load, SolverError> {
+    ) -> Result<Load, ModelError> {
         walker.validate(index)?;
         let c = walker.walking_speed_m_per_s;
-        if !(c.is_finite() && c > 0.0) {
-            return Err(SolverError::InvalidParameter {
-                key: format!("walkers[{index}].walking_speed_m_per_s"),
-                value: c.to_string(),
-                allowed: "must be a finite number > 0".into(),
-            });
-        }
+        pbi_param::positive(format!("walkers[{index}].walking_speed_m_per_s"), c)?;
         let t0 = walker.entry_time_s();
         let start_m = match walker.direction {
             Direction::Forward => 0.0,
@@ -223,8 +216,8 @@ impl Simulate for MovingForce {
         "mf"
     }
 
-    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
-        pbi_core::error::require_walkers(walkers)?;
+    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, ModelError> {
+        pbi_types::require_walkers(walkers)?;
         let fs = self.output.sample_rate_hz;
         let dt = 1.0 / fs;
         let h = dt / self.options.substeps as f64;
@@ -242,11 +235,7 @@ impl Simulate for MovingForce {
             )?);
         }
         let end = loads.iter().map(|l| l.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
-        let channels = self.output.channels.clone().unwrap_or_else(|| {
-            std::iter::once(Channel::ResponseAccel)
-                .chain((0..walkers.len()).map(Channel::ContactForce))
-                .collect()
-        });
+        let channels = self.output.channels(walkers.len(), false);
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = &self.options.harmonics;

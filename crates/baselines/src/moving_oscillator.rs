@@ -23,9 +23,9 @@ use crate::modal_bank::ModalBank;
 use crate::moving_force::{Breaks, Load, ModalBridge};
 use fe_beam::Bridge;
 use nalgebra::{DMatrix, DVector};
-use pbi_core::solve::record_buffers;
-use pbi_core::{
-    Channel, Response, Simulate, SolveStats, SolverError, SolverOptions, Track, Walker,
+use pbi_types::{
+    Channel, ModelError, OutputOptions, ParameterError, Response, Simulate, SolveStats, Track,
+    Walker, record_buffers,
 };
 
 /// Where the harmonic walking force acts.
@@ -74,7 +74,7 @@ impl Default for MovingOscillatorOptions {
 /// The moving-oscillator model.
 pub struct MovingOscillator {
     modal: ModalBridge,
-    output: SolverOptions,
+    output: OutputOptions,
     options: MovingOscillatorOptions,
 }
 
@@ -83,14 +83,15 @@ impl MovingOscillator {
     /// gravity (its integrator is not used).
     pub fn new(
         bridge: &Bridge,
-        output: SolverOptions,
+        output: OutputOptions,
         options: MovingOscillatorOptions,
-    ) -> Result<MovingOscillator, SolverError> {
-        options.harmonics.validate()?;
-        let bad = |key: &str, v: String, allowed: &str| SolverError::InvalidParameter {
-            key: key.into(),
-            value: v,
-            allowed: allowed.into(),
+    ) -> Result<MovingOscillator, ModelError> {
+        options
+            .harmonics
+            .validate()
+            .map_err(|e| e.within("harmonics"))?;
+        let bad = |key: &str, v: String, allowed: &str| -> ModelError {
+            ParameterError::new(key, v, allowed).into()
         };
         if options.substeps == 0 {
             return Err(bad("mo.substeps", "0".into(), "at least 1"));
@@ -154,8 +155,8 @@ impl Simulate for MovingOscillator {
         "mo"
     }
 
-    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
-        pbi_core::error::require_walkers(walkers)?;
+    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, ModelError> {
+        pbi_types::require_walkers(walkers)?;
         let fs = self.output.sample_rate_hz;
         let dt = 1.0 / fs;
         let h_nominal = dt / self.options.substeps as f64;
@@ -182,14 +183,7 @@ impl Simulate for MovingOscillator {
         }
         let end =
             riders.iter().map(|r| r.load.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
-        let channels = self.output.channels.clone().unwrap_or_else(|| {
-            let mut c = vec![Channel::ResponseAccel];
-            for w in 0..walkers.len() {
-                c.push(Channel::ContactForce(w));
-                c.push(Channel::BodyAccel(w));
-            }
-            c
-        });
+        let channels = self.output.channels(walkers.len(), true);
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = self.options.harmonics.clone();
@@ -330,13 +324,13 @@ impl Simulate for MovingOscillator {
                 if np == 1 {
                     rhs[0] /= smat[0];
                     if !rhs[0].is_finite() {
-                        return Err(SolverError::Numerical("singular MO step".into()));
+                        return Err(ModelError::Numerical("singular MO step".into()));
                     }
                 } else {
                     let w1 = DMatrix::from_row_slice(np, np, &smat)
                         .lu()
                         .solve(&DVector::from_column_slice(&rhs))
-                        .ok_or_else(|| SolverError::Numerical("singular MO step".into()))?;
+                        .ok_or_else(|| ModelError::Numerical("singular MO step".into()))?;
                     rhs.copy_from_slice(w1.as_slice());
                 }
                 let w1 = &rhs;

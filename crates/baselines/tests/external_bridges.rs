@@ -6,7 +6,7 @@ use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscilla
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::external::{export_full_matrices, export_modal};
 use fe_beam::{Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
-use pbi_core::{Channel, Placement, Simulate, Solver, SolverOptions, Walker};
+use pbi_core::{Channel, OutputOptions, Placement, Simulate, Solver, SolverOptions, Walker};
 use std::path::Path;
 
 /// Node 10 of the 21-element mesh (6.97 m): a point where the beam's Hermite interpolation and
@@ -17,9 +17,12 @@ fn response_node(bridge: &Bridge) -> f64 {
 
 fn options(bridge: &Bridge) -> SolverOptions {
     SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
-        response_position_m: Some(response_node(bridge)),
-        free_vibration_s: 3.0,
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            response_position_m: Some(response_node(bridge)),
+            free_vibration_s: 3.0,
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     }
 }
@@ -91,8 +94,9 @@ fn pbi_mf_and_mo_agree_with_the_native_beam() {
             modes: None,
             ..Default::default()
         };
-        let mut mf = MovingForce::new(b, o.clone(), all).unwrap();
-        let mut mo = MovingOscillator::new(b, o, MovingOscillatorOptions::default()).unwrap();
+        let mut mf = MovingForce::new(b, o.output.clone(), all).unwrap();
+        let mut mo =
+            MovingOscillator::new(b, o.output, MovingOscillatorOptions::default()).unwrap();
         [
             accel(&mut pbi, &walkers),
             accel(&mut mf, &walkers),
@@ -130,7 +134,10 @@ fn the_truncation_error_falls_with_the_modes_kept() {
     let walkers = [walker(&native)];
     let both = |b: &Bridge, modes: Option<usize>| {
         let o = SolverOptions {
-            channels: Some(vec![Channel::ResponseDisplacement, Channel::ResponseAccel]),
+            output: OutputOptions {
+                channels: Some(vec![Channel::ResponseDisplacement, Channel::ResponseAccel]),
+                ..options(b).output
+            },
             modes,
             ..options(b)
         };

@@ -8,7 +8,7 @@ use biodyn::{HeelStrikeRule, Pedestrian};
 use fe_beam::{BeamSpec, Bridge, BridgeSpec, Damping, Mesh, ModeShapeField, Tuning};
 use nalgebra::DVector;
 use pbi_core::reference::dopri5;
-use pbi_core::{Channel, Direction, Footfall, Simulate, SolverOptions, Walker};
+use pbi_core::{Channel, Direction, Footfall, OutputOptions, Simulate, SolverOptions, Walker};
 use std::f64::consts::PI;
 
 const G: f64 = 9.80665;
@@ -38,11 +38,19 @@ fn rider(p: Pedestrian, c: f64, fp: f64, length: f64) -> Walker {
     }
 }
 
-fn out(channels: Vec<Channel>, tail: f64, weight: bool) -> SolverOptions {
-    SolverOptions {
+fn out(channels: Vec<Channel>, tail: f64, weight: bool) -> OutputOptions {
+    OutputOptions {
         channels: Some(channels),
         free_vibration_s: tail,
         include_weight: weight,
+        ..OutputOptions::default()
+    }
+}
+
+/// PBI with the same output as the baselines.
+fn pbi_options(output: &OutputOptions) -> SolverOptions {
+    SolverOptions {
+        output: output.clone(),
         ..SolverOptions::default()
     }
 }
@@ -398,7 +406,7 @@ fn all_models_ring_down_as_the_bare_bridge() {
     .unwrap();
     let options = out(vec![Channel::ResponseDisplacement], 12.0, false);
     let mut models: Vec<Box<dyn Simulate>> = vec![
-        Box::new(pbi_core::Solver::new(&bridge, options.clone()).unwrap()),
+        Box::new(pbi_core::Solver::new(&bridge, pbi_options(&options)).unwrap()),
         Box::new(
             MovingForce::new(&bridge, options.clone(), MovingForceOptions::default()).unwrap(),
         ),
@@ -461,7 +469,7 @@ fn bad_options_are_rejected() {
     );
     let bad = MovingForce::new(
         &bridge,
-        SolverOptions::default(),
+        OutputOptions::default(),
         MovingForceOptions {
             substeps: 0,
             ..Default::default()
@@ -470,7 +478,7 @@ fn bad_options_are_rejected() {
     assert!(bad.is_err());
     let bad = MovingOscillator::new(
         &bridge,
-        SolverOptions::default(),
+        OutputOptions::default(),
         MovingOscillatorOptions {
             beta: 0.1,
             ..Default::default()
@@ -479,9 +487,9 @@ fn bad_options_are_rejected() {
     assert!(bad.err().unwrap().to_string().contains("mo.beta"));
     let bad = MovingForce::new(
         &bridge,
-        SolverOptions {
+        OutputOptions {
             response_position_m: Some(-1.0),
-            ..SolverOptions::default()
+            ..OutputOptions::default()
         },
         MovingForceOptions::default(),
     );
@@ -501,36 +509,36 @@ fn bad_output_options_are_refused_by_every_model() {
     let cases = [
         (
             "output.sample_rate_hz",
-            SolverOptions {
+            OutputOptions {
                 sample_rate_hz: -1.0,
-                ..Default::default()
+                ..OutputOptions::default()
             },
         ),
         (
             "output.sample_rate_hz",
-            SolverOptions {
+            OutputOptions {
                 sample_rate_hz: f64::NAN,
-                ..Default::default()
+                ..OutputOptions::default()
             },
         ),
         (
             "output.free_vibration_s",
-            SolverOptions {
+            OutputOptions {
                 free_vibration_s: -1.0,
-                ..Default::default()
+                ..OutputOptions::default()
             },
         ),
         (
             "gravity_m_s2",
-            SolverOptions {
+            OutputOptions {
                 gravity_m_s2: 0.0,
-                ..Default::default()
+                ..OutputOptions::default()
             },
         ),
     ];
     for (key, options) in cases {
         let errors = [
-            pbi_core::Solver::new(&bridge, options.clone())
+            pbi_core::Solver::new(&bridge, pbi_options(&options))
                 .err()
                 .map(|e| e.to_string()),
             MovingForce::new(&bridge, options.clone(), MovingForceOptions::default())
@@ -561,7 +569,7 @@ fn records_too_long_to_hold_are_refused() {
     for tail in [1e12, 1e300] {
         let options = out(vec![Channel::ResponseAccel], tail, false);
         let models: Vec<Box<dyn Simulate>> = vec![
-            Box::new(pbi_core::Solver::new(&bridge, options.clone()).unwrap()),
+            Box::new(pbi_core::Solver::new(&bridge, pbi_options(&options)).unwrap()),
             Box::new(
                 MovingForce::new(&bridge, options.clone(), MovingForceOptions::default()).unwrap(),
             ),

@@ -4,7 +4,7 @@
 //! of mass by Levenberg-Marquardt in log space (so every parameter stays positive and within its
 //! bounds by construction of the start points), started from several points.
 
-use crate::{HeelStrikeRule, Pedestrian, PedestrianError, rigid_floor_at};
+use crate::{HeelStrikeRule, ParameterError, Pedestrian, PedestrianError, rigid_floor_at};
 use nalgebra::{DMatrix, DVector, Dyn, storage::Owned};
 use serde::Serialize;
 
@@ -126,10 +126,8 @@ pub fn fit(
     segments: &[Segment],
     options: FitOptions,
 ) -> Result<Fit, PedestrianError> {
-    let bad = |key: &str, value: String, allowed: &str| PedestrianError::InvalidParameter {
-        key: key.into(),
-        value,
-        allowed: allowed.into(),
+    let bad = |key: &str, value: String, allowed: &str| -> PedestrianError {
+        ParameterError::new(key, value, allowed).into()
     };
     if !(mass_kg.is_finite() && mass_kg > 0.0) {
         return Err(bad(

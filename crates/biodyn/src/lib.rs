@@ -21,6 +21,8 @@
 //! # Ok::<(), biodyn::PedestrianError>(())
 //! ```
 
+use pbi_param::positive;
+pub use pbi_param::{KeyPath, ParameterError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -29,16 +31,9 @@ pub mod identify;
 /// Errors of the pedestrian model; each names the key, the value and what is allowed.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum PedestrianError {
-    /// A parameter outside its range.
-    #[error("`{key}` = {value}: {allowed}")]
-    InvalidParameter {
-        /// The key, as in a pedestrian file.
-        key: String,
-        /// The value, as text.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A parameter outside its range (its key as in a pedestrian file).
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
     /// An unknown preset name.
     #[error(
         "unknown pedestrian preset `{0}`: the presets are SA, SB and SC (Table 1 of the paper)"
@@ -46,15 +41,13 @@ pub enum PedestrianError {
     UnknownPreset(String),
 }
 
-fn positive(key: &str, value: f64) -> Result<f64, PedestrianError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(PedestrianError::InvalidParameter {
-            key: key.into(),
-            value: value.to_string(),
-            allowed: "must be a finite number > 0".into(),
-        })
+impl PedestrianError {
+    /// The same error with `prefix` in front of its key, when it is a parameter error.
+    pub fn within(self, prefix: impl Into<KeyPath>) -> PedestrianError {
+        match self {
+            PedestrianError::Parameter(e) => PedestrianError::Parameter(e.within(prefix)),
+            other => other,
+        }
     }
 }
 
@@ -134,13 +127,10 @@ impl Pedestrian {
         positive("mass_kg", self.mass_kg)?;
         positive("damping_n_s_per_m", self.damping_n_s_per_m)?;
         positive("stiffness_n_per_m", self.stiffness_n_per_m)?;
-        if !self.heel_strike_velocity_m_per_s.is_finite() {
-            return Err(PedestrianError::InvalidParameter {
-                key: "heel_strike_velocity_m_per_s".into(),
-                value: self.heel_strike_velocity_m_per_s.to_string(),
-                allowed: "must be a finite number".into(),
-            });
-        }
+        pbi_param::finite(
+            "heel_strike_velocity_m_per_s",
+            self.heel_strike_velocity_m_per_s,
+        )?;
         Ok(())
     }
 
@@ -292,11 +282,12 @@ pub fn rigid_floor_at(
     positive("end_s", end_s)?;
     for (i, w) in heel_strikes_s.windows(2).enumerate() {
         if !(w[1] > w[0]) {
-            return Err(PedestrianError::InvalidParameter {
-                key: format!("heel_strikes_s[{}]", i + 1),
-                value: w[1].to_string(),
-                allowed: format!("heel strikes must increase (previous {})", w[0]),
-            });
+            return Err(ParameterError::new(
+                format!("heel_strikes_s[{}]", i + 1),
+                w[1],
+                format!("heel strikes must increase (previous {})", w[0]),
+            )
+            .into());
         }
     }
     let samples = (end_s * sample_rate_hz).floor() as usize + 1;

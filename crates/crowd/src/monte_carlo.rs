@@ -8,10 +8,10 @@
 //! and maximum. The comfort class (Sétra 2006) of the 95th-percentile peak is the one a
 //! design check reads (HiVoSS and Sétra check a characteristic, 95 % fractile, response).
 
-use crate::{Stream, invalid};
+use crate::Stream;
 use fe_beam::Bridge;
 use metrics::ComfortClass;
-use pbi_core::{Channel, Response, SolverError, Walker};
+use pbi_types::{Channel, ModelError, ParameterError, Response, Walker};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -130,7 +130,7 @@ impl MonteCarlo {
         bridge: &Bridge,
         fixed: &[Walker],
         streams: &[Stream],
-    ) -> Result<Vec<Walker>, SolverError> {
+    ) -> Result<Vec<Walker>, ModelError> {
         validate(streams)?;
         self.draw(index, bridge, fixed, streams)
     }
@@ -142,7 +142,7 @@ impl MonteCarlo {
         bridge: &Bridge,
         fixed: &[Walker],
         streams: &[Stream],
-    ) -> Result<Vec<Walker>, SolverError> {
+    ) -> Result<Vec<Walker>, ModelError> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(index as u64);
         let mut walkers = fixed.to_vec();
@@ -162,17 +162,18 @@ impl MonteCarlo {
         streams: &[Stream],
         simulate: F,
         progress: P,
-    ) -> Result<Vec<Realisation>, SolverError>
+    ) -> Result<Vec<Realisation>, ModelError>
     where
-        F: Fn(&[Walker]) -> Result<Response, SolverError> + Sync,
+        F: Fn(&[Walker]) -> Result<Response, ModelError> + Sync,
         P: Fn() + Sync,
     {
         if self.realisations == 0 {
-            return Err(invalid(
+            return Err(ParameterError::new(
                 "monte_carlo.realisations",
                 0,
                 "run at least one realisation",
-            ));
+            )
+            .into());
         }
         validate(streams)?;
         (0..self.realisations)
@@ -180,16 +181,17 @@ impl MonteCarlo {
             .map(|index| {
                 let walkers = self.draw(index, bridge, fixed, streams)?;
                 if walkers.is_empty() {
-                    return Err(invalid(
+                    return Err(ParameterError::new(
                         "streams",
                         format!("realisation {index}"),
                         "drew no walker: raise the flow or the duration",
-                    ));
+                    )
+                    .into());
                 }
                 let response = simulate(&walkers)?;
                 let accel = response
                     .channel(Channel::ResponseAccel)
-                    .ok_or_else(|| SolverError::Numerical("no response acceleration".into()))?;
+                    .ok_or_else(|| ModelError::Numerical("no response acceleration".into()))?;
                 progress();
                 Ok(Realisation {
                     index,
@@ -203,7 +205,7 @@ impl MonteCarlo {
 }
 
 /// Checks every stream, naming it by its index (`streams[i]`).
-fn validate(streams: &[Stream]) -> Result<(), SolverError> {
+fn validate(streams: &[Stream]) -> Result<(), ModelError> {
     for (i, stream) in streams.iter().enumerate() {
         stream.validate(&format!("streams[{i}]"))?;
     }

@@ -18,9 +18,8 @@
 //! Parameters are drawn independently: correlations (heavier walkers with longer steps,
 //! pace with speed) are not modelled.
 
-use crate::invalid;
 use biodyn::{Gait, Pedestrian};
-use pbi_core::SolverError;
+use pbi_types::{ModelError, ParameterError};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -41,41 +40,49 @@ impl Normal {
     }
 
     /// Checks that every draw is finite and positive: sd ≥ 0 and mean − 3 sd > 0.
-    pub fn validate(&self, key: &str) -> Result<(), SolverError> {
+    pub fn validate(&self, key: &str) -> Result<(), ModelError> {
         if !(self.mean.is_finite() && self.mean > 0.0) {
-            return Err(invalid(
-                &format!("{key}.mean"),
+            return Err(ParameterError::new(
+                format!("{key}.mean"),
                 self.mean,
                 "must be a finite number > 0",
-            ));
+            )
+            .into());
         }
         if !(self.sd.is_finite() && self.sd >= 0.0 && self.mean - 3.0 * self.sd > 0.0) {
-            return Err(invalid(
-                &format!("{key}.sd"),
+            return Err(ParameterError::new(
+                format!("{key}.sd"),
                 self.sd,
                 format!(
                     "must be ≥ 0 and below mean / 3 = {} (draws are truncated at ±3 sd and must \
                      stay positive)",
                     self.mean / 3.0
                 ),
-            ));
+            )
+            .into());
         }
         Ok(())
     }
 
     /// One draw.
     pub fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
-        loop {
-            let e: f64 = rng.sample(rand_distr::StandardNormal);
-            if e.abs() <= 3.0 {
-                return self.mean + self.sd * e;
-            }
-        }
+        self.mean + self.sd * standard_normal_within_3(rng)
     }
 
     /// The mean of the truncated distribution (the mean: truncation is symmetric).
     pub fn expected(&self) -> f64 {
         self.mean
+    }
+}
+
+/// A standard normal draw truncated at ±3 (redrawn beyond): every truncated normal of this
+/// crate draws through it.
+pub fn standard_normal_within_3<R: Rng + ?Sized>(rng: &mut R) -> f64 {
+    loop {
+        let e: f64 = rng.sample(rand_distr::StandardNormal);
+        if e.abs() <= 3.0 {
+            return e;
+        }
     }
 }
 
@@ -115,7 +122,7 @@ impl Population {
     };
 
     /// Checks every distribution; `key` prefixes the keys of errors (e.g. `streams[0].population`).
-    pub fn validate(&self, key: &str) -> Result<(), SolverError> {
+    pub fn validate(&self, key: &str) -> Result<(), ModelError> {
         for (name, d) in self.fields() {
             d.validate(&format!("{key}.{name}"))?;
         }

@@ -13,10 +13,10 @@
 //! `forward_share`). The walkers walk freely; at the higher densities real crowds slow down
 //! and synchronise, which this stream does not model.
 
-use crate::{Population, invalid};
+use crate::Population;
 use biodyn::HeelStrikeRule;
 use fe_beam::Bridge;
-use pbi_core::{Direction, Placement, SolverError, Walker};
+use pbi_types::{Direction, ModelError, ParameterError, Placement, Walker};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -153,15 +153,9 @@ impl Stream {
     }
 
     /// Checks the stream; `key` prefixes the keys of errors (e.g. `streams[0]`).
-    pub fn validate(&self, key: &str) -> Result<(), SolverError> {
+    pub fn validate(&self, key: &str) -> Result<(), ModelError> {
         let k = |name: &str| format!("{key}.{name}");
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(&k(name), v, "must be a finite number > 0"))
-            }
-        };
+        let positive = |name: &str, v: f64| pbi_param::positive(k(name), v).map(|_| ());
         match self.arrivals {
             Arrivals::Flow { persons_per_s } => positive("arrivals.persons_per_s", persons_per_s)?,
             Arrivals::Density {
@@ -177,18 +171,20 @@ impl Stream {
         }
         positive("duration_s", self.duration_s)?;
         if !(self.start_time_s.is_finite() && self.start_time_s >= 0.0) {
-            return Err(invalid(
-                &k("start_time_s"),
+            return Err(ParameterError::new(
+                k("start_time_s"),
                 self.start_time_s,
                 "must be a finite number ≥ 0",
-            ));
+            )
+            .into());
         }
         if !(0.0..=1.0).contains(&self.forward_share) {
-            return Err(invalid(
-                &k("forward_share"),
+            return Err(ParameterError::new(
+                k("forward_share"),
                 self.forward_share,
                 "a share must lie in [0, 1]",
-            ));
+            )
+            .into());
         }
         self.population.validate(&k("population"))
     }
@@ -199,7 +195,7 @@ impl Stream {
         &self,
         bridge: &Bridge,
         rng: &mut R,
-    ) -> Result<Vec<Walker>, SolverError> {
+    ) -> Result<Vec<Walker>, ModelError> {
         self.validate("stream")?;
         self.draw(bridge, rng)
     }
@@ -209,7 +205,7 @@ impl Stream {
         &self,
         bridge: &Bridge,
         rng: &mut R,
-    ) -> Result<Vec<Walker>, SolverError> {
+    ) -> Result<Vec<Walker>, ModelError> {
         let rate = self.rate_persons_per_s();
         let end = self.start_time_s + self.duration_s;
         let mut walkers = Vec::new();

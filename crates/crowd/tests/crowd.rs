@@ -4,8 +4,9 @@ use baselines::{MovingForce, MovingForceOptions, MovingOscillator};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use crowd::{Arrivals, MonteCarlo, Population, Statistics, Stream, TrafficClass};
 use fe_beam::{Bridge, BridgeSpec, Damping};
+use pbi_core::OutputOptions;
 use pbi_core::{
-    Channel, Direction, Placement, Response, Simulate, Solver, SolverError, SolverOptions, Walker,
+    Channel, Direction, ModelError, Placement, Response, Simulate, Solver, SolverOptions, Walker,
 };
 use rand::SeedableRng;
 
@@ -35,17 +36,29 @@ fn peak(x: &[f64]) -> f64 {
 
 /// The three models on this bridge, response at `x` (midspan when `None`).
 fn models(bridge: &Bridge, x: Option<f64>, tail_s: f64) -> Vec<(&'static str, Box<dyn Simulate>)> {
-    let out = SolverOptions {
+    let out = OutputOptions {
         response_position_m: x,
         free_vibration_s: tail_s,
-        ..SolverOptions::default()
+        ..OutputOptions::default()
     };
     let mf = MovingForceOptions {
         modes: None,
         ..MovingForceOptions::default()
     };
     vec![
-        ("pbi", Box::new(Solver::new(bridge, out.clone()).unwrap())),
+        (
+            "pbi",
+            Box::new(
+                Solver::new(
+                    bridge,
+                    SolverOptions {
+                        output: out.clone(),
+                        ..SolverOptions::default()
+                    },
+                )
+                .unwrap(),
+            ),
+        ),
         (
             "mf",
             Box::new(MovingForce::new(bridge, out.clone(), mf).unwrap()),
@@ -86,7 +99,7 @@ fn n_identical_walkers_in_phase_give_n_times_the_moving_force_response() {
                 modes,
                 ..MovingForceOptions::default()
             };
-            let mut mf = MovingForce::new(&bridge, SolverOptions::default(), options).unwrap();
+            let mut mf = MovingForce::new(&bridge, OutputOptions::default(), options).unwrap();
             let single = mf.simulate(std::slice::from_ref(&one)).unwrap();
             let many = mf.simulate(&group).unwrap();
             let scaled: Vec<f64> = accel(&single).iter().map(|a| n as f64 * a).collect();
@@ -372,10 +385,10 @@ fn monte_carlo_is_the_same_whatever_the_threads_and_its_statistics_hold() {
         Direction::Forward,
         0.0,
     )];
-    let simulate = |w: &[Walker]| -> Result<Response, SolverError> {
+    let simulate = |w: &[Walker]| -> Result<Response, ModelError> {
         MovingForce::new(
             &bridge,
-            SolverOptions::default(),
+            OutputOptions::default(),
             MovingForceOptions::default(),
         )?
         .simulate(w)
@@ -467,8 +480,11 @@ fn a_crowd_is_exact_between_events_eigen_against_matrix_exponential() {
     assert!(walkers.iter().any(|w| w.direction == Direction::Backward));
     let run = |integrator| {
         let options = SolverOptions {
+            output: OutputOptions {
+                free_vibration_s: 1.0,
+                ..OutputOptions::default()
+            },
             integrator,
-            free_vibration_s: 1.0,
             ..SolverOptions::default()
         };
         Solver::new(&bridge, options)

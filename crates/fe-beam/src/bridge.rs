@@ -5,12 +5,13 @@
 #![allow(non_snake_case)]
 
 use crate::damping::Damping;
-use crate::error::{BeamError, invalid, positive};
+use crate::error::BeamError;
 use crate::line::WalkingLine;
 use crate::modal::Modes;
 use crate::model::CondensedBeam;
 use crate::spec::{BeamSpec, Mesh, Support};
 use faer::Mat;
+use pbi_param::{ParameterError, positive};
 use serde::{Deserialize, Serialize};
 
 /// Measured modal data of the bridge.
@@ -377,24 +378,26 @@ pub fn update(
 ) -> Result<UpdateReport, BeamError> {
     let measured = spec.measured.frequencies_hz.clone();
     if measured.is_empty() {
-        return Err(invalid(
+        return Err(ParameterError::new(
             "measured.frequencies_hz",
             "[]",
             "give the measured frequencies to update against",
-        ));
+        )
+        .into());
     }
     for (i, f) in measured.iter().enumerate() {
-        positive(&format!("measured.frequencies_hz[{i}]"), *f)?;
+        positive(format!("measured.frequencies_hz[{i}]"), *f)?;
     }
     if parameters.is_empty() || parameters.len() > measured.len() {
-        return Err(invalid(
+        return Err(ParameterError::new(
             "parameters",
             parameters.len(),
-            &format!(
+            format!(
                 "fit between 1 and {} parameters (the number of measured frequencies)",
                 measured.len()
             ),
-        ));
+        )
+        .into());
     }
     let tuned = spec.build()?;
     let base = BridgeSpec {

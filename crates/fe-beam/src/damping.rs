@@ -7,10 +7,11 @@
 
 #![allow(non_snake_case)]
 
-use crate::error::{BeamError, invalid, non_negative, positive};
+use crate::error::BeamError;
 use crate::modal::Modes;
 use crate::model::CondensedBeam;
 use faer::Mat;
+use pbi_param::{ParameterError, non_negative, positive};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -46,11 +47,12 @@ impl Damping {
                 positive("damping.frequencies_hz[0]", frequencies_hz[0])?;
                 positive("damping.frequencies_hz[1]", frequencies_hz[1])?;
                 if (frequencies_hz[0] - frequencies_hz[1]).abs() <= 1e-9 * frequencies_hz[0] {
-                    return Err(invalid(
+                    return Err(ParameterError::new(
                         "damping.frequencies_hz",
                         format!("{frequencies_hz:?}"),
                         "the two frequencies must differ",
-                    ));
+                    )
+                    .into());
                 }
                 for (i, z) in ratios.iter().enumerate() {
                     ratio(&format!("damping.ratios[{i}]"), *z)?;
@@ -59,7 +61,12 @@ impl Damping {
             }
             Damping::Modal { ratios } => {
                 if ratios.is_empty() {
-                    return Err(invalid("damping.ratios", "[]", "give at least one ratio"));
+                    return Err(ParameterError::new(
+                        "damping.ratios",
+                        "[]",
+                        "give at least one ratio",
+                    )
+                    .into());
                 }
                 for (i, z) in ratios.iter().enumerate() {
                     ratio(&format!("damping.ratios[{i}]"), *z)?;
@@ -138,7 +145,7 @@ impl Damping {
 fn ratio(key: &str, z: f64) -> Result<f64, BeamError> {
     non_negative(key, z)?;
     if z >= 1.0 {
-        return Err(invalid(key, z, "a damping ratio must lie in [0, 1)"));
+        return Err(ParameterError::new(key, z, "a damping ratio must lie in [0, 1)").into());
     }
     Ok(z)
 }

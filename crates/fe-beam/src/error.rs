@@ -1,18 +1,13 @@
 //! Errors of the beam model. Each names the key, the value and what is allowed.
 
+use pbi_param::{KeyPath, ParameterError};
+
 /// What went wrong while building or analysing a beam.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum BeamError {
-    /// A parameter is outside its allowed range.
-    #[error("`{key}` = {value}: {allowed}")]
-    InvalidParameter {
-        /// The key of the parameter, as in the bridge file.
-        key: String,
-        /// The offending value, as text.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A parameter is outside its allowed range (its key as in the bridge file).
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
     /// The supports do not prevent rigid-body motion.
     #[error(
         "the beam is a mechanism: its supports ({supports}) do not restrain both rigid-body \
@@ -46,28 +41,12 @@ pub enum BeamError {
     Numerical(String),
 }
 
-pub(crate) fn invalid(key: &str, value: impl ToString, allowed: &str) -> BeamError {
-    BeamError::InvalidParameter {
-        key: key.to_string(),
-        value: value.to_string(),
-        allowed: allowed.to_string(),
-    }
-}
-
-/// `Ok` when `value` is finite and strictly positive.
-pub(crate) fn positive(key: &str, value: f64) -> Result<f64, BeamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(invalid(key, value, "must be a finite number > 0"))
-    }
-}
-
-/// `Ok` when `value` is finite and not negative.
-pub(crate) fn non_negative(key: &str, value: f64) -> Result<f64, BeamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(invalid(key, value, "must be a finite number ≥ 0"))
+impl BeamError {
+    /// The same error with `prefix` in front of its key, when it is a parameter error.
+    pub fn within(self, prefix: impl Into<KeyPath>) -> BeamError {
+        match self {
+            BeamError::Parameter(e) => BeamError::Parameter(e.within(prefix)),
+            other => other,
+        }
     }
 }

@@ -22,6 +22,7 @@ use crate::line::{Interpolation, Stations, WalkingLine};
 use crate::modal::Modes;
 use crate::model::{DofKind, FullModel};
 use faer::{Mat, Side};
+use pbi_param::ParameterError;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -195,18 +196,19 @@ fn stations(
 fn check_response(response: Option<f64>, length: f64) -> Result<f64, BeamError> {
     let x = response.unwrap_or(0.5 * length);
     if !(x.is_finite() && (0.0..=length).contains(&x)) {
-        return Err(crate::error::invalid(
+        return Err(ParameterError::new(
             "response_position_m",
             x,
-            &format!("must lie on the walking line, [0, {length}] m"),
-        ));
+            format!("must lie on the walking line, [0, {length}] m"),
+        )
+        .into());
     }
     Ok(x)
 }
 
 fn check_cut_off(max: Option<f64>) -> Result<(), BeamError> {
     if let Some(f) = max {
-        crate::error::positive("max_frequency_hz", f)?;
+        pbi_param::positive("max_frequency_hz", f)?;
     }
     Ok(())
 }
@@ -237,46 +239,50 @@ impl ModalBridgeSpec {
             ));
         }
         for (j, f) in m.frequencies_hz.iter().enumerate() {
-            crate::error::positive(&format!("modal.frequencies_hz[{j}]"), *f)?;
+            pbi_param::positive(format!("modal.frequencies_hz[{j}]"), *f)?;
             if j > 0 && *f < m.frequencies_hz[j - 1] {
-                return Err(crate::error::invalid(
-                    &format!("modal.frequencies_hz[{j}]"),
+                return Err(ParameterError::new(
+                    format!("modal.frequencies_hz[{j}]"),
                     f,
-                    &format!(
+                    format!(
                         "frequencies must be ascending (the one before is {} Hz): order the \
                          mode columns by frequency",
                         m.frequencies_hz[j - 1]
                     ),
-                ));
+                )
+                .into());
             }
         }
         if !(m.damping_ratios.len() == 1 || m.damping_ratios.len() == modes) {
-            return Err(crate::error::invalid(
+            return Err(ParameterError::new(
                 "modal.damping_ratios",
                 format!("{} values", m.damping_ratios.len()),
-                &format!("give one ratio per mode ({modes}) or one for all"),
-            ));
+                format!("give one ratio per mode ({modes}) or one for all"),
+            )
+            .into());
         }
         for (j, z) in m.damping_ratios.iter().enumerate() {
             if !(z.is_finite() && (0.0..1.0).contains(z)) {
-                return Err(crate::error::invalid(
-                    &format!("modal.damping_ratios[{j}]"),
+                return Err(ParameterError::new(
+                    format!("modal.damping_ratios[{j}]"),
                     z,
                     "must lie in [0, 1)",
-                ));
+                )
+                .into());
             }
         }
         let masses = match &m.modal_masses_kg {
             Some(v) => {
                 if v.len() != modes {
-                    return Err(crate::error::invalid(
+                    return Err(ParameterError::new(
                         "modal.modal_masses_kg",
                         format!("{} values", v.len()),
-                        &format!("give one modal mass per mode column ({modes})"),
-                    ));
+                        format!("give one modal mass per mode column ({modes})"),
+                    )
+                    .into());
                 }
                 for (j, mass) in v.iter().enumerate() {
-                    crate::error::positive(&format!("modal.modal_masses_kg[{j}]"), *mass)?;
+                    pbi_param::positive(format!("modal.modal_masses_kg[{j}]"), *mass)?;
                 }
                 v.clone()
             }
@@ -287,11 +293,12 @@ impl ModalBridgeSpec {
             Some(c) => {
                 for (i, &col) in c.iter().enumerate() {
                     if !(1..=modes).contains(&col) || c[..i].contains(&col) {
-                        return Err(crate::error::invalid(
-                            &format!("modal.columns[{i}]"),
+                        return Err(ParameterError::new(
+                            format!("modal.columns[{i}]"),
                             col,
-                            &format!("name each mode column once, from 1 to {modes}"),
-                        ));
+                            format!("name each mode column once, from 1 to {modes}"),
+                        )
+                        .into());
                     }
                 }
                 let mut c: Vec<usize> = c.iter().map(|col| col - 1).collect();
@@ -308,11 +315,12 @@ impl ModalBridgeSpec {
             })
             .collect();
         if columns.is_empty() {
-            return Err(crate::error::invalid(
+            return Err(ParameterError::new(
                 "modal.max_frequency_hz",
                 m.max_frequency_hz.unwrap_or(0.0),
-                &format!("keeps no mode: the lowest is {} Hz", m.frequencies_hz[0]),
-            ));
+                format!("keeps no mode: the lowest is {} Hz", m.frequencies_hz[0]),
+            )
+            .into());
         }
         let kept = columns.len();
         let lines: Vec<usize> = rows.iter().map(|r| r.0).collect();
@@ -618,11 +626,12 @@ impl MatrixBridgeSpec {
                     ));
                 }
                 if self.damping.is_some() {
-                    return Err(crate::error::invalid(
+                    return Err(ParameterError::new(
                         "damping",
                         "[damping] and matrices.damping",
                         "give a damping matrix or a [damping] table, not both",
-                    ));
+                    )
+                    .into());
                 }
                 Some(C)
             }
@@ -687,11 +696,12 @@ impl MatrixBridgeSpec {
             .take_while(|f| m.max_frequency_hz.is_none_or(|max| **f <= max))
             .count();
         if kept == 0 {
-            return Err(crate::error::invalid(
+            return Err(ParameterError::new(
                 "matrices.max_frequency_hz",
                 m.max_frequency_hz.unwrap_or(0.0),
-                &format!("keeps no mode: the lowest is {} Hz", freqs[0]),
-            ));
+                format!("keeps no mode: the lowest is {} Hz", freqs[0]),
+            )
+            .into());
         }
         let full = Modes::solve(&K, &M)?.frequencies_hz();
         let nm = masters.len();

@@ -52,4 +52,5 @@ pub use external::{MatrixBridgeSpec, ModalBridgeSpec};
 pub use line::{Interpolation, Stations, WalkingLine};
 pub use modal::{ModeShapeField, Modes, Normalisation};
 pub use model::{CondensedBeam, FullModel};
+pub use pbi_param::{KeyPath, ParameterError};
 pub use spec::{BeamSpec, MassMatrix, Mesh, PointMass, Segment, Support};

@@ -7,9 +7,10 @@
 //! values: its curvatures at the stations are `m = G y` with `G` fixed by the positions, so
 //! that `r(x)` and the mode shapes between stations are O(1) combinations of station data.
 
-use crate::error::{BeamError, invalid};
+use crate::error::BeamError;
 use crate::model::CondensedBeam;
 use faer::Mat;
+use pbi_param::ParameterError;
 use serde::{Deserialize, Serialize};
 
 /// How ordinates are interpolated between stations.
@@ -130,34 +131,38 @@ impl Stations {
     ) -> Result<Stations, BeamError> {
         let n = positions_m.len();
         if n < 2 {
-            return Err(invalid(
-                &format!("{what}: stations"),
+            return Err(ParameterError::new(
+                format!("{what}: stations"),
                 n,
                 "give at least two stations along the walking line",
-            ));
+            )
+            .into());
         }
         if let Some((s, problem)) = position_problem(&positions_m) {
-            return Err(invalid(
-                &format!("{what}: station {} position_m", s + 1),
+            return Err(ParameterError::new(
+                format!("{what}: station {} position_m", s + 1),
                 positions_m[s],
                 &problem,
-            ));
+            )
+            .into());
         }
         if ordinates.nrows() != n {
-            return Err(invalid(
-                &format!("{what}: ordinates"),
+            return Err(ParameterError::new(
+                format!("{what}: ordinates"),
                 format!("{} rows", ordinates.nrows()),
-                &format!("give one row per station ({n})"),
-            ));
+                format!("give one row per station ({n})"),
+            )
+            .into());
         }
         for s in 0..n {
             for d in 0..ordinates.ncols() {
                 if !ordinates[(s, d)].is_finite() {
-                    return Err(invalid(
-                        &format!("{what}: station {}, column {}", s + 1, d + 1),
+                    return Err(ParameterError::new(
+                        format!("{what}: station {}, column {}", s + 1, d + 1),
                         ordinates[(s, d)],
                         "must be a finite number",
-                    ));
+                    )
+                    .into());
                 }
             }
         }

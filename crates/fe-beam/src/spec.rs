@@ -4,7 +4,8 @@
 //! `overhang_left_m + Σ spans_m + overhang_right_m`. Supports stand at the ends of the spans,
 //! left to right.
 
-use crate::error::{BeamError, invalid, non_negative, positive};
+use crate::error::BeamError;
+use pbi_param::{ParameterError, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 /// How one support restrains the beam.
@@ -218,37 +219,40 @@ impl BeamSpec {
     /// Checks every value and meshes the beam.
     pub fn build(&self) -> Result<Beam, BeamError> {
         if self.spans_m.is_empty() {
-            return Err(invalid("spans_m", "[]", "give at least one span length"));
+            return Err(
+                ParameterError::new("spans_m", "[]", "give at least one span length").into(),
+            );
         }
         for (i, &s) in self.spans_m.iter().enumerate() {
-            positive(&format!("spans_m[{i}]"), s)?;
+            positive(format!("spans_m[{i}]"), s)?;
         }
         non_negative("overhang_left_m", self.overhang_left_m)?;
         non_negative("overhang_right_m", self.overhang_right_m)?;
         positive("flexural_rigidity_n_m2", self.flexural_rigidity_n_m2)?;
         positive("mass_per_length_kg_per_m", self.mass_per_length_kg_per_m)?;
         if self.supports.len() != self.spans_m.len() + 1 {
-            return Err(invalid(
+            return Err(ParameterError::new(
                 "supports",
                 format!("{} supports", self.supports.len()),
-                &format!(
+                format!(
                     "give one support per span end: {} for {} span(s)",
                     self.spans_m.len() + 1,
                     self.spans_m.len()
                 ),
-            ));
+            )
+            .into());
         }
         for (i, s) in self.supports.iter().enumerate() {
             let key = format!("supports[{i}]");
             match *s {
                 Support::VerticalSpring { stiffness_n_per_m } => {
-                    positive(&format!("{key}.stiffness_n_per_m"), stiffness_n_per_m)?;
+                    positive(format!("{key}.stiffness_n_per_m"), stiffness_n_per_m)?;
                 }
                 Support::RotationalSpring {
                     stiffness_n_m_per_rad,
                 } => {
                     positive(
-                        &format!("{key}.stiffness_n_m_per_rad"),
+                        format!("{key}.stiffness_n_m_per_rad"),
                         stiffness_n_m_per_rad,
                     )?;
                 }
@@ -257,11 +261,11 @@ impl BeamSpec {
                     rotational_stiffness_n_m_per_rad,
                 } => {
                     non_negative(
-                        &format!("{key}.vertical_stiffness_n_per_m"),
+                        format!("{key}.vertical_stiffness_n_per_m"),
                         vertical_stiffness_n_per_m,
                     )?;
                     non_negative(
-                        &format!("{key}.rotational_stiffness_n_m_per_rad"),
+                        format!("{key}.rotational_stiffness_n_m_per_rad"),
                         rotational_stiffness_n_m_per_rad,
                     )?;
                 }
@@ -271,34 +275,36 @@ impl BeamSpec {
         let length = self.deck_length_m();
         for (i, seg) in self.segments.iter().enumerate() {
             let key = format!("segments[{i}]");
-            non_negative(&format!("{key}.from_m"), seg.from_m)?;
+            non_negative(format!("{key}.from_m"), seg.from_m)?;
             if !(seg.to_m.is_finite()
                 && seg.to_m > seg.from_m
                 && seg.to_m <= length * (1.0 + 1e-12))
             {
-                return Err(invalid(
-                    &format!("{key}.to_m"),
+                return Err(ParameterError::new(
+                    format!("{key}.to_m"),
                     seg.to_m,
-                    &format!("must lie in ({}, {length}] m", seg.from_m),
-                ));
+                    format!("must lie in ({}, {length}] m", seg.from_m),
+                )
+                .into());
             }
             if let Some(ei) = seg.flexural_rigidity_n_m2 {
-                positive(&format!("{key}.flexural_rigidity_n_m2"), ei)?;
+                positive(format!("{key}.flexural_rigidity_n_m2"), ei)?;
             }
             if let Some(m) = seg.mass_per_length_kg_per_m {
-                positive(&format!("{key}.mass_per_length_kg_per_m"), m)?;
+                positive(format!("{key}.mass_per_length_kg_per_m"), m)?;
             }
         }
         for (i, pm) in self.point_masses.iter().enumerate() {
             let key = format!("point_masses[{i}]");
             if !(pm.position_m.is_finite() && (0.0..=length).contains(&pm.position_m)) {
-                return Err(invalid(
-                    &format!("{key}.position_m"),
+                return Err(ParameterError::new(
+                    format!("{key}.position_m"),
                     pm.position_m,
-                    &format!("must lie on the deck, [0, {length}] m"),
-                ));
+                    format!("must lie on the deck, [0, {length}] m"),
+                )
+                .into());
             }
-            positive(&format!("{key}.mass_kg"), pm.mass_kg)?;
+            positive(format!("{key}.mass_kg"), pm.mass_kg)?;
         }
         self.check_restraint()?;
 
@@ -328,11 +334,12 @@ impl BeamSpec {
                     positive("mesh.node_spacing_m", dx)?;
                     let shortest_span = self.spans_m.iter().copied().fold(f64::INFINITY, f64::min);
                     if dx > shortest_span {
-                        return Err(invalid(
+                        return Err(ParameterError::new(
                             "mesh.node_spacing_m",
                             dx,
-                            &format!("must not exceed the shortest span, {shortest_span} m"),
-                        ));
+                            format!("must not exceed the shortest span, {shortest_span} m"),
+                        )
+                        .into());
                     }
                     for c in cuts.windows(2) {
                         let n = ((c[1] - c[0]) / dx).round().max(1.0) as usize;
@@ -341,7 +348,12 @@ impl BeamSpec {
                 }
                 Mesh::ElementsPerSpan(n) => {
                     if n == 0 {
-                        return Err(invalid("mesh.elements_per_span", 0, "must be at least 1"));
+                        return Err(ParameterError::new(
+                            "mesh.elements_per_span",
+                            0,
+                            "must be at least 1",
+                        )
+                        .into());
                     }
                     for c in cuts.windows(2) {
                         let share = ((c[1] - c[0]) / span_len * n as f64).round().max(1.0);

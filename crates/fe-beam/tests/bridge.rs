@@ -1,7 +1,8 @@
 //! The paper's bridge, its fixture, updating and bad input.
 
 use fe_beam::{
-    BeamError, BridgeSpec, Damping, Mesh, Modes, Normalisation, Support, UpdateParameter, update,
+    BeamError, BridgeSpec, Damping, KeyPath, Mesh, Modes, Normalisation, Support, UpdateParameter,
+    update,
 };
 
 const FIXTURE: &str = include_str!("../../../fixtures/bridges/paper-beam.toml");
@@ -163,8 +164,8 @@ fn bad_beams_are_rejected_with_the_key_and_the_allowed_range() {
         let mut spec = BridgeSpec::paper_beam();
         mutate(&mut spec);
         match spec.build() {
-            Err(BeamError::InvalidParameter { key: k, .. }) => assert_eq!(k, key),
-            other => panic!("{key}: expected an InvalidParameter error, got {other:?}"),
+            Err(BeamError::Parameter(e)) => assert_eq!(e.key, KeyPath::from(key)),
+            other => panic!("{key}: expected a parameter error, got {other:?}"),
         }
     }
 }

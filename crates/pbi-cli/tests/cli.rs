@@ -667,7 +667,7 @@ fn sweep_repetitions_shards_and_merge() {
 #[test]
 fn sweep_file_and_its_errors() {
     let campaign =
-        pbi_cli::sweep::SweepFile::load(&workspace().join("docs/campaign.toml")).unwrap();
+        pbi_study::sweep::SweepFile::load(&workspace().join("docs/campaign.toml")).unwrap();
     assert_eq!(campaign.repetitions, Some(20));
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("campaign.toml");

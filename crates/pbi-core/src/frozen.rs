@@ -1,9 +1,9 @@
 //! Frozen-time coupled modes: the eigenvalues of the coupled system with one walker standing
 //! at each position, giving the coupled frequencies and damping ratios along the span.
 
-use crate::error::SolverError;
 use crate::solve::Solver;
-use crate::walk::Walker;
+use pbi_types::ModelError;
+use pbi_types::Walker;
 use serde::Serialize;
 
 /// One coupled mode.
@@ -31,7 +31,7 @@ pub fn frozen_modes(
     solver: &Solver,
     walker: &Walker,
     positions_m: &[f64],
-) -> Result<Vec<FrozenModes>, SolverError> {
+) -> Result<Vec<FrozenModes>, ModelError> {
     let walkers = std::slice::from_ref(walker);
     positions_m
         .iter()

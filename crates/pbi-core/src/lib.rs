@@ -11,13 +11,16 @@
 //! * [`exact`]: exact propagation (eigen-decomposition, or the matrix exponential);
 //! * [`stepping`]: Newmark-β and RK4;
 //! * [`solve`]: the event-driven procedure and its options and results;
-//! * [`frozen`]: coupled modes with the walker standing still along the span;
-//! * [`walk`]: walkers and footfalls.
+//! * [`frozen`]: coupled modes with the walker standing still along the span.
+//!
+//! Walkers, the response and its channels, the output options and the [`Simulate`] trait are
+//! the vocabulary this solver shares with the baselines (crate `pbi-types`), re-exported here
+//! with the bridge and pedestrian types the API takes.
 //!
 //! ```
-//! use biodyn::{Gait, HeelStrikeRule, Pedestrian};
-//! use pbi_core::{Placement, Solver, SolverOptions, Walker, Channel};
-//! let bridge = fe_beam::BridgeSpec::paper_beam().build()?;
+//! use pbi_core::{BridgeSpec, Channel, Gait, HeelStrikeRule, Pedestrian, Placement, Solver,
+//!     SolverOptions, Walker};
+//! let bridge = BridgeSpec::paper_beam().build()?;
 //! let gait = Gait { pace_frequency_hz: 1.9, step_length_m: 0.7 };
 //! let walker = Walker::crossing(&bridge, Pedestrian::SA, gait, &Placement::Nodes, 0.0,
 //!     HeelStrikeRule::Set)?;
@@ -25,22 +28,31 @@
 //! assert_eq!(response.samples, 21_019);
 //! let peak = response.channel(Channel::ResponseAccel).unwrap().iter().fold(0.0f64, |m, a| m.max(a.abs()));
 //! assert!(peak > 0.1 && peak < 2.0);
-//! # Ok::<(), pbi_core::SolverError>(())
+//! # Ok::<(), pbi_core::ModelError>(())
 //! ```
 
-pub mod error;
 pub mod exact;
 pub mod frozen;
 pub mod reference;
 pub mod secular;
-pub mod simulate;
 pub mod solve;
 pub mod stepping;
 pub mod system;
-pub mod walk;
 
-pub use error::SolverError;
-pub use simulate::Simulate;
-pub use solve::{EventRecord, Integrator, Response, SolveStats, Solver, SolverOptions, Track};
-pub use system::{BridgeOperators, Channel, CoupledSystem};
-pub use walk::{Direction, Footfall, Placement, Variability, Walker};
+pub use biodyn::{Gait, HeelStrikeRule, Pedestrian};
+pub use fe_beam::{Bridge, BridgeSpec};
+pub use pbi_types::{
+    BridgeOperators, Channel, Direction, EventRecord, Footfall, ModelError, OutputOptions,
+    ParameterError, Placement, Response, Simulate, SolveStats, Track, Walker,
+};
+pub use solve::{Integrator, Solver, SolverOptions};
+pub use system::CoupledSystem;
+
+impl Simulate for Solver {
+    fn model(&self) -> &'static str {
+        "pbi"
+    }
+    fn simulate(&mut self, walkers: &[Walker]) -> Result<Response, ModelError> {
+        self.run(walkers)
+    }
+}

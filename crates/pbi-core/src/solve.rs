@@ -1,14 +1,18 @@
 //! The paper's solution procedure (Fig. 5): step by step, each step with the contact fixed at
 //! the footfall, the state at the end of one step the initial condition of the next.
 
-use crate::error::{SolverError, invalid, positive};
 use crate::exact::{Dense, Modal, ModalChannel};
 use crate::secular::{self, WalkerCoupling};
 use crate::stepping::{Newmark, Rk4, rk4_stability_limit};
-use crate::system::{BridgeOperators, Channel, Contact, CoupledSystem};
-use crate::walk::Walker;
+use crate::system::{Contact, CoupledSystem};
 use fe_beam::Bridge;
 use nalgebra::{Complex, DVector};
+use pbi_param::positive;
+use pbi_types::{BridgeOperators, Channel};
+use pbi_types::{
+    EventRecord, ModelError, OutputOptions, ParameterError, Response, SolveStats, Track, Walker,
+    record_buffers, require_walkers, samples_before,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -51,196 +55,21 @@ fn half() -> f64 {
     0.5
 }
 
-/// What the simulation computes and outputs.
-#[derive(Debug, Clone, PartialEq)]
+/// What the PBI solver computes and outputs.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SolverOptions {
+    /// What every model records and how: sample rate, free vibration, response point,
+    /// channels, the walkers' weight.
+    pub output: OutputOptions,
     /// Integrator (default exact).
     pub integrator: Integrator,
-    /// Output sample rate [Hz] (default 1024, as in the experiment).
-    pub sample_rate_hz: f64,
-    /// Free vibration after the last walker leaves [s] (default 10).
-    pub free_vibration_s: f64,
-    /// Response point [m] (default: midspan of the first span).
-    pub response_position_m: Option<f64>,
-    /// Include the walkers' weight m_p g (default false, as in the paper).
-    pub include_weight: bool,
-    /// Gravitational acceleration g [m/s²] (default 9.80665).
-    pub gravity_m_s2: f64,
     /// Keep the absolute body displacement (and velocity, before the heel-strike rule) continuous
     /// when the contact moves: `w ← w + (r_old − r_new)·y` (default false: `w` carried over).
     pub continuous_body_motion: bool,
-    /// Channels to output (default: response acceleration, and contact force and body
-    /// acceleration of every walker).
-    pub channels: Option<Vec<Channel>>,
     /// Keep the state before and after every event (default false).
     pub record_events: bool,
     /// Number of bridge modes kept (default: all, which is exact).
     pub modes: Option<usize>,
-}
-
-impl Default for SolverOptions {
-    fn default() -> Self {
-        SolverOptions {
-            integrator: Integrator::Exact,
-            sample_rate_hz: 1024.0,
-            free_vibration_s: 10.0,
-            response_position_m: None,
-            include_weight: false,
-            gravity_m_s2: 9.80665,
-            continuous_body_motion: false,
-            channels: None,
-            record_events: false,
-            modes: None,
-        }
-    }
-}
-
-impl SolverOptions {
-    /// Checks what every model reads: the sample rate, the free vibration and gravity (keys
-    /// as in a scenario file).
-    pub fn check_output(&self) -> Result<(), SolverError> {
-        positive("output.sample_rate_hz", self.sample_rate_hz)?;
-        if !(self.free_vibration_s.is_finite() && self.free_vibration_s >= 0.0) {
-            return Err(invalid(
-                "output.free_vibration_s",
-                self.free_vibration_s,
-                "must be a finite number ≥ 0",
-            ));
-        }
-        positive("gravity_m_s2", self.gravity_m_s2)?;
-        Ok(())
-    }
-}
-
-/// The state just before and just after an event.
-#[derive(Debug, Clone, PartialEq)]
-pub struct EventRecord {
-    /// Event time [s].
-    pub time_s: f64,
-    /// State before, in the layout of `contacts_before`.
-    pub before: Vec<f64>,
-    /// State after, in the layout of `contacts_after`.
-    pub after: Vec<f64>,
-    /// `(walker, position [m])` on the deck before.
-    pub contacts_before: Vec<(usize, f64)>,
-    /// `(walker, position [m])` on the deck after.
-    pub contacts_after: Vec<(usize, f64)>,
-}
-
-/// Counters of a run.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct SolveStats {
-    /// Distinct contact configurations built.
-    pub configurations: usize,
-    /// Configurations decomposed by the secular equation ([`crate::secular`]); the others
-    /// by the general eigen-solver.
-    pub secular_decompositions: usize,
-    /// Configurations propagated densely because their eigenvectors were ill-conditioned.
-    pub dense_fallbacks: usize,
-    /// Largest eigen-decomposition residual.
-    pub eigen_residual: f64,
-    /// Events (heel strikes and exits, grouped by time).
-    pub events: usize,
-}
-
-/// The response of a simulation on the uniform grid `tᵢ = i / sample_rate_hz`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Response {
-    /// Sample rate [Hz].
-    pub sample_rate_hz: f64,
-    /// Number of samples.
-    pub samples: usize,
-    /// The channels, in the order of `data`.
-    pub channels: Vec<Channel>,
-    /// One vector of samples per channel; a walker's channels are NaN while it is off the deck
-    /// (its contact force 0).
-    pub data: Vec<Vec<f64>>,
-    /// Per walker: its contact position at the samples it is on the deck.
-    pub contact_tracks: Vec<Track>,
-    /// Per walker: (entry, exit) times [s].
-    pub on_deck_s: Vec<(f64, f64)>,
-    /// Response point [m].
-    pub response_position_m: f64,
-    /// States around events, when asked for.
-    pub events: Vec<EventRecord>,
-    /// Counters.
-    pub stats: SolveStats,
-}
-
-/// A walker's contact position [m] over the samples it is on the deck (stored only there, so a
-/// long stream's response does not hold every walker at every sample).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Track {
-    /// Index of the first sample on the deck.
-    pub first_sample: usize,
-    /// Position [m] at samples `first_sample..first_sample + len` (NaN at a sample between
-    /// two stays on the deck).
-    pub position_m: Vec<f64>,
-}
-
-impl Track {
-    /// The position at sample `s`; `None` off the deck.
-    pub fn at(&self, s: usize) -> Option<f64> {
-        s.checked_sub(self.first_sample)
-            .and_then(|i| self.position_m.get(i))
-            .copied()
-            .filter(|x| !x.is_nan())
-    }
-
-    /// The samples the track spans.
-    pub fn samples(&self) -> std::ops::Range<usize> {
-        self.first_sample..self.first_sample + self.position_m.len()
-    }
-
-    /// Sets the position at sample `s` (at or after the samples set so far).
-    pub fn set(&mut self, s: usize, x: f64) {
-        self.fill(s..s + 1, x);
-    }
-
-    /// Sets the position at the samples `range` (at or after the samples set so far).
-    pub fn fill(&mut self, range: std::ops::Range<usize>, x: f64) {
-        if range.is_empty() {
-            return;
-        }
-        if self.position_m.is_empty() {
-            self.first_sample = range.start;
-        }
-        let (a, b) = (
-            range.start - self.first_sample,
-            range.end - self.first_sample,
-        );
-        if self.position_m.len() < b {
-            self.position_m.resize(b, f64::NAN);
-        }
-        self.position_m[a..b].fill(x);
-    }
-}
-
-impl Response {
-    /// Time of sample `i` [s].
-    pub fn time_s(&self, i: usize) -> f64 {
-        i as f64 / self.sample_rate_hz
-    }
-    /// Samples of a channel, if it was computed.
-    pub fn channel(&self, channel: Channel) -> Option<&[f64]> {
-        self.channels
-            .iter()
-            .position(|c| *c == channel)
-            .map(|i| self.data[i].as_slice())
-    }
-    /// The first entry and the last exit of any walker [s].
-    pub fn on_deck_span_s(&self) -> (f64, f64) {
-        self.on_deck_s
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(e, x), (a, b)| {
-                (e.min(*a), x.max(*b))
-            })
-    }
-
-    /// Duration [s] (time of the last sample).
-    pub fn duration_s(&self) -> f64 {
-        self.time_s(self.samples.saturating_sub(1))
-    }
 }
 
 enum Engine {
@@ -382,8 +211,8 @@ pub struct Solver {
 
 impl Solver {
     /// Prepares a solver; checks the options.
-    pub fn new(bridge: &Bridge, options: SolverOptions) -> Result<Solver, SolverError> {
-        options.check_output()?;
+    pub fn new(bridge: &Bridge, options: SolverOptions) -> Result<Solver, ModelError> {
+        options.output.check()?;
         match options.integrator {
             Integrator::Newmark {
                 beta,
@@ -392,14 +221,15 @@ impl Solver {
             } => {
                 positive("solver.time_step_s", time_step_s)?;
                 if !(gamma >= 0.5 && beta >= 0.25 * (0.5 + gamma).powi(2) - 1e-15 && beta <= 0.5) {
-                    return Err(invalid(
+                    return Err(ParameterError::new(
                         "solver.beta",
                         beta,
                         format!(
                             "with γ = {gamma}, unconditional stability needs γ ≥ 1/2 and \
                              (γ + 1/2)²/4 ≤ β ≤ 1/2"
                         ),
-                    ));
+                    )
+                    .into());
                 }
             }
             Integrator::Rk4 { time_step_s } => {
@@ -407,12 +237,15 @@ impl Solver {
             }
             _ => {}
         }
-        let response_position_m = options.response_position_m.unwrap_or(bridge.midspan_m());
+        let response_position_m = options
+            .output
+            .response_position_m
+            .unwrap_or(bridge.midspan_m());
         let ops = BridgeOperators::new(bridge, options.modes)?;
         let response_row =
             DVector::from_vec(bridge.line.interpolation_row(response_position_m).map_err(
                 |_| {
-                    invalid(
+                    ParameterError::new(
                         "output.response_position_m",
                         response_position_m,
                         format!(
@@ -452,7 +285,7 @@ impl Solver {
         &self,
         walkers: &[Walker],
         contacts: &[(usize, f64)],
-    ) -> Result<CoupledSystem, SolverError> {
+    ) -> Result<CoupledSystem, ModelError> {
         let contacts = contacts
             .iter()
             .map(|&(walker, position_m)| {
@@ -464,20 +297,21 @@ impl Solver {
                     row,
                 })
             })
-            .collect::<Result<Vec<_>, SolverError>>()?;
+            .collect::<Result<Vec<_>, ModelError>>()?;
         Ok(CoupledSystem::new(
             &self.ops,
             walkers,
             contacts,
             self.response_psi.clone(),
             self.options
+                .output
                 .include_weight
-                .then_some(self.options.gravity_m_s2),
+                .then_some(self.options.output.gravity_m_s2),
         ))
     }
 
     fn step_s(&self) -> f64 {
-        1.0 / self.options.sample_rate_hz
+        1.0 / self.options.output.sample_rate_hz
     }
 
     /// The configuration of these contacts, from the cache or built with the projections of
@@ -487,7 +321,7 @@ impl Solver {
         walkers: &[Walker],
         contacts: &[(usize, f64)],
         channels: &[Channel],
-    ) -> Result<Arc<Configuration>, SolverError> {
+    ) -> Result<Arc<Configuration>, ModelError> {
         let key = configuration_key(walkers, contacts);
         if let Some(c) = self.cache.get_mut(&key) {
             c.last_run = self.runs;
@@ -511,7 +345,7 @@ impl Solver {
         walkers: &[Walker],
         sets: &[Vec<(usize, f64)>],
         channels: &[Channel],
-    ) -> Result<(), SolverError> {
+    ) -> Result<(), ModelError> {
         let mut missing: Vec<(Key, &[(usize, f64)])> = Vec::new();
         for set in sets {
             let key = configuration_key(walkers, set);
@@ -524,7 +358,7 @@ impl Solver {
             return Ok(());
         }
         let this = &*self;
-        let built: Vec<Result<Built, SolverError>> = missing
+        let built: Vec<Result<Built, ModelError>> = missing
             .par_iter()
             .map(|(_, set)| this.build(walkers, set, channels))
             .collect();
@@ -597,7 +431,7 @@ impl Solver {
         walkers: &[Walker],
         contacts: &[(usize, f64)],
         channels: &[Channel],
-    ) -> Result<Built, SolverError> {
+    ) -> Result<Built, ModelError> {
         let system = self.system(walkers, contacts)?;
         let equilibrium = system.equilibrium()?;
         let dt = self.step_s();
@@ -641,7 +475,7 @@ impl Solver {
                 let limit = rk4_stability_limit(&eig);
                 if h > limit {
                     let fastest = eig.iter().fold(0.0f64, |m, l| m.max(l.norm()));
-                    return Err(SolverError::UnstableTimeStep {
+                    return Err(ModelError::UnstableTimeStep {
                         time_step_s: h,
                         limit_s: limit,
                         fastest_hz: fastest / (2.0 * std::f64::consts::PI),
@@ -684,23 +518,24 @@ impl Solver {
     }
 
     /// Simulates the walkers crossing the bridge, then the free vibration.
-    pub fn run(&mut self, walkers: &[Walker]) -> Result<Response, SolverError> {
-        crate::error::require_walkers(walkers)?;
+    pub fn run(&mut self, walkers: &[Walker]) -> Result<Response, ModelError> {
+        require_walkers(walkers)?;
         self.runs += 1;
         let previous = self.runs - 1;
         self.drop_cached(|c| c.last_run >= previous);
         self.ahead.clear();
-        let fs = self.options.sample_rate_hz;
+        let fs = self.options.output.sample_rate_hz;
         let length = self.bridge.line.deck_length_m();
         for (i, w) in walkers.iter().enumerate() {
             w.validate(i)?;
             for (k, f) in w.footfalls.iter().enumerate() {
                 if !(f.position_m.is_finite() && (0.0..=length).contains(&f.position_m)) {
-                    return Err(invalid(
-                        &format!("walkers[{i}].footfalls[{k}].position_m"),
+                    return Err(ParameterError::new(
+                        format!("walkers[{i}].footfalls[{k}].position_m"),
                         f.position_m,
                         format!("must lie on the deck, [0, {length}] m"),
-                    ));
+                    )
+                    .into());
                 }
             }
             let shortest = w
@@ -710,26 +545,20 @@ impl Solver {
                 .chain([w.exit_time_s - w.footfalls.last().expect("validated").time_s])
                 .fold(f64::INFINITY, f64::min);
             if shortest < 1.0 / fs {
-                return Err(invalid(
+                return Err(ParameterError::new(
                     "walk.pace_frequency_hz",
                     1.0 / shortest,
                     format!(
                         "a step ({shortest:e} s) is shorter than one output sample (1/{fs} s): \
                          the pace frequency must be below the sample rate {fs} Hz"
                     ),
-                ));
+                )
+                .into());
             }
         }
-        let channels: Vec<Channel> = self.options.channels.clone().unwrap_or_else(|| {
-            let mut c = vec![Channel::ResponseAccel];
-            for w in 0..walkers.len() {
-                c.push(Channel::ContactForce(w));
-                c.push(Channel::BodyAccel(w));
-            }
-            c
-        });
+        let channels = self.options.output.channels(walkers.len(), true);
         let end = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max)
-            + self.options.free_vibration_s;
+            + self.options.output.free_vibration_s;
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
         let mut tracks: Vec<Track> = walkers
@@ -887,10 +716,10 @@ impl Solver {
             let (mut w, mut v) = match from.system.walker_offset(contact.walker) {
                 Some(j) => (x[j], x[j + 1]),
                 None => {
-                    let w0 = if self.options.include_weight {
+                    let w0 = if self.options.output.include_weight {
                         walker
                             .pedestrian
-                            .static_displacement_m(self.options.gravity_m_s2)
+                            .static_displacement_m(self.options.output.gravity_m_s2)
                     } else {
                         0.0
                     };
@@ -932,8 +761,8 @@ impl Solver {
         range: std::ops::Range<usize>,
         data: &mut [Vec<f64>],
         buffers: &mut Buffers,
-    ) -> Result<(), SolverError> {
-        let fs = self.options.sample_rate_hz;
+    ) -> Result<(), ModelError> {
+        let fs = self.options.output.sample_rate_hz;
         // A cached configuration built for other channels projects the missing ones here.
         let missing: Vec<Option<Projection>> = channels
             .iter()
@@ -1000,7 +829,7 @@ fn advance(
     xt: &mut DVector<f64>,
     tau: f64,
     eq: &DVector<f64>,
-) -> Result<(), SolverError> {
+) -> Result<(), ModelError> {
     match engine {
         Engine::Dense(d) => d.advance(xt, tau),
         Engine::Newmark(nm) => {
@@ -1023,93 +852,8 @@ fn substep(dt: f64, max_s: f64) -> f64 {
     dt / (dt / max_s * (1.0 - 1e-12)).ceil().max(1.0)
 }
 
-/// Most output samples a record may hold (2³¹, 24 days at 1024 Hz; 16 GiB a channel).
-pub const MAX_SAMPLES: usize = 1 << 31;
-
-/// The samples `tₛ = s / fs ≤ end_s` of a record and its buffers, one per channel, NaN until
-/// written; an error that says what to shorten when the record is longer than [`MAX_SAMPLES`]
-/// or does not fit in memory (not an abort).
-pub fn record_buffers(
-    end_s: f64,
-    fs: f64,
-    channels: usize,
-) -> Result<(usize, Vec<Vec<f64>>), SolverError> {
-    let too_long = |samples: f64| {
-        invalid(
-            "output",
-            format!("{samples:e} samples ({end_s} s at {fs} Hz, {channels} channels)"),
-            format!(
-                "a record holds at most {MAX_SAMPLES} samples that fit in memory: shorten \
-                 `output.free_vibration_s` or the walk, or lower `output.sample_rate_hz`"
-            ),
-        )
-    };
-    let count = (end_s * fs).floor() + 1.0;
-    if !(count >= 1.0 && count <= MAX_SAMPLES as f64) {
-        return Err(too_long(count));
-    }
-    let samples = count as usize;
-    let mut data = Vec::with_capacity(channels);
-    for _ in 0..channels {
-        let mut channel = Vec::new();
-        channel
-            .try_reserve_exact(samples)
-            .map_err(|_| too_long(count))?;
-        channel.resize(samples, f64::NAN);
-        data.push(channel);
-    }
-    Ok((samples, data))
-}
-
-/// The number of samples `s` with `s / fs < t` (the first sample at or after `t`).
-pub fn samples_before(t: f64, fs: f64) -> usize {
-    let mut s = (t * fs).ceil().max(0.0) as usize;
-    while s > 0 && (s - 1) as f64 / fs >= t {
-        s -= 1;
-    }
-    while (s as f64 / fs) < t {
-        s += 1;
-    }
-    s
-}
-
 fn fill_positions(contacts: &[(usize, f64)], out: &mut [Track], range: std::ops::Range<usize>) {
     for &(w, x) in contacts {
         out[w].fill(range.clone(), x);
-    }
-}
-
-#[cfg(test)]
-mod track_tests {
-    use super::Track;
-
-    #[test]
-    fn a_track_holds_only_the_samples_on_the_deck() {
-        let mut t = Track::default();
-        assert_eq!(t.at(0), None);
-        t.fill(5..8, 1.5);
-        t.set(8, 2.0);
-        t.fill(10..12, 3.0);
-        assert_eq!(t.samples(), 5..12);
-        assert_eq!(t.first_sample, 5);
-        let got: Vec<Option<f64>> = (3..13).map(|s| t.at(s)).collect();
-        let none = None;
-        assert_eq!(
-            got,
-            [
-                none,
-                none,
-                Some(1.5),
-                Some(1.5),
-                Some(1.5),
-                Some(2.0),
-                none,
-                Some(3.0),
-                Some(3.0),
-                none
-            ]
-        );
-        t.fill(12..12, 9.0);
-        assert_eq!(t.samples(), 5..12);
     }
 }

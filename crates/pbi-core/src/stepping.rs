@@ -3,9 +3,9 @@
 
 #![allow(non_snake_case)]
 
-use crate::error::SolverError;
 use crate::system::CoupledSystem;
 use nalgebra::{Complex, DMatrix, DVector};
+use pbi_types::ModelError;
 
 /// Newmark-β for the coupled second-order system `M_c ü + C_c u̇ + K_c u = f` with
 /// `u = [y, w₁, …, w_P]`:
@@ -40,7 +40,7 @@ impl Newmark {
         beta: f64,
         gamma: f64,
         h: f64,
-    ) -> Result<Newmark, SolverError> {
+    ) -> Result<Newmark, ModelError> {
         let n = system.dofs;
         let p = system.contacts.len();
         let u_index: Vec<usize> = (0..n).chain((0..p).map(|q| 2 * n + 2 * q)).collect();
@@ -69,14 +69,14 @@ impl Newmark {
     fn effective(
         &self,
         h: f64,
-    ) -> Result<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, SolverError> {
+    ) -> Result<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, ModelError> {
         let m = self.k.nrows();
         let khat = &self.k
             + &self.c * (self.gamma / (self.beta * h))
             + DMatrix::<f64>::identity(m, m) / (self.beta * h * h);
         let lu = khat.lu();
         if !lu.is_invertible() {
-            return Err(SolverError::Numerical(
+            return Err(ModelError::Numerical(
                 "Newmark effective matrix is singular".into(),
             ));
         }
@@ -84,7 +84,7 @@ impl Newmark {
     }
 
     /// Advances the first-order state `x` by `tau` [s] in `ceil(tau/h)` equal steps.
-    pub fn advance(&self, x: &mut DVector<f64>, tau: f64) -> Result<(), SolverError> {
+    pub fn advance(&self, x: &mut DVector<f64>, tau: f64) -> Result<(), ModelError> {
         if tau <= 0.0 {
             return Ok(());
         }

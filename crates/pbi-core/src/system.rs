@@ -17,67 +17,8 @@
 
 #![allow(non_snake_case)]
 
-use crate::error::SolverError;
-use crate::walk::Walker;
-use fe_beam::Bridge;
 use nalgebra::{DMatrix, DVector};
-
-/// Converts a faer matrix to nalgebra.
-pub(crate) fn to_nalgebra(m: &faer::Mat<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
-}
-
-/// The bridge in modal coordinates, the part of the coupled system that never changes.
-#[derive(Debug, Clone)]
-pub struct BridgeOperators {
-    /// Number of modes kept k.
-    pub modes: usize,
-    /// Circular frequencies of the kept modes ω [rad/s].
-    pub omega: DVector<f64>,
-    /// Mass-normalised shapes of the kept modes Φ (n × k).
-    pub shapes: DMatrix<f64>,
-    /// Modal damping matrix D = Φᵀ C_B Φ [1/s] (diagonal for proportional damping).
-    pub modal_damping: DMatrix<f64>,
-    /// The diagonal of D when D is diagonal (off-diagonal terms below 1e-12 of the largest
-    /// diagonal one, rounding of Φᵀ C_B Φ): the fast eigen-decomposition of [`crate::secular`]
-    /// applies.
-    pub diagonal_damping: Option<Vec<f64>>,
-}
-
-impl BridgeOperators {
-    /// The bridge with its first `modes` modes (all when `None`).
-    pub fn new(bridge: &Bridge, modes: Option<usize>) -> Result<BridgeOperators, SolverError> {
-        let (n, available) = (bridge.dofs(), bridge.modes.len());
-        let k = modes.unwrap_or(available);
-        if k == 0 || k > available {
-            return Err(crate::error::invalid(
-                "solver.modes",
-                k,
-                format!("must lie in [1, {available}] (the bridge's modes)"),
-            ));
-        }
-        let shapes = DMatrix::from_fn(n, k, |i, j| bridge.modes.shapes[(i, j)]);
-        let c = to_nalgebra(&bridge.damping);
-        let d = shapes.transpose() * c * &shapes;
-        let modal_damping = DMatrix::from_fn(k, k, |i, j| 0.5 * (d[(i, j)] + d[(j, i)]));
-        let largest = (0..k).fold(0.0f64, |m, j| m.max(modal_damping[(j, j)].abs()));
-        let coupled = (0..k)
-            .flat_map(|i| (0..k).filter(move |&j| j != i).map(move |j| (i, j)))
-            .any(|(i, j)| modal_damping[(i, j)].abs() > 1e-12 * largest);
-        Ok(BridgeOperators {
-            modes: k,
-            omega: DVector::from_fn(k, |j, _| bridge.modes.omega[j]),
-            diagonal_damping: (!coupled).then(|| (0..k).map(|j| modal_damping[(j, j)]).collect()),
-            modal_damping,
-            shapes,
-        })
-    }
-
-    /// Modal participation ψ = Φᵀ r of a row r over the condensed DOFs.
-    pub fn participation(&self, row: &DVector<f64>) -> DVector<f64> {
-        self.shapes.transpose() * row
-    }
-}
+use pbi_types::{BridgeOperators, Channel, ModelError, Walker};
 
 /// A walker on the deck: which walker, where, and its interpolation row.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,19 +31,6 @@ pub struct Contact {
     pub row: DVector<f64>,
     /// Its modal participation ψ = Φᵀ r.
     pub psi: DVector<f64>,
-}
-
-/// An output channel of the simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Channel {
-    /// Vertical acceleration of the deck at the response point [m/s²].
-    ResponseAccel,
-    /// Vertical displacement of the deck at the response point [m].
-    ResponseDisplacement,
-    /// Contact force F_con of walker i on the deck [N], up positive.
-    ContactForce(usize),
-    /// Absolute vertical acceleration of walker i's body centre of mass, ẅ + ÿ_c [m/s²].
-    BodyAccel(usize),
 }
 
 /// `ẋ = A x + b` for one configuration of contacts.
@@ -240,14 +168,14 @@ impl CoupledSystem {
     }
 
     /// The equilibrium `x_eq = −A⁻¹ b` (zero without weight).
-    pub fn equilibrium(&self) -> Result<DVector<f64>, SolverError> {
+    pub fn equilibrium(&self) -> Result<DVector<f64>, ModelError> {
         if self.b.iter().all(|&v| v == 0.0) {
             return Ok(DVector::zeros(self.size()));
         }
         let lu = self.a.clone().lu();
-        let x = lu.solve(&(-&self.b)).ok_or_else(|| {
-            SolverError::Numerical("the coupled system matrix is singular".into())
-        })?;
+        let x = lu
+            .solve(&(-&self.b))
+            .ok_or_else(|| ModelError::Numerical("the coupled system matrix is singular".into()))?;
         Ok(x)
     }
 }

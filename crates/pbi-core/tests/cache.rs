@@ -5,12 +5,16 @@
 mod support;
 
 use biodyn::Pedestrian;
+use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions};
 use support::{coarse_bridge, walker};
 
 fn solver() -> Solver {
     let options = SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     };
     Solver::new(&coarse_bridge(), options).unwrap()

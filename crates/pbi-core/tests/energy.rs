@@ -6,6 +6,7 @@ mod support;
 use biodyn::Pedestrian;
 use fe_beam::BridgeSpec;
 use nalgebra::{DMatrix, DVector};
+use pbi_core::OutputOptions;
 use pbi_core::{Solver, SolverOptions, Walker};
 use support::*;
 
@@ -79,8 +80,11 @@ fn energy_balance_closes_over_a_crossing() {
     let walkers = [walker(&bridge, Pedestrian::SB, 2.0)];
     let tail = 3.0;
     let options = SolverOptions {
+        output: OutputOptions {
+            free_vibration_s: tail,
+            ..OutputOptions::default()
+        },
         record_events: true,
-        free_vibration_s: tail,
         ..SolverOptions::default()
     };
     let mut solver = Solver::new(&bridge, options).unwrap();

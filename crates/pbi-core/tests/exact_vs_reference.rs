@@ -5,13 +5,17 @@ mod support;
 
 use biodyn::Pedestrian;
 use nalgebra::DVector;
-use pbi_core::{Channel, Integrator, Solver, SolverError, SolverOptions};
+use pbi_core::OutputOptions;
+use pbi_core::{Channel, Integrator, ModelError, Solver, SolverOptions};
 use support::*;
 
 fn options(integrator: Integrator, tail_s: f64) -> SolverOptions {
     SolverOptions {
+        output: OutputOptions {
+            free_vibration_s: tail_s,
+            ..OutputOptions::default()
+        },
         integrator,
-        free_vibration_s: tail_s,
         ..SolverOptions::default()
     }
 }
@@ -134,7 +138,7 @@ fn step_by_step_integrators_converge_at_their_orders() {
 
     // RK4: the stability limit is reported, then respected.
     let limit = match run_modes(Integrator::Rk4 { time_step_s: dt }, None) {
-        Err(SolverError::UnstableTimeStep { limit_s, .. }) => limit_s,
+        Err(ModelError::UnstableTimeStep { limit_s, .. }) => limit_s,
         other => panic!(
             "expected an unstable-step error, got {:?}",
             other.map(|v| v.len())

@@ -4,6 +4,7 @@ mod support;
 
 use biodyn::{HeelStrikeRule, Pedestrian, rigid_floor_at};
 use fe_beam::{BridgeSpec, Damping, Mesh};
+use pbi_core::OutputOptions;
 use pbi_core::frozen::frozen_modes;
 use pbi_core::{Channel, Placement, Solver, SolverOptions, Walker};
 use support::*;
@@ -22,7 +23,10 @@ fn stiff() -> fe_beam::Bridge {
 
 fn short() -> SolverOptions {
     SolverOptions {
-        free_vibration_s: 2.0,
+        output: OutputOptions {
+            free_vibration_s: 2.0,
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     }
 }
@@ -204,8 +208,11 @@ fn walkers_that_never_overlap_superpose() {
     }
     b.exit_time_s += shift;
     let opts = SolverOptions {
-        channels: Some(vec![Channel::ResponseAccel]),
-        free_vibration_s: 1.0,
+        output: OutputOptions {
+            channels: Some(vec![Channel::ResponseAccel]),
+            free_vibration_s: 1.0,
+            ..OutputOptions::default()
+        },
         ..SolverOptions::default()
     };
     let both = Solver::new(&bridge, opts.clone())
@@ -215,7 +222,10 @@ fn walkers_that_never_overlap_superpose() {
     let only_a = Solver::new(
         &bridge,
         SolverOptions {
-            free_vibration_s: b.exit_time_s + 1.0 - a.exit_time_s,
+            output: OutputOptions {
+                free_vibration_s: b.exit_time_s + 1.0 - a.exit_time_s,
+                ..opts.clone().output
+            },
             ..opts.clone()
         },
     )
@@ -269,7 +279,10 @@ fn static_weight_superposes_and_stands_still_on_a_rigid_floor() {
         let mut p = Pedestrian::SB;
         p.heel_strike_velocity_m_per_s = kick;
         let opts = SolverOptions {
-            include_weight: weight,
+            output: OutputOptions {
+                include_weight: weight,
+                ..short().output
+            },
             ..short()
         };
         Solver::new(&bridge, opts)
@@ -291,7 +304,10 @@ fn static_weight_superposes_and_stands_still_on_a_rigid_floor() {
     let mut p = Pedestrian::SB;
     p.heel_strike_velocity_m_per_s = 0.0;
     let opts = SolverOptions {
-        include_weight: true,
+        output: OutputOptions {
+            include_weight: true,
+            ..short().output
+        },
         ..short()
     };
     let r = Solver::new(&rigid, opts)

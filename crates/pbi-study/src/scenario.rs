@@ -50,7 +50,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::{Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
-use pbi_core::{Direction, Integrator, Placement, SolverOptions, Walker};
+use pbi_core::{Direction, Integrator, OutputOptions, Placement, SolverOptions, Walker};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -240,19 +240,13 @@ impl BaselineRaw {
             (Some(_), Some(_)) => {
                 bail!("`{section}`: give `harmonics` or `custom_harmonics`, not both")
             }
-            (Some(name), None) => baselines::HarmonicSet::preset(name)
-                .map_err(|e| anyhow!("{}", prefix_key(&e.to_string(), &format!("{section}.")))),
+            (Some(name), None) => {
+                baselines::HarmonicSet::preset(name).map_err(|e| anyhow!(e.within(section)))
+            }
             (None, Some(list)) => {
                 let set = baselines::HarmonicSet(list.clone());
-                set.validate().map_err(|e| {
-                    anyhow!(
-                        "{}",
-                        prefix_key(
-                            &e.to_string().replacen("harmonics", "custom_harmonics", 1),
-                            &format!("{section}.")
-                        )
-                    )
-                })?;
+                set.validate()
+                    .map_err(|e| anyhow!(e.within(format!("{section}.custom_harmonics"))))?;
                 Ok(set)
             }
             (None, None) => Ok(baselines::HarmonicSet::paper()),
@@ -410,12 +404,12 @@ impl Scenario {
             "pbi" => Box::new(pbi_core::Solver::new(&self.bridge, self.options.clone())?),
             "mf" => Box::new(baselines::MovingForce::new(
                 &self.bridge,
-                self.options.clone(),
+                self.options.output.clone(),
                 self.mf.clone(),
             )?),
             "mo" => Box::new(baselines::MovingOscillator::new(
                 &self.bridge,
-                self.options.clone(),
+                self.options.output.clone(),
                 self.mo.clone(),
             )?),
             other => bail!("unknown model `{other}`: the models are pbi, mf, mo"),
@@ -483,7 +477,7 @@ impl ScenarioFile {
             let (walker, gait) = walker_of(&bridge, &p, &w, raw.direction, origin, &key)
                 .map_err(|e| anyhow!("{here}{e}"))?;
             let group = crowd::group(&walker, raw.count, raw.headway_s)
-                .map_err(|e| anyhow!("{here}{}", prefix_key(&e.to_string(), &key)))?;
+                .map_err(|e| anyhow!("{here}{}", e.within(key.as_str())))?;
             walkers.extend(group);
             gaits.push(gait);
         }
@@ -503,22 +497,25 @@ impl ScenarioFile {
                 bail!("{here}`monte_carlo.realisations` = 0: run at least one realisation");
             }
         }
-        let defaults = SolverOptions::default();
+        let defaults = OutputOptions::default();
         let options = SolverOptions {
+            output: OutputOptions {
+                sample_rate_hz: self
+                    .output
+                    .sample_rate_hz
+                    .unwrap_or(defaults.sample_rate_hz),
+                free_vibration_s: self
+                    .output
+                    .free_vibration_s
+                    .unwrap_or(defaults.free_vibration_s),
+                response_position_m: self.output.response_position_m,
+                include_weight: self.solver.include_weight,
+                ..defaults
+            },
             integrator: self.solver.integrator.unwrap_or_default(),
-            sample_rate_hz: self
-                .output
-                .sample_rate_hz
-                .unwrap_or(defaults.sample_rate_hz),
-            free_vibration_s: self
-                .output
-                .free_vibration_s
-                .unwrap_or(defaults.free_vibration_s),
-            response_position_m: self.output.response_position_m,
-            include_weight: self.solver.include_weight,
             continuous_body_motion: self.solver.continuous_body_motion,
             modes: self.solver.modes,
-            ..defaults
+            ..SolverOptions::default()
         };
         let mf = self.mf.moving_force().map_err(|e| anyhow!("{here}{e}"))?;
         let mo = self
@@ -597,7 +594,7 @@ fn walker_of(
         w.start_time_s,
         w.heel_strike_rule,
     )
-    .map_err(|e| anyhow!("{}", prefix_key(&e.to_string(), walk_key)))?;
+    .map_err(|e| anyhow!(e.within(walk_key)))?;
     // MF and MO walk at the speed given (or step length × F_p); without either, at the
     // footfall spacing × F_p (the node spacing for footfalls on nodes, as the paper).
     if w.walking_speed_m_per_s.is_some() || w.step_length_m.is_some() {
@@ -656,8 +653,7 @@ fn pedestrian_of(p: &PedestrianRaw, origin: Option<&Path>, key: &str) -> Result<
             "heel_strike_velocity_m_per_s",
         )?,
     );
-    ped.validate()
-        .map_err(|e| anyhow!("{}", prefix_key(&e.to_string(), key)))?;
+    ped.validate().map_err(|e| anyhow!(e.within(key)))?;
     Ok(ped)
 }
 
@@ -696,14 +692,6 @@ fn gait_of(w: &WalkRaw, key: &str) -> Result<(Gait, Placement)> {
         },
         placement,
     ))
-}
-
-/// Puts a section prefix before the backquoted key of an error message.
-fn prefix_key(message: &str, prefix: &str) -> String {
-    match message.strip_prefix('`') {
-        Some(rest) if !rest.starts_with(prefix) => format!("`{prefix}{rest}"),
-        _ => message.to_string(),
-    }
 }
 
 /// Loads a scenario file, or the built-in default when `path` is `None`.

@@ -7,9 +7,9 @@ use crate::scenario::Scenario;
 use crate::summary::RunSummary;
 use anyhow::{Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crowd::Variability;
 use metrics::ComfortClass;
-use pbi_core::{Channel, Placement, Simulate, Variability, Walker};
+use pbi_core::{Channel, Placement, Simulate, Walker};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -179,8 +179,9 @@ impl SweepPlan {
                 let seed = splitmix(
                     splitmix(self.seed ^ splitmix(i as u64 + (1 << 32))) ^ job.repetition as u64,
                 );
-                walker = walker
-                    .with_variability(&self.variability, &mut ChaCha8Rng::seed_from_u64(seed))
+                walker = self
+                    .variability
+                    .apply(&walker, &mut ChaCha8Rng::seed_from_u64(seed))
                     .map_err(|e| context(&e))?;
             }
             fixed.push(walker);
@@ -228,8 +229,8 @@ impl SweepPlan {
         }
         let seed =
             splitmix(splitmix(self.seed ^ splitmix(job.subject as u64)) ^ job.repetition as u64);
-        walker
-            .with_variability(&self.variability, &mut ChaCha8Rng::seed_from_u64(seed))
+        self.variability
+            .apply(&walker, &mut ChaCha8Rng::seed_from_u64(seed))
             .map_err(|e| context(&e))
     }
 }
@@ -297,27 +298,11 @@ fn splitmix(mut x: u64) -> u64 {
     x ^ (x >> 31)
 }
 
-/// A progress bar on stderr when it is a terminal and not `quiet`; hidden otherwise.
-pub fn progress_bar(jobs: usize, quiet: bool) -> ProgressBar {
-    let target = if quiet || !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr()
-    };
-    let bar = ProgressBar::with_draw_target(Some(jobs as u64), target);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} walks, {elapsed} elapsed, ETA {eta}")
-    {
-        bar.set_style(style);
-    }
-    bar
-}
-
-/// Runs these jobs of the plan on the current rayon pool, advancing `progress` per walk.
-pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &ProgressBar) -> Result<Vec<SweepRow>> {
+/// Runs these jobs of the plan on the current rayon pool, calling `progress` after each walk.
+pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &(dyn Fn() + Sync)) -> Result<Vec<SweepRow>> {
     let f1 = plan.scenario.bridge.modes.frequencies_hz()[0];
     let mut options = plan.scenario.options.clone();
-    options.channels = Some(vec![Channel::ResponseAccel]);
+    options.output.channels = Some(vec![Channel::ResponseAccel]);
     let scenario = Scenario {
         options,
         ..plan.scenario.clone()
@@ -367,7 +352,7 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &ProgressBar) -> Result<Vec
                     pbi = Some(a);
                 }
             }
-            progress.inc(1);
+            progress();
             Ok(out)
         })
         .collect();

@@ -1,10 +1,11 @@
 //! A walker's own scatter: the draws have the statistics asked for, are reproducible from the
 //! seed, and reach the solver (each footfall's heel-strike velocity is used).
 
+#[path = "../../pbi-core/tests/support/mod.rs"]
 mod support;
 
 use biodyn::Pedestrian;
-use pbi_core::walk::Variability;
+use crowd::Variability;
 use pbi_core::{Footfall, Solver, SolverOptions, Walker};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -31,15 +32,9 @@ fn draws_have_the_asked_statistics_and_follow_the_seed() {
         step_time_cv: 0.03,
         heel_strike_velocity_cv: 0.07,
     };
-    let a = long
-        .with_variability(&v, &mut ChaCha8Rng::seed_from_u64(7))
-        .unwrap();
-    let b = long
-        .with_variability(&v, &mut ChaCha8Rng::seed_from_u64(7))
-        .unwrap();
-    let c = long
-        .with_variability(&v, &mut ChaCha8Rng::seed_from_u64(8))
-        .unwrap();
+    let a = v.apply(&long, &mut ChaCha8Rng::seed_from_u64(7)).unwrap();
+    let b = v.apply(&long, &mut ChaCha8Rng::seed_from_u64(7)).unwrap();
+    let c = v.apply(&long, &mut ChaCha8Rng::seed_from_u64(8)).unwrap();
     assert_eq!(a, b);
     assert_ne!(a, c);
     let steps: Vec<f64> = a
@@ -79,9 +74,7 @@ fn no_scatter_is_the_nominal_walk() {
         step_time_cv: 0.0,
         heel_strike_velocity_cv: 0.0,
     };
-    let same = w
-        .with_variability(&none, &mut ChaCha8Rng::seed_from_u64(1))
-        .unwrap();
+    let same = none.apply(&w, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
     for (a, b) in same.footfalls.iter().zip(&w.footfalls) {
         assert!((a.time_s - b.time_s).abs() < 1e-12);
         assert_eq!(
@@ -93,8 +86,8 @@ fn no_scatter_is_the_nominal_walk() {
         step_time_cv: 0.4,
         ..Variability::default()
     };
-    let err = w
-        .with_variability(&bad, &mut ChaCha8Rng::seed_from_u64(1))
+    let err = bad
+        .apply(&w, &mut ChaCha8Rng::seed_from_u64(1))
         .unwrap_err()
         .to_string();
     assert!(

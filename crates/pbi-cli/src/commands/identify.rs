@@ -1,0 +1,252 @@
+//! `pbi identify`: c_p, k_p and ẇ(t₀) of a walker from rigid-floor body accelerations.
+
+use anyhow::{Result, anyhow, bail};
+use pbi_cli::plot::Series;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Identify a walker's c_p, k_p and ẇ(t₀) from rigid-floor body accelerations: a CSV
+/// `time_s,accel_m_s2` (vertical, gravity removed) or an IMU trial `N-M.json` (beside its
+/// `N-M_lb.txt`).
+/// Which heel-strike rules to fit.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RuleArg {
+    /// ẇ is set to ẇ(t₀) at each heel strike.
+    Set,
+    /// ẇ(t₀) is added to ẇ at each heel strike.
+    Add,
+    /// Both, and name the better fit.
+    Both,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The record.
+    record: PathBuf,
+    /// Body mass [kg] (an IMU trial's own weight when omitted).
+    #[arg(long)]
+    mass: Option<f64>,
+    /// Heel strikes, a CSV with one column `time_s`.
+    #[arg(long, conflicts_with = "detect")]
+    heel_strikes: Option<PathBuf>,
+    /// Detect the heel strikes from the signal.
+    #[arg(long)]
+    detect: bool,
+    /// Heel-strike rule of the model: set, add, or both (then the better one is named).
+    #[arg(long, value_enum, default_value_t = RuleArg::Both)]
+    rule: RuleArg,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Plot the measured and fitted acceleration (first segment) to this .svg or .png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        record,
+        mass,
+        heel_strikes,
+        detect,
+        rule,
+        json,
+        plot,
+    } = args;
+    let record = record.as_path();
+    use biodyn::HeelStrikeRule;
+    use biodyn::identify::{FitOptions, Segment, fit};
+    let rules: Vec<HeelStrikeRule> = match rule {
+        RuleArg::Set => vec![HeelStrikeRule::Set],
+        RuleArg::Add => vec![HeelStrikeRule::Add],
+        RuleArg::Both => vec![HeelStrikeRule::Set, HeelStrikeRule::Add],
+    };
+    if let Some(m) = mass
+        && !(m.is_finite() && m > 0.0)
+    {
+        bail!("`--mass` = {m}: the body mass must be a finite number > 0 kg");
+    }
+    let is_imu = record.extension().and_then(|e| e.to_str()) == Some("json");
+    let (segments, fs, mass_kg, label) = if is_imu {
+        if heel_strikes.is_some() {
+            bail!("`--heel-strikes`: an IMU trial carries its own heel strikes (or use --detect)");
+        }
+        let trial = pbi_study::imu::read_trial(record)?;
+        let mut segments = trial.segments.clone();
+        if detect {
+            for seg in &mut segments {
+                seg.heel_strikes_s =
+                    pbi_study::imu::detect_heel_strikes(&seg.accel_m_s2, trial.sample_rate_hz, 0.3);
+            }
+        }
+        let m = mass.unwrap_or(trial.meta.weight);
+        (
+            segments,
+            trial.sample_rate_hz,
+            m,
+            format!("subject {}, trial {}", trial.meta.subject, trial.meta.trial),
+        )
+    } else {
+        let rec = pbi_study::measured::read_record(record, "accel_m_s2", 16)?;
+        let Some(m) = mass else {
+            bail!("`--mass` is needed for a CSV record (the body mass in kg)")
+        };
+        let strikes: Vec<f64> = match (&heel_strikes, detect) {
+            (Some(file), _) => {
+                let text = std::fs::read_to_string(file)
+                    .map_err(|e| anyhow!("cannot read `{}`: {e}", file.display()))?;
+                let mut lines = text.lines();
+                if lines.next().map(str::trim) != Some("time_s") {
+                    bail!("`{}` line 1: expected the header `time_s`", file.display());
+                }
+                let mut out = Vec::new();
+                for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+                    let t: f64 = l
+                        .trim()
+                        .parse()
+                        .ok()
+                        .filter(|t: &f64| t.is_finite())
+                        .ok_or_else(|| {
+                            anyhow!(
+                                "`{}` line {}: `{}` is not a time in seconds",
+                                file.display(),
+                                i + 2,
+                                l.trim()
+                            )
+                        })?;
+                    if out.last().is_some_and(|&p| t <= p) {
+                        bail!(
+                            "`{}` line {}: heel strikes must increase",
+                            file.display(),
+                            i + 2
+                        );
+                    }
+                    out.push(t - rec.start_s);
+                }
+                out
+            }
+            (None, true) => {
+                pbi_study::imu::detect_heel_strikes(&rec.values, rec.sample_rate_hz, 0.3)
+            }
+            (None, false) => bail!("give `--heel-strikes FILE` or `--detect`"),
+        };
+        let strikes: Vec<f64> = strikes.into_iter().filter(|t| *t >= 0.0).collect();
+        if strikes.is_empty() {
+            bail!(
+                "`{}`: no heel strike found inside the record",
+                record.display()
+            );
+        }
+        let s0 = (strikes[0] * rec.sample_rate_hz).round() as usize;
+        let seg = Segment {
+            accel_m_s2: rec.values[s0..].to_vec(),
+            heel_strikes_s: strikes.iter().map(|t| t - strikes[0]).collect(),
+        };
+        (
+            vec![seg],
+            rec.sample_rate_hz,
+            m,
+            record.display().to_string(),
+        )
+    };
+    let mut fits = Vec::new();
+    for r in &rules {
+        let f = fit(
+            mass_kg,
+            &segments,
+            FitOptions {
+                sample_rate_hz: fs,
+                rule: *r,
+                settle_steps: 2,
+            },
+        )
+        .map_err(|e| anyhow!("`{}`: {e}", record.display()))?;
+        fits.push((*r, f));
+    }
+    let best = fits
+        .iter()
+        .min_by(|a, b| a.1.nrmse_percent.total_cmp(&b.1.nrmse_percent))
+        .expect("at least one rule");
+    if let Some(file) = &plot {
+        let (r, f) = best;
+        let seg = &segments[0];
+        let end = (seg.accel_m_s2.len() - 1) as f64 / fs;
+        let model = biodyn::rigid_floor_at(&f.pedestrian, &seg.heel_strikes_s, end, *r, fs)?;
+        let series = [
+            Series {
+                label: "measured".into(),
+                values: &seg.accel_m_s2,
+                sample_rate_hz: fs,
+                start_s: 0.0,
+            },
+            Series {
+                label: format!("fitted ({r:?} rule)"),
+                values: &model.body_accel_m_s2,
+                sample_rate_hz: fs,
+                start_s: 0.0,
+            },
+        ];
+        pbi_cli::plot::time_history(
+            file,
+            &format!("BCOM vertical acceleration, {label}"),
+            "acceleration [m/s²]",
+            &series,
+            &[],
+        )?;
+    }
+    let rows: Vec<serde_json::Value> = fits
+        .iter()
+        .map(|(r, f)| {
+            json!({
+                "rule": format!("{r:?}").to_lowercase(),
+                "mass_kg": f.pedestrian.mass_kg,
+                "damping_n_s_per_m": f.pedestrian.damping_n_s_per_m,
+                "stiffness_n_per_m": f.pedestrian.stiffness_n_per_m,
+                "heel_strike_velocity_m_per_s": f.pedestrian.heel_strike_velocity_m_per_s,
+                "std_dev": {"damping_n_s_per_m": f.std_dev[0], "stiffness_n_per_m": f.std_dev[1], "heel_strike_velocity_m_per_s": f.std_dev[2]},
+                "natural_frequency_hz": f.natural_frequency_hz,
+                "damping_ratio": f.damping_ratio,
+                "nrmse_percent": f.nrmse_percent,
+                "samples": f.samples,
+            })
+        })
+        .collect();
+    let steps: usize = segments.iter().map(|s| s.heel_strikes_s.len()).sum();
+    if json {
+        let out = json!({
+            "record": record.display().to_string(),
+            "label": label,
+            "sample_rate_hz": fs,
+            "segments": segments.len(),
+            "heel_strikes": steps,
+            "fits": rows,
+            "better_rule": format!("{:?}", best.0).to_lowercase(),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "{label}: {} segment(s), {steps} heel strikes, {fs} Hz, m = {mass_kg} kg",
+        segments.len()
+    );
+    for (r, f) in &fits {
+        let p = f.pedestrian;
+        println!(
+            "{:>4} rule: c = {:.1} ± {:.1} N·s/m, k = {:.0} ± {:.0} N/m, ẇ(t₀) = {:.3} ± {:.3} m/s; f_n = {:.3} Hz, ζ = {:.3}; NRMSE {:.2} %",
+            format!("{r:?}").to_lowercase(),
+            p.damping_n_s_per_m,
+            f.std_dev[0],
+            p.stiffness_n_per_m,
+            f.std_dev[1],
+            p.heel_strike_velocity_m_per_s,
+            f.std_dev[2],
+            f.natural_frequency_hz,
+            f.damping_ratio,
+            f.nrmse_percent
+        );
+    }
+    if fits.len() > 1 {
+        println!("the {:?} rule fits better", best.0);
+    }
+    Ok(())
+}

@@ -1,0 +1,274 @@
+//! `pbi modes`: frequencies, damping, modal masses, updating, coupled modes.
+
+use anyhow::{Result, anyhow, bail};
+use fe_beam::{Bridge, Normalisation, Origin, UpdateParameter};
+use pbi_core::frozen::frozen_modes;
+use pbi_core::{Placement, Solver, SolverOptions, Walker};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Frequencies, damping ratios and modal masses of the bridge model (an fe-beam, modal or
+/// matrix bridge file).
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Bridge file (TOML); the paper's beam when omitted.
+    bridge: Option<PathBuf>,
+    /// Number of modes to report.
+    #[arg(long, default_value_t = 5)]
+    modes: usize,
+    /// Fit the flexural rigidity and support springs to the measured frequencies.
+    #[arg(long)]
+    update: bool,
+    /// Also report the coupled frequencies with this walker (SA, SB, SC) standing at each
+    /// footfall position.
+    #[arg(long, value_enum)]
+    pedestrian: Option<super::Subject>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        bridge: path,
+        modes: count,
+        update,
+        pedestrian,
+        json,
+    } = args;
+    let pedestrian = pedestrian.map(|p| p.name().to_string());
+    let bridge = super::bridge_or_paper_beam(path.as_deref())?;
+    if count == 0 {
+        bail!("`--modes` = 0: ask for at least one mode");
+    }
+    let count = count.min(bridge.modes.len());
+    let mid = bridge.midspan_m();
+    let freqs = bridge.modes.frequencies_hz();
+    let ratios: Vec<f64> = (0..count).map(|j| bridge.damping_ratio(j)).collect();
+    let mut masses = Vec::new();
+    let mut masses_max = Vec::new();
+    for j in 0..count {
+        masses.push(
+            bridge
+                .modes
+                .modal_mass_kg(&bridge.line, j, Normalisation::UnitAt(mid))?,
+        );
+        masses_max.push(
+            bridge
+                .modes
+                .modal_mass_kg(&bridge.line, j, Normalisation::UnitMaximum)?,
+        );
+    }
+    let report = if update {
+        let parameters = [
+            UpdateParameter::FlexuralRigidityFactor,
+            UpdateParameter::SupportVerticalStiffness,
+        ];
+        let Some(spec) = bridge.beam_spec() else {
+            bail!(
+                "`--update` fits the parameters of an fe-beam bridge file; `{}` gives its modes \
+                 or matrices directly: update them in the program they come from",
+                path.as_ref()
+                    .map_or(String::new(), |p| p.display().to_string())
+            );
+        };
+        Some(fe_beam::update(spec, &parameters).map_err(|e| {
+            anyhow!(
+                "updating {}: {e}",
+                path.as_ref()
+                    .map_or("the paper beam".into(), |p| format!("`{}`", p.display()))
+            )
+        })?)
+    } else {
+        None
+    };
+    let coupled = match &pedestrian {
+        Some(name) => {
+            let ped = biodyn::Pedestrian::preset(name)?;
+            let gait = biodyn::Gait {
+                pace_frequency_hz: 1.9,
+                step_length_m: 0.7,
+            };
+            let walker = Walker::crossing(
+                &bridge,
+                ped,
+                gait,
+                &Placement::Nodes,
+                0.0,
+                biodyn::HeelStrikeRule::Set,
+            )?;
+            let solver = Solver::new(&bridge, SolverOptions::default())?;
+            let xs: Vec<f64> = walker.footfalls.iter().map(|f| f.position_m).collect();
+            Some(frozen_modes(&solver, &walker, &xs)?)
+        }
+        None => None,
+    };
+    if json {
+        let mut out = json!({
+            "bridge": bridge.name,
+            "dofs": bridge.dofs(),
+            "origin": origin_json(&bridge),
+            "node_positions_m": line_positions_m(&bridge),
+            "frequencies_hz": &freqs[..count],
+            "damping_ratios": &ratios[..count],
+            "modal_masses_kg": masses,
+            "modal_masses_unit_max_kg": masses_max,
+            "modal_mass_normalisation": format!("unit displacement at x = {mid} m (null: a node of the mode there)"),
+        });
+        if let Some(r) = &report {
+            out["update"] = serde_json::to_value(r)?;
+        }
+        if let Some(c) = &coupled {
+            out["coupled"] = json!({ "pedestrian": pedestrian, "positions": c });
+        }
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!("{}", bridge.name);
+    println!("{}", origin_line(&bridge));
+    let full = match &bridge.origin {
+        Origin::Matrices {
+            full_frequencies_hz,
+            ..
+        } => Some(full_frequencies_hz),
+        _ => None,
+    };
+    print!(
+        "{:>4} {:>12} {:>10} {:>22} {:>18}",
+        "mode", "f [Hz]", "ζ [%]", "modal mass [kg] (mid)", "(unit max) [kg]"
+    );
+    println!(
+        "{}",
+        if full.is_some() {
+            "  f uncondensed [Hz]"
+        } else {
+            ""
+        }
+    );
+    for j in 0..count {
+        let m = masses[j].map_or("—".to_string(), |m| format!("{m:.1}"));
+        print!(
+            "{:>4} {:>12.4} {:>10.3} {:>22} {:>18.1}",
+            j + 1,
+            freqs[j],
+            100.0 * ratios[j],
+            m,
+            masses_max[j].unwrap_or(f64::NAN)
+        );
+        match full.and_then(|f| f.get(j)) {
+            Some(f) => println!("  {f:>18.4}"),
+            None => println!(),
+        }
+    }
+    if let Some(r) = report {
+        println!(
+            "\nupdating to the measured frequencies ({}):",
+            r.termination
+        );
+        for p in &r.parameters {
+            println!(
+                "  {:<40} {:>14.6e} → {:>14.6e}",
+                p.name, p.initial, p.fitted
+            );
+        }
+        for (i, ((m, f), e)) in r
+            .measured_frequencies_hz
+            .iter()
+            .zip(&r.model_frequencies_hz)
+            .zip(&r.relative_residuals)
+            .enumerate()
+        {
+            println!(
+                "  mode {}: measured {m:.3} Hz, model {f:.3} Hz, residual {:+.3} %",
+                i + 1,
+                100.0 * e
+            );
+        }
+    }
+    if let Some(c) = coupled {
+        println!(
+            "\ncoupled modes with {} standing (lowest two):",
+            pedestrian.unwrap_or_default()
+        );
+        println!(
+            "{:>10} {:>14} {:>8} {:>14} {:>8}",
+            "x [m]", "f₁ [Hz]", "ζ₁ [%]", "f₂ [Hz]", "ζ₂ [%]"
+        );
+        for p in c {
+            let m = &p.modes;
+            println!(
+                "{:>10.3} {:>14.4} {:>8.3} {:>14.4} {:>8.3}",
+                p.position_m,
+                m[0].frequency_hz,
+                100.0 * m[0].damping_ratio,
+                m[1].frequency_hz,
+                100.0 * m[1].damping_ratio
+            );
+        }
+    }
+    Ok(())
+}
+
+/// What a bridge is made of, in one line.
+fn origin_line(bridge: &Bridge) -> String {
+    match &bridge.origin {
+        Origin::Beam {
+            spec,
+            flexural_rigidity_factor,
+        } => format!(
+            "fe-beam: {} condensed DOFs, {} spans; EI factor from tuning {:.6}",
+            bridge.dofs(),
+            spec.beam.spans_m.len(),
+            flexural_rigidity_factor
+        ),
+        Origin::Modal { modes_in_file } => format!(
+            "modal bridge: {} modes kept of {modes_in_file} in the file, {} stations over {} m",
+            bridge.modes.len(),
+            station_count(bridge),
+            bridge.line.deck_length_m()
+        ),
+        Origin::Matrices { dofs_in_files, .. } => format!(
+            "matrix bridge: {} walking-line DOFs condensed from {dofs_in_files}, {} m",
+            bridge.dofs(),
+            bridge.line.deck_length_m()
+        ),
+    }
+}
+
+/// The beam's nodes or the stations [m].
+fn line_positions_m(bridge: &Bridge) -> Vec<f64> {
+    match &bridge.line {
+        fe_beam::WalkingLine::Stations(s) => s.positions_m().to_vec(),
+        fe_beam::WalkingLine::Beam(b) => b.beam.node_positions_m.clone(),
+    }
+}
+
+fn station_count(bridge: &Bridge) -> usize {
+    line_positions_m(bridge).len()
+}
+
+fn origin_json(bridge: &Bridge) -> serde_json::Value {
+    match &bridge.origin {
+        Origin::Beam {
+            spec,
+            flexural_rigidity_factor,
+        } => json!({
+            "kind": "beam",
+            "spans_m": spec.beam.spans_m,
+            "flexural_rigidity_factor": flexural_rigidity_factor,
+        }),
+        Origin::Modal { modes_in_file } => json!({
+            "kind": "modal",
+            "modes_in_file": modes_in_file,
+            "stations": station_count(bridge),
+        }),
+        Origin::Matrices {
+            dofs_in_files,
+            full_frequencies_hz,
+        } => json!({
+            "kind": "matrices",
+            "dofs_in_files": dofs_in_files,
+            "uncondensed_frequencies_hz": full_frequencies_hz,
+        }),
+    }
+}

@@ -1,0 +1,288 @@
+//! `pbi run`: a crossing (or a Monte Carlo over streams) through the models asked for.
+
+use anyhow::{Result, anyhow, bail};
+use crowd::{MonteCarlo, Realisation, Statistics};
+use pbi_cli::plot::Series;
+use pbi_study::monte_carlo::{realise, to_csv};
+use pbi_study::output::write_csv;
+use pbi_study::{RunSummary, Scenario, load_scenario};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// Simulate a crossing; with no scenario, the paper's beam, subject SA, F_p = 1.9 Hz. A
+/// scenario may hold several walkers, groups and streams; with `[monte_carlo]` (or
+/// `--realisations`) it runs a Monte Carlo over the streams and reports the distribution
+/// of the peak and of the maximum 1 s RMS, with their 95th percentiles.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML).
+    scenario: Option<PathBuf>,
+    /// Models to run, comma separated: pbi, mf, mo, or all.
+    #[arg(
+        long,
+        visible_alias = "model",
+        value_enum,
+        value_delimiter = ',',
+        default_value = "pbi"
+    )]
+    models: Vec<super::ModelArg>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Write `DIR/<model>.csv`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write the response-point time histories to `DIR/run.svg` and `DIR/run.png` (a Monte
+    /// Carlo: the distributions of the peak and of the largest 1 s RMS,
+    /// `DIR/monte-carlo-peak.*` and `DIR/monte-carlo-rms.*`).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Monte Carlo over the scenario's streams with this many realisations (overrides
+    /// `[monte_carlo] realisations`).
+    #[arg(long)]
+    realisations: Option<usize>,
+    /// Seed of the streams' draws (overrides `[monte_carlo] seed`).
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        scenario: path,
+        models,
+        json,
+        out,
+        plot,
+        realisations,
+        seed,
+    } = args;
+    let models = super::model_names(&models);
+    let mut scenario = load_scenario(path.as_deref())?;
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+    }
+    if realisations.is_some() || seed.is_some() {
+        if scenario.streams.is_empty() {
+            bail!(
+                "`--realisations`/`--seed`: the scenario has no stream to draw (add a \
+                 `[[streams]]` table)"
+            );
+        }
+        let mut mc = scenario.monte_carlo.unwrap_or_default();
+        mc.realisations = realisations.unwrap_or(mc.realisations);
+        mc.seed = seed.unwrap_or(mc.seed);
+        scenario.monte_carlo = Some(mc);
+    }
+    if let Some(mc) = scenario.monte_carlo {
+        return monte_carlo(
+            &scenario,
+            &models,
+            mc,
+            json,
+            out.as_deref(),
+            plot.as_deref(),
+        );
+    }
+    let walkers = scenario.run_walkers()?;
+    if walkers.len() > 1 {
+        // What the summary and the CSV read: the response and the first walker's channels
+        // (every walker's would hold 2 × walkers × samples values).
+        scenario.options.output.channels = Some(vec![
+            pbi_core::Channel::ResponseAccel,
+            pbi_core::Channel::ContactForce(0),
+            pbi_core::Channel::BodyAccel(0),
+        ]);
+    }
+    let mut summaries = Vec::new();
+    let mut responses = Vec::new();
+    for model in models {
+        let response = scenario.simulate(model, &walkers)?;
+        if let Some(dir) = &out {
+            write_csv(&dir.join(format!("{model}.csv")), &response)?;
+        }
+        summaries.push(RunSummary::of(model, &response));
+        responses.push((model, response));
+    }
+    if let Some(dir) = &plot {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        let series: Vec<Series> = responses
+            .iter()
+            .map(|(m, r)| Series {
+                label: m.to_uppercase(),
+                values: r
+                    .channel(pbi_core::Channel::ResponseAccel)
+                    .expect("always computed"),
+                sample_rate_hz: r.sample_rate_hz,
+                start_s: 0.0,
+            })
+            .collect();
+        // The first entry and the last exit (of the one walker, or of the whole crowd).
+        let (entry, exit) = responses[0]
+            .1
+            .on_deck_s
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(e, x), (a, b)| {
+                (e.min(*a), x.max(*b))
+            });
+        let title = format!(
+            "{} — acceleration at x = {:.2} m",
+            scenario.name, responses[0].1.response_position_m
+        );
+        for ext in ["svg", "png"] {
+            pbi_cli::plot::time_history(
+                &dir.join(format!("run.{ext}")),
+                &title,
+                "acceleration [m/s²]",
+                &series,
+                &[entry, exit],
+            )?;
+        }
+    }
+    let gait = scenario.gait;
+    if json {
+        let out = json!({
+            "scenario": scenario.name,
+            "walkers": walkers.len(),
+            "pace_frequency_hz": gait.pace_frequency_hz,
+            "frequency_ratio": gait.pace_frequency_hz / scenario.bridge.modes.frequencies_hz()[0],
+            "step_length_m": gait.step_length_m,
+            "walking_speed_m_per_s": gait.walking_speed_m_per_s(),
+            "models": summaries,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!("{}", scenario.name);
+    if walkers.len() > 1 {
+        println!(
+            "{} walkers (groups and streams); the gait below is the first one's",
+            walkers.len()
+        );
+    }
+    println!(
+        "F_p = {:.3} Hz (F_p/F_1 = {:.3}), step {:.3} m, speed {:.3} m/s",
+        gait.pace_frequency_hz,
+        gait.pace_frequency_hz / scenario.bridge.modes.frequencies_hz()[0],
+        gait.step_length_m,
+        gait.walking_speed_m_per_s()
+    );
+    for s in summaries {
+        println!(
+            "{:>4}: peak {:.4} m/s² at {:.2} s, RMS {:.4} (crossing {:.4}), max 1 s RMS {:.4} m/s²; {}; EN 1990 A2 (0.7 m/s²): {}",
+            s.model,
+            s.peak_accel_m_s2,
+            s.t_peak_s,
+            s.rms_accel_m_s2,
+            s.rms_crossing_accel_m_s2,
+            s.max_rms_1s_m_s2,
+            s.comfort_class.label(),
+            if s.en1990_vertical_ok {
+                "met"
+            } else {
+                "exceeded"
+            }
+        );
+        println!(
+            "      on the bridge {:.3}–{:.3} s, {} samples over {:.3} s",
+            s.t_entry_s, s.t_exit_s, s.samples, s.duration_s
+        );
+    }
+    Ok(())
+}
+
+/// Runs, prints (text or JSON), writes `DIR/monte-carlo.csv` and `DIR/monte-carlo.json` to
+/// `out` and the two distributions (SVG and PNG) to `plot`.
+fn monte_carlo(
+    scenario: &Scenario,
+    models: &[&'static str],
+    mc: MonteCarlo,
+    json_out: bool,
+    out: Option<&Path>,
+    plot: Option<&Path>,
+) -> Result<()> {
+    let bar = crate::progress::bar(mc.realisations * models.len(), false);
+    let results = realise(scenario, models, mc, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    if let Some(dir) = plot {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        let lines = |value: fn(&Realisation) -> f64, p95: fn(&Statistics) -> f64| {
+            results
+                .iter()
+                .map(|m| pbi_cli::plot::Distribution {
+                    label: m.model.to_uppercase(),
+                    values: m.realisations.iter().map(value).collect(),
+                    p95: p95(&m.statistics),
+                })
+                .collect::<Vec<_>>()
+        };
+        let figures = [
+            (
+                "peak",
+                "peak acceleration [m/s²]",
+                lines(|r| r.peak_accel_m_s2, |s| s.peak_accel_m_s2.p95),
+            ),
+            (
+                "rms",
+                "largest 1 s RMS acceleration [m/s²]",
+                lines(|r| r.max_rms_1s_m_s2, |s| s.max_rms_1s_m_s2.p95),
+            ),
+        ];
+        for (name, label, lines) in &figures {
+            let title = format!("{}: {} realisations", scenario.name, mc.realisations);
+            for ext in ["svg", "png"] {
+                let path = dir.join(format!("monte-carlo-{name}.{ext}"));
+                pbi_cli::plot::distribution(&path, &title, label, lines)?;
+            }
+        }
+    }
+    let report = json!({
+        "scenario": scenario.name,
+        "realisations": mc.realisations,
+        "seed": mc.seed,
+        "models": results,
+    });
+    if let Some(dir) = out {
+        for (name, text) in [
+            ("monte-carlo.csv", to_csv(&results)),
+            ("monte-carlo.json", serde_json::to_string_pretty(&report)?),
+        ] {
+            let path = dir.join(name);
+            std::fs::write(&path, text)
+                .map_err(|e| anyhow!("cannot write `{}`: {e}", path.display()))?;
+        }
+    }
+    if json_out {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    println!("{}", scenario.name);
+    println!(
+        "Monte Carlo: {} realisations, seed {}, {} fixed walkers and {} streams",
+        mc.realisations,
+        mc.seed,
+        scenario.walkers.len(),
+        scenario.streams.len()
+    );
+    for m in &results {
+        let s = &m.statistics;
+        let (p, r) = (&s.peak_accel_m_s2, &s.max_rms_1s_m_s2);
+        println!(
+            "{:>4}: walkers {:.1} ± {:.1}; peak {:.4} ± {:.4} m/s², median {:.4}, 95th percentile \
+             {:.4}, max {:.4}; max 1 s RMS 95th percentile {:.4} m/s²; 95th-percentile peak: {}",
+            m.model,
+            s.walkers.mean,
+            s.walkers.sd,
+            p.mean,
+            p.sd,
+            p.p50,
+            p.p95,
+            p.max,
+            r.p95,
+            s.comfort_class_p95.label()
+        );
+    }
+    Ok(())
+}

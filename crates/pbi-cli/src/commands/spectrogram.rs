@@ -1,0 +1,125 @@
+//! `pbi spectrogram`: STFT and the dominant-frequency track (as Fig. 11).
+
+use anyhow::{Result, anyhow, bail};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Spectrogram and dominant-frequency track of a signal (CSV `time_s,accel_m_s2`).
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The signal.
+    signal: PathBuf,
+    /// Band of the dominant-frequency track, `LO:HI` [Hz].
+    #[arg(long, default_value = "1:4")]
+    band: String,
+    /// Window length [s].
+    #[arg(long, default_value_t = 4.0)]
+    window_s: f64,
+    /// Overlap of consecutive windows [share, 0 ≤ overlap < 1].
+    #[arg(long, default_value_t = 0.9)]
+    overlap: f64,
+    /// Zero padding: the FFT is this many times the window (≥ 1).
+    #[arg(long, default_value_t = 4)]
+    zero_pad: usize,
+    /// Reference frequency drawn on the plot [Hz] (default: the paper beam's 2.15 Hz).
+    #[arg(long, default_value_t = 2.15)]
+    reference_hz: f64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Write the figure to this .svg or .png file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        signal,
+        band,
+        window_s,
+        overlap,
+        zero_pad,
+        reference_hz,
+        json,
+        plot,
+    } = args;
+    let path = signal.as_path();
+    let (lo, hi) = band
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+        .filter(|(a, b)| a.is_finite() && b.is_finite() && *a >= 0.0 && b > a)
+        .ok_or_else(|| {
+            anyhow!("`--band` = \"{band}\": give LO:HI in Hz with 0 ≤ LO < HI, e.g. 1:4")
+        })?;
+    if !(window_s.is_finite() && window_s > 0.0) {
+        bail!("`--window-s` = {window_s}: must be a finite number > 0");
+    }
+    if !(0.0..1.0).contains(&overlap) {
+        bail!("`--overlap` = {overlap}: must lie in [0, 1)");
+    }
+    if zero_pad == 0 {
+        bail!("`--zero-pad` = 0: must be at least 1");
+    }
+    let rec = pbi_study::measured::read_record(path, "accel_m_s2", 16)?;
+    let fs = rec.sample_rate_hz;
+    if hi > fs / 2.0 {
+        bail!(
+            "`--band` = \"{band}\": the upper limit exceeds the Nyquist frequency {:.3} Hz",
+            fs / 2.0
+        );
+    }
+    let length = (window_s * fs).round() as usize;
+    if length < 2 {
+        bail!("`--window-s` = {window_s}: a window needs at least two samples at {fs} Hz");
+    }
+    let seg = metrics::spectral::Segments {
+        length,
+        overlap: ((overlap * length as f64).round() as usize).min(length - 1),
+        fft_length: length * zero_pad,
+        window: metrics::spectral::Window::Hann,
+    };
+    let s = metrics::spectral::spectrogram(&rec.values, fs, &seg)
+        .map_err(|e| anyhow!("`{}`: {e}", path.display()))?;
+    let track = metrics::spectral::dominant_frequency_track(&s, lo, hi);
+    let times: Vec<f64> = s.times_s.iter().map(|t| t + rec.start_s).collect();
+    if let Some(file) = &plot {
+        let shifted = metrics::spectral::Spectrogram {
+            times_s: times.clone(),
+            ..s.clone()
+        };
+        pbi_cli::plot::spectrogram(
+            file,
+            &format!("spectrogram of {}", path.display()),
+            &shifted,
+            (lo, hi),
+            &track,
+            Some(reference_hz),
+        )?;
+    }
+    if json {
+        let out = json!({
+            "signal": path.display().to_string(),
+            "sample_rate_hz": fs,
+            "window_samples": seg.length,
+            "overlap_samples": seg.overlap,
+            "fft_length": seg.fft_length,
+            "band_hz": [lo, hi],
+            "times_s": times,
+            "dominant_frequency_hz": track,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "{}: {} windows of {:.2} s, frequency resolution {:.4} Hz (zero-padded)",
+        path.display(),
+        times.len(),
+        window_s,
+        fs / seg.fft_length as f64
+    );
+    println!("{:>10} {:>14}", "t [s]", "dominant [Hz]");
+    for (t, f) in times.iter().zip(&track) {
+        println!("{t:>10.2} {f:>14.4}");
+    }
+    Ok(())
+}

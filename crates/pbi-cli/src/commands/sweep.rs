@@ -1,0 +1,234 @@
+//! `pbi sweep`: pace over F_p/F_1 for several subjects and models, in parallel.
+
+use anyhow::{Result, anyhow, bail};
+use pbi_study::load_scenario;
+use std::path::PathBuf;
+
+/// `pbi sweep`: its flags (each overrides the sweep file's key of the same name).
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Sweep file (TOML): `scenario`, `ratios`, `metronome`, `subjects`, `models`,
+    /// `repetitions`, `seed`, `[variability]` (see docs/sweeps.md).
+    sweep: Option<PathBuf>,
+    /// Scenario supplying the bridge, output and model options (walk ignored).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Grid of F_p/F_1, `FROM:TO:COUNT` (default 0.7:1.1:81).
+    #[arg(long)]
+    ratios: Option<String>,
+    /// Also the metronome paces of the experiment, 1.7, 1.8, …, 2.2 Hz (default true).
+    #[arg(long, action = clap::ArgAction::Set)]
+    metronome: Option<bool>,
+    /// Subjects, comma separated (Table 1 presets; default SA,SB,SC).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    subjects: Option<Vec<super::Subject>>,
+    /// Models, comma separated: pbi, mf, mo, or all (default pbi,mf,mo).
+    #[arg(long, visible_alias = "model", value_enum, value_delimiter = ',')]
+    models: Option<Vec<super::ModelArg>>,
+    /// Walks per (subject, pace): 1 (default) is the nominal walk; N > 1 draws N walks with
+    /// the walker's own scatter.
+    #[arg(long)]
+    repetitions: Option<usize>,
+    /// Seed of the scatter (default 1).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Coefficient of variation of the step time (default 0.02).
+    #[arg(long)]
+    step_time_cv: Option<f64>,
+    /// Coefficient of variation of the heel-strike velocity (default 0.05).
+    #[arg(long)]
+    kick_cv: Option<f64>,
+    /// Threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only part K of N, `K/N` (needs `--out`; join the parts with `pbi merge`).
+    #[arg(long)]
+    shard: Option<String>,
+    /// Write `DIR/sweep.csv`, `sweep.json`, `summary.csv`, `summary.json`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write `DIR/sweep-peak.{svg,png}` and `DIR/sweep-nrmse.{svg,png}` (mean ± std).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Print JSON rows instead of CSV.
+    #[arg(long)]
+    json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    use pbi_study::sweep::{
+        Shard, ShardInfo, SweepFile, SweepPlan, to_csv, write_shard, write_sweep,
+    };
+    let file = match &args.sweep {
+        Some(path) => SweepFile::load(path)?,
+        None => SweepFile::default(),
+    };
+    let scenario_path = args.scenario.clone().or(file.scenario_path());
+    let scenario = load_scenario(scenario_path.as_deref())?;
+    let f1 = scenario.bridge.modes.frequencies_hz()[0];
+    let ratios = args
+        .ratios
+        .clone()
+        .or(file.ratios.clone())
+        .unwrap_or_else(|| "0.7:1.1:81".into());
+    let key = if args.ratios.is_some() {
+        "--ratios"
+    } else {
+        "ratios"
+    };
+    let mut paces: Vec<f64> = pbi_study::sweep::parse_grid(&ratios, key)?
+        .into_iter()
+        .map(|r| r * f1)
+        .collect();
+    if args.metronome.or(file.metronome).unwrap_or(true) {
+        paces.extend([1.7, 1.8, 1.9, 2.0, 2.1, 2.2]);
+    }
+    paces.sort_by(f64::total_cmp);
+    paces.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    let subjects = if scenario.crowd {
+        if args.subjects.is_some() || file.subjects.is_some() {
+            bail!(
+                "`subjects`: the scenario's walkers and streams are the crowd the sweep runs; \
+                 leave the subjects out (or give a scenario without [[walkers]]/[[streams]])"
+            );
+        }
+        if scenario.monte_carlo.is_some() {
+            bail!(
+                "`monte_carlo`: a sweep draws its streams once per repetition \
+                 (`--repetitions N --seed S`); leave `[monte_carlo]` out of the scenario"
+            );
+        }
+        vec![("crowd".to_string(), biodyn::Pedestrian::SA)]
+    } else {
+        args.subjects
+            .as_ref()
+            .map(|s| s.iter().map(|s| s.name().to_string()).collect())
+            .or(file.subjects.clone())
+            .unwrap_or_else(|| vec!["SA".into(), "SB".into(), "SC".into()])
+            .into_iter()
+            .map(|s| Ok((s.to_uppercase(), biodyn::Pedestrian::preset(&s)?)))
+            .collect::<Result<Vec<_>>>()?
+    };
+    let models = match (&args.models, &file.models) {
+        (Some(m), _) => super::model_names(m),
+        (None, Some(m)) => pbi_study::scenario::parse_models(&m.join(","))?,
+        (None, None) => pbi_study::scenario::parse_models("pbi,mf,mo")?,
+    };
+    let repetitions = args.repetitions.or(file.repetitions).unwrap_or(1);
+    if repetitions == 0 {
+        bail!("`repetitions` = 0: give at least one walk per subject and pace");
+    }
+    let mut variability = file.variability.unwrap_or_default();
+    if let Some(cv) = args.step_time_cv {
+        variability.step_time_cv = cv;
+    }
+    if let Some(cv) = args.kick_cv {
+        variability.heel_strike_velocity_cv = cv;
+    }
+    variability.validate()?;
+    if args.threads == Some(0) {
+        bail!("`--threads` = 0: give at least one thread");
+    }
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    if shard.is_some() && args.out.is_none() {
+        bail!("`--shard` needs `--out DIR`: a shard's rows are for `pbi merge`");
+    }
+    let step = scenario.gait.step_length_m;
+    let plan = SweepPlan {
+        scenario,
+        subjects,
+        paces_hz: paces,
+        models,
+        step_length_m: step,
+        repetitions,
+        seed: args.seed.or(file.seed).unwrap_or(1),
+        variability,
+    };
+    let all = plan.jobs();
+    let range = shard.map_or(0..all.len(), |s| s.range(all.len()));
+    let jobs = &all[range];
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| anyhow!("cannot start the thread pool: {e}"))?;
+    let bar = crate::progress::bar(jobs.len(), args.quiet);
+    let rows = pool.install(|| pbi_study::sweep::run(&plan, jobs, &|| bar.inc(1)))?;
+    bar.finish_and_clear();
+    match (&args.out, shard) {
+        (Some(dir), Some(shard)) => write_shard(
+            dir,
+            &rows,
+            &ShardInfo {
+                shard,
+                plan: plan.fingerprint(),
+                jobs: all.len(),
+            },
+        )?,
+        (Some(dir), None) => write_sweep(dir, &rows)?,
+        _ => {}
+    }
+    if let Some(dir) = &args.plot {
+        if shard.is_some() {
+            bail!("`--plot` with `--shard`: plot the merged sweep instead");
+        }
+        plot_sweep(dir, &rows)?;
+    }
+    if args.out.is_none() {
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", to_csv(&rows));
+        }
+    }
+    Ok(())
+}
+
+/// Figs. 12–13: peak acceleration and NRMSE against PBI, mean ± std against F_p/F_1.
+fn plot_sweep(dir: &std::path::Path, rows: &[pbi_study::sweep::SweepRow]) -> Result<()> {
+    use pbi_cli::plot::{Band, sweep};
+    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+    let summary = pbi_study::sweep::summarise(rows);
+    let bands = |value: &dyn Fn(&pbi_study::sweep::SummaryRow) -> Option<(f64, f64)>| {
+        let mut out: Vec<Band> = Vec::new();
+        for r in &summary {
+            let Some((mean, std)) = value(r) else {
+                continue;
+            };
+            let label = r.model.to_uppercase();
+            match out
+                .iter_mut()
+                .find(|b| b.label == label && b.panel == r.subject)
+            {
+                Some(b) => b.points.push((r.frequency_ratio, mean, std)),
+                None => out.push(Band {
+                    panel: r.subject.clone(),
+                    label,
+                    points: vec![(r.frequency_ratio, mean, std)],
+                }),
+            }
+        }
+        out
+    };
+    let peak = bands(&|r| Some((r.peak_accel_m_s2.mean, r.peak_accel_m_s2.std)));
+    let nrmse = bands(&|r| r.nrmse_vs_pbi_percent.map(|n| (n.mean, n.std)));
+    for ext in ["svg", "png"] {
+        sweep(
+            &dir.join(format!("sweep-peak.{ext}")),
+            "Peak deck acceleration at midspan",
+            "peak acceleration [m/s²]",
+            &peak,
+        )?;
+        if !nrmse.is_empty() {
+            sweep(
+                &dir.join(format!("sweep-nrmse.{ext}")),
+                "NRMSE of MF and MO against PBI",
+                "NRMSE [%]",
+                &nrmse,
+            )?;
+        }
+    }
+    Ok(())
+}

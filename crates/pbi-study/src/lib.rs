@@ -1,0 +1,33 @@
+//! # pbi-study
+//!
+//! What a study with pbi is made of, as a library, so that a program (or the Python package)
+//! does everything the `pbi` command does without it:
+//!
+//! * [`scenario`]: scenario files (TOML) checked once into a [`Scenario`], bridge files of the
+//!   three kinds behind one loader ([`load_bridge`]), the models by name;
+//! * [`summary`]: the one summary of a response ([`RunSummary`]);
+//! * [`sweep`]: sweeps of pace over F_p/F_1 (plans, shards, merge) and their summaries;
+//! * [`monte_carlo`]: Monte Carlo over a scenario's streams;
+//! * [`output`]: time histories as CSV;
+//! * [`imu`] and [`measured`]: records to identify walkers from and to compare models with.
+//!
+//! ```
+//! use pbi_study::{RunSummary, load_scenario};
+//! let scenario = load_scenario(None)?; // the built-in default: paper beam, SA, 1.9 Hz
+//! let walkers = scenario.run_walkers()?;
+//! let response = scenario.simulate("pbi", &walkers)?;
+//! let summary = RunSummary::of("pbi", &response);
+//! assert!(summary.peak_accel_m_s2 > 0.5 && summary.peak_accel_m_s2 < 2.0);
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+
+pub mod imu;
+pub mod measured;
+pub mod monte_carlo;
+pub mod output;
+pub mod scenario;
+pub mod summary;
+pub mod sweep;
+
+pub use scenario::{MODELS, Scenario, ScenarioFile, load_bridge, load_scenario, parse_models};
+pub use summary::RunSummary;

@@ -1,0 +1,68 @@
+//! The error every model returns.
+
+pub use pbi_param::{KeyPath, ParameterError};
+
+/// What went wrong while setting up or running a simulation (PBI, moving force or moving
+/// oscillator).
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// A parameter outside its range.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// An explicit integrator's time step exceeds its stability limit.
+    #[error(
+        "RK4 time step {time_step_s:e} s exceeds the stability limit {limit_s:e} s of the coupled \
+         system (fastest mode {fastest_hz:.1} Hz); set `solver.time_step_s` ≤ {limit_s:e} or use \
+         the exact integrator"
+    )]
+    UnstableTimeStep {
+        /// Requested step \[s\].
+        time_step_s: f64,
+        /// Largest stable step \[s\].
+        limit_s: f64,
+        /// Frequency of the fastest eigenvalue \[Hz\].
+        fastest_hz: f64,
+    },
+    /// An error of the bridge model.
+    #[error(transparent)]
+    Beam(#[from] fe_beam::BeamError),
+    /// An error of the pedestrian model.
+    #[error(transparent)]
+    Pedestrian(#[from] biodyn::PedestrianError),
+    /// A numerical failure.
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+}
+
+impl ModelError {
+    /// The same error with `prefix` in front of the key of every parameter error it holds
+    /// (its own, the bridge's or the pedestrian's).
+    pub fn within(self, prefix: impl Into<KeyPath>) -> ModelError {
+        match self {
+            ModelError::Parameter(e) => ModelError::Parameter(e.within(prefix)),
+            ModelError::Beam(e) => ModelError::Beam(e.within(prefix)),
+            ModelError::Pedestrian(e) => ModelError::Pedestrian(e.within(prefix)),
+            other => other,
+        }
+    }
+
+    /// The parameter error inside, if this is one (of the model, the bridge or the
+    /// pedestrian).
+    pub fn parameter(&self) -> Option<&ParameterError> {
+        match self {
+            ModelError::Parameter(e) => Some(e),
+            ModelError::Beam(fe_beam::BeamError::Parameter(e)) => Some(e),
+            ModelError::Pedestrian(biodyn::PedestrianError::Parameter(e)) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+/// `Err` when no walker is given: every model needs at least one.
+pub fn require_walkers<T>(walkers: &[T]) -> Result<(), ModelError> {
+    if walkers.is_empty() {
+        Err(ParameterError::new("walkers", "[]", "give at least one walker").into())
+    } else {
+        Ok(())
+    }
+}
