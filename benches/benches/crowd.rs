@@ -1,8 +1,8 @@
 //! Many walkers on the default bridge: a stream of 10 and of 100 PBI walkers (1 person/s, about
 //! 11 on the deck at once), and a group of 10 in step and in phase; MF and MO for reference.
 
-use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use pbi_baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_benches::{paper_beam, stream_walkers};
 use pbi_core::OutputOptions;
 use pbi_core::{Channel, Simulate, Solver, SolverOptions};

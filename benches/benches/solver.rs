@@ -1,7 +1,7 @@
 //! One PBI crossing of the default scenario, and the cost per sample against DOFs and modes.
 
-use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use pbi_baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_benches::{default_walker, fixed_step_walker, paper_beam};
 use pbi_core::OutputOptions;
 use pbi_core::exact::Modal;

@@ -1,5 +1,5 @@
 //! Runs one moving-force and one moving-oscillator crossing (for profilers).
-use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
+use pbi_baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_benches::{default_walker, paper_beam};
 use pbi_core::OutputOptions;
 use pbi_core::{Channel, Simulate};

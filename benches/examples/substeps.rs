@@ -1,5 +1,5 @@
 //! Error of MF and MO against 64 substeps per sample, for 1 to 16 substeps (BENCHMARKS.md).
-use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
+use pbi_baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_benches::{default_walker, paper_beam};
 use pbi_core::OutputOptions;
 use pbi_core::{Channel, Simulate};

@@ -12,7 +12,7 @@ pub struct Harmonic {
     pub order: u32,
     /// Dynamic load factor αₕ [-].
     pub amplitude: f64,
-    /// Phase lag φₕ [rad].
+    /// Phase lag φₕ \[rad\].
     pub phase_rad: f64,
 }
 
@@ -81,7 +81,7 @@ impl HarmonicSet {
         Ok(())
     }
 
-    /// `Σₕ αₕ sin(2π h F_p t − φₕ)` [-] at time `t` [s] since entry.
+    /// `Σₕ αₕ sin(2π h F_p t − φₕ)` [-] at time `t` \[s\] since entry.
     pub fn value(&self, pace_frequency_hz: f64, t: f64) -> f64 {
         self.0
             .iter()

@@ -1,4 +1,4 @@
-//! # baselines
+//! # pbi-baselines
 //!
 //! The two models codes and practice use, on the same footing as PBI: same bridge, same walkers,
 //! same output grid and the same result type through [`pbi_types::Simulate`].

@@ -45,7 +45,7 @@ pub struct ModalBank {
 }
 
 impl ModalBank {
-    /// Oscillators with frequencies `omega`, ratios `zeta`, nominal step `h` [s].
+    /// Oscillators with frequencies `omega`, ratios `zeta`, nominal step `h` \[s\].
     pub fn new(omega: &[f64], zeta: &[f64], h: f64) -> ModalBank {
         ModalBank {
             steps: omega

@@ -2,10 +2,10 @@
 //! the native model: the same responses at the nodes (all modes kept), and the truncation error
 //! as a function of the number of modes kept.
 
-use baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::external::{export_full_matrices, export_modal};
 use fe_beam::{Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
+use pbi_baselines::{MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions};
 use pbi_core::{Channel, OutputOptions, Placement, Simulate, Solver, SolverOptions, Walker};
 use std::path::Path;
 

@@ -1,12 +1,12 @@
 //! The baselines against closed forms, a published sprung-mass formulation and each other.
 
-use baselines::{
-    ForceApplication, Harmonic, HarmonicSet, MovingForce, MovingForceOptions, MovingOscillator,
-    MovingOscillatorOptions,
-};
 use biodyn::{HeelStrikeRule, Pedestrian};
 use fe_beam::{BeamSpec, Bridge, BridgeSpec, Damping, Mesh, ModeShapeField, Tuning};
 use nalgebra::DVector;
+use pbi_baselines::{
+    ForceApplication, Harmonic, HarmonicSet, MovingForce, MovingForceOptions, MovingOscillator,
+    MovingOscillatorOptions,
+};
 use pbi_core::reference::dopri5;
 use pbi_core::{Channel, Direction, Footfall, OutputOptions, Simulate, SolverOptions, Walker};
 use std::f64::consts::PI;

@@ -14,14 +14,14 @@ pub struct Segment {
     /// Measured vertical acceleration [m/s²], up positive, gravity removed, from the first heel
     /// strike of the segment.
     pub accel_m_s2: Vec<f64>,
-    /// Heel strikes [s] from the segment's first sample (the first one at 0).
+    /// Heel strikes \[s\] from the segment's first sample (the first one at 0).
     pub heel_strikes_s: Vec<f64>,
 }
 
 /// What is fitted, and how.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitOptions {
-    /// Sample rate of the records [Hz].
+    /// Sample rate of the records \[Hz\].
     pub sample_rate_hz: f64,
     /// Heel-strike rule of the model.
     pub rule: HeelStrikeRule,
@@ -37,7 +37,7 @@ pub struct Fit {
     /// Standard deviations of c_p [N·s/m], k_p [N/m], ẇ(t₀) [m/s] from the Jacobian at the
     /// optimum (σ² (JᵀJ)⁻¹; residuals are correlated in time, so these are lower bounds).
     pub std_dev: [f64; 3],
-    /// Natural frequency √(k/m)/2π [Hz].
+    /// Natural frequency √(k/m)/2π \[Hz\].
     pub natural_frequency_hz: f64,
     /// Damping ratio [-].
     pub damping_ratio: f64,

@@ -76,7 +76,7 @@ impl HeelStrikeRule {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Pedestrian {
-    /// Body mass m_p [kg].
+    /// Body mass m_p \[kg\].
     pub mass_kg: f64,
     /// Damping coefficient c_p [N·s/m].
     pub damping_n_s_per_m: f64,
@@ -139,7 +139,7 @@ impl Pedestrian {
         (self.stiffness_n_per_m / self.mass_kg).sqrt()
     }
 
-    /// Undamped natural frequency [Hz].
+    /// Undamped natural frequency \[Hz\].
     pub fn natural_frequency_hz(&self) -> f64 {
         self.omega_n() / (2.0 * PI)
     }
@@ -149,7 +149,7 @@ impl Pedestrian {
         self.damping_n_s_per_m / (2.0 * (self.stiffness_n_per_m * self.mass_kg).sqrt())
     }
 
-    /// Static compression of the spring under the body weight, `w = −m_p g / k_p` [m].
+    /// Static compression of the spring under the body weight, `w = −m_p g / k_p` \[m\].
     pub fn static_displacement_m(&self, gravity_m_s2: f64) -> f64 {
         -self.mass_kg * gravity_m_s2 / self.stiffness_n_per_m
     }
@@ -167,12 +167,12 @@ impl Pedestrian {
         )
     }
 
-    /// Contact force F_con = c_p ẇ + k_p w [N] (up positive, on the floor).
+    /// Contact force F_con = c_p ẇ + k_p w \[N\] (up positive, on the floor).
     pub fn contact_force_n(&self, w_m: f64, w_dot_m_per_s: f64) -> f64 {
         self.damping_n_s_per_m * w_dot_m_per_s + self.stiffness_n_per_m * w_m
     }
 
-    /// Free response from `(w₀, ẇ₀)` after time `tau` [s] on a rigid floor: `(w, ẇ)`.
+    /// Free response from `(w₀, ẇ₀)` after time `tau` \[s\] on a rigid floor: `(w, ẇ)`.
     /// Closed form for under-, critically and over-damped oscillators.
     pub fn free_response(&self, w0: f64, v0: f64, tau: f64) -> (f64, f64) {
         let wn = self.omega_n();
@@ -209,9 +209,9 @@ impl Pedestrian {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Gait {
-    /// Pace (step) frequency F_p [Hz]: heel strikes per second.
+    /// Pace (step) frequency F_p \[Hz\]: heel strikes per second.
     pub pace_frequency_hz: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length_m: f64,
 }
 
@@ -220,7 +220,7 @@ impl Gait {
     pub fn walking_speed_m_per_s(&self) -> f64 {
         self.step_length_m * self.pace_frequency_hz
     }
-    /// Step time 1/F_p [s].
+    /// Step time 1/F_p \[s\].
     pub fn step_time_s(&self) -> f64 {
         1.0 / self.pace_frequency_hz
     }
@@ -235,15 +235,15 @@ impl Gait {
 /// The walker on a rigid floor, sampled on a uniform grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidFloorWalk {
-    /// Sample times [s], from 0.
+    /// Sample times \[s\], from 0.
     pub time_s: Vec<f64>,
-    /// Relative displacement w [m].
+    /// Relative displacement w \[m\].
     pub w_m: Vec<f64>,
     /// Relative velocity ẇ [m/s].
     pub w_dot_m_per_s: Vec<f64>,
     /// Body-centre-of-mass acceleration ẅ [m/s²] (the floor does not move).
     pub body_accel_m_s2: Vec<f64>,
-    /// Heel-strike times [s].
+    /// Heel-strike times \[s\].
     pub heel_strikes_s: Vec<f64>,
 }
 
@@ -269,7 +269,7 @@ pub fn rigid_floor(
     )
 }
 
-/// As [`rigid_floor`] with given heel-strike times [s] (increasing, first ≥ 0), until `end_s`.
+/// As [`rigid_floor`] with given heel-strike times \[s\] (increasing, first ≥ 0), until `end_s`.
 pub fn rigid_floor_at(
     pedestrian: &Pedestrian,
     heel_strikes_s: &[f64],

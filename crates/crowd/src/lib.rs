@@ -33,7 +33,8 @@ pub mod population;
 pub mod stream;
 pub mod variability;
 
-pub use monte_carlo::{MonteCarlo, Realisation, Spread, Statistics};
+pub use monte_carlo::{MonteCarlo, Realisation, Statistics};
+pub use pbi_metrics::Spread;
 pub use population::{Normal, Population};
 pub use stream::{Arrivals, Stream, StreamPlacement, TrafficClass};
 pub use variability::Variability;

@@ -4,13 +4,13 @@
 //! (`set_stream(i)`), so it is the same whatever the number of threads and whichever other
 //! realisations run. Realisations run in parallel with rayon. Per realisation the peak and the
 //! maximum 1 s RMS of the response-point acceleration are kept; over realisations, the mean,
-//! standard deviation, median, 95th percentile ([`metrics::quantile`], linear interpolation)
+//! standard deviation, median, 95th percentile ([`pbi_metrics::quantile`], linear interpolation)
 //! and maximum. The comfort class (Sétra 2006) of the 95th-percentile peak is the one a
 //! design check reads (HiVoSS and Sétra check a characteristic, 95 % fractile, response).
 
 use crate::Stream;
 use fe_beam::Bridge;
-use metrics::ComfortClass;
+use pbi_metrics::{ComfortClass, Spread};
 use pbi_types::{Channel, ModelError, ParameterError, Response, Walker};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -53,41 +53,6 @@ pub struct Realisation {
     pub peak_accel_m_s2: f64,
     /// Maximum 1 s running RMS of the acceleration [m/s²].
     pub max_rms_1s_m_s2: f64,
-}
-
-/// Mean, sd and quantiles of one quantity over realisations.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Spread {
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation (0 for one realisation).
-    pub sd: f64,
-    /// Median.
-    pub p50: f64,
-    /// 95th percentile.
-    pub p95: f64,
-    /// Largest.
-    pub max: f64,
-}
-
-impl Spread {
-    /// The spread of `values` (not empty, no NaN).
-    pub fn of(values: &[f64]) -> Option<Spread> {
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let sd = if values.len() > 1 {
-            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            0.0
-        };
-        Some(Spread {
-            mean,
-            sd,
-            p50: metrics::quantile(values, 0.5)?,
-            p95: metrics::quantile(values, 0.95)?,
-            max: metrics::quantile(values, 1.0)?,
-        })
-    }
 }
 
 /// The distribution over realisations.
@@ -196,8 +161,12 @@ impl MonteCarlo {
                 Ok(Realisation {
                     index,
                     walkers: walkers.len(),
-                    peak_accel_m_s2: metrics::peak(accel),
-                    max_rms_1s_m_s2: metrics::max_running_rms(accel, response.sample_rate_hz, 1.0),
+                    peak_accel_m_s2: pbi_metrics::peak(accel),
+                    max_rms_1s_m_s2: pbi_metrics::max_running_rms(
+                        accel,
+                        response.sample_rate_hz,
+                        1.0,
+                    ),
                 })
             })
             .collect()

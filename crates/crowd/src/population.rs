@@ -90,13 +90,13 @@ pub fn standard_normal_within_3<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Population {
-    /// Pace frequency F_p [Hz].
+    /// Pace frequency F_p \[Hz\].
     pub pace_frequency_hz: Normal,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length_m: Normal,
-    /// Body mass m_p [kg].
+    /// Body mass m_p \[kg\].
     pub mass_kg: Normal,
-    /// Natural frequency of the walker's oscillator √(k_p/m_p)/2π [Hz].
+    /// Natural frequency of the walker's oscillator √(k_p/m_p)/2π \[Hz\].
     pub natural_frequency_hz: Normal,
     /// Damping ratio of the walker's oscillator c_p/(2√(k_p m_p)) [-].
     pub damping_ratio: Normal,
@@ -163,7 +163,7 @@ impl Population {
         (pedestrian, gait)
     }
 
-    /// Mean walking speed E[F_p] · E[step] [m/s] (exact for independent draws).
+    /// Mean walking speed E\[F_p\] · E\[step\] [m/s] (exact for independent draws).
     pub fn mean_walking_speed_m_per_s(&self) -> f64 {
         self.pace_frequency_hz.expected() * self.step_length_m.expected()
     }

@@ -58,14 +58,14 @@ pub enum Arrivals {
     Density {
         /// Density ρ [persons/m²].
         persons_per_m2: f64,
-        /// Deck width b [m].
+        /// Deck width b \[m\].
         deck_width_m: f64,
     },
     /// A HiVoSS traffic class's density on a deck of this width.
     TrafficClass {
         /// The class.
         class: TrafficClass,
-        /// Deck width b [m].
+        /// Deck width b \[m\].
         deck_width_m: f64,
     },
 }
@@ -76,10 +76,10 @@ pub enum Arrivals {
 pub struct Stream {
     /// How many arrive.
     pub arrivals: Arrivals,
-    /// Arrivals fall in `[start_time_s, start_time_s + duration_s)` [s] (default 60).
+    /// Arrivals fall in `[start_time_s, start_time_s + duration_s)` \[s\] (default 60).
     #[serde(default = "default_duration")]
     pub duration_s: f64,
-    /// Time of the first possible arrival [s] (default 0).
+    /// Time of the first possible arrival \[s\] (default 0).
     #[serde(default)]
     pub start_time_s: f64,
     /// Share of walkers crossing forward, from x = 0 (default 0.5: both directions alike).

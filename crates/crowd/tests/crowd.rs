@@ -1,9 +1,9 @@
 //! Groups, streams and Monte Carlo against closed forms and exact identities.
 
-use baselines::{MovingForce, MovingForceOptions, MovingOscillator};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use crowd::{Arrivals, MonteCarlo, Population, Statistics, Stream, TrafficClass};
 use fe_beam::{Bridge, BridgeSpec, Damping};
+use pbi_baselines::{MovingForce, MovingForceOptions, MovingOscillator};
 use pbi_core::OutputOptions;
 use pbi_core::{
     Channel, Direction, ModelError, Placement, Response, Simulate, Solver, SolverOptions, Walker,
@@ -31,7 +31,7 @@ fn accel(r: &Response) -> &[f64] {
 }
 
 fn peak(x: &[f64]) -> f64 {
-    metrics::peak(x)
+    pbi_metrics::peak(x)
 }
 
 /// The three models on this bridge, response at `x` (midspan when `None`).
@@ -412,20 +412,20 @@ fn monte_carlo_is_the_same_whatever_the_threads_and_its_statistics_hold() {
     let walkers = mc.walkers(5, &bridge, &fixed, &streams).unwrap();
     assert_eq!(walkers.len(), one[5].walkers);
     assert_eq!(
-        metrics::peak(accel(&simulate(&walkers).unwrap())),
+        pbi_metrics::peak(accel(&simulate(&walkers).unwrap())),
         one[5].peak_accel_m_s2
     );
     let stats = Statistics::of(&one).unwrap();
     let peaks: Vec<f64> = one.iter().map(|r| r.peak_accel_m_s2).collect();
     assert_eq!(
         stats.peak_accel_m_s2.p95,
-        metrics::quantile(&peaks, 0.95).unwrap()
+        pbi_metrics::quantile(&peaks, 0.95).unwrap()
     );
     assert!(stats.peak_accel_m_s2.p95 <= stats.peak_accel_m_s2.max);
     assert!(stats.peak_accel_m_s2.p50 <= stats.peak_accel_m_s2.p95);
     assert_eq!(
         stats.comfort_class_p95,
-        metrics::ComfortClass::of_vertical(stats.peak_accel_m_s2.p95)
+        pbi_metrics::ComfortClass::of_vertical(stats.peak_accel_m_s2.p95)
     );
     // Every realisation holds the fixed walker.
     assert!(one.iter().all(|r| r.walkers >= 1));

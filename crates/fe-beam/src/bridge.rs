@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Measured {
-    /// Measured vertical natural frequencies, lowest first [Hz].
+    /// Measured vertical natural frequencies, lowest first \[Hz\].
     #[serde(default)]
     pub frequencies_hz: Vec<f64>,
     /// Measured damping ratios of those modes [-] (information; damping is set in `[damping]`).
@@ -31,7 +31,7 @@ pub struct Measured {
 #[serde(deny_unknown_fields)]
 pub struct Tuning {
     /// When set, all flexural rigidities are scaled so that the first natural frequency of the
-    /// condensed model is exactly this [Hz].
+    /// condensed model is exactly this \[Hz\].
     pub first_frequency_hz: Option<f64>,
 }
 
@@ -78,7 +78,7 @@ pub struct Bridge {
     pub modes: Modes,
     /// Damping matrix C_B over the DOFs.
     pub damping: Mat<f64>,
-    /// The default response point [m]: midspan of the first span of a beam; as given (default
+    /// The default response point \[m\]: midspan of the first span of a beam; as given (default
     /// the middle of the walking line) for a bridge from another program.
     pub response_position_m: f64,
     /// Where the bridge came from.
@@ -104,7 +104,7 @@ pub enum Origin {
     Matrices {
         /// DOFs of the matrices before condensation onto the walking line.
         dofs_in_files: usize,
-        /// Frequencies of the uncondensed model [Hz], as many as the modes kept: what the
+        /// Frequencies of the uncondensed model \[Hz\], as many as the modes kept: what the
         /// condensation onto the walking line shifts.
         full_frequencies_hz: Vec<f64>,
     },
@@ -219,7 +219,7 @@ impl Bridge {
             .map(|j| self.damping_ratio(j))
             .collect()
     }
-    /// The default response point [m] (see [`Bridge::response_position_m`]; the name is
+    /// The default response point \[m\] (see [`Bridge::response_position_m`]; the name is
     /// the beam's case).
     pub fn midspan_m(&self) -> f64 {
         self.response_position_m
@@ -241,7 +241,7 @@ pub enum UpdateParameter {
     FlexuralRigidityFactor,
     /// All supports become vertical springs of one stiffness [N/m] (rotation free).
     SupportVerticalStiffness,
-    /// Both overhangs get one length [m].
+    /// Both overhangs get one length \[m\].
     OverhangLength,
 }
 
@@ -272,9 +272,9 @@ pub struct FittedParameter {
 pub struct UpdateReport {
     /// Parameters, starting and fitted.
     pub parameters: Vec<FittedParameter>,
-    /// Measured frequencies [Hz].
+    /// Measured frequencies \[Hz\].
     pub measured_frequencies_hz: Vec<f64>,
-    /// Model frequencies after updating [Hz].
+    /// Model frequencies after updating \[Hz\].
     pub model_frequencies_hz: Vec<f64>,
     /// Relative residuals (model − measured)/measured [-].
     pub relative_residuals: Vec<f64>,

@@ -23,7 +23,7 @@ pub enum Damping {
     None,
     /// Rayleigh damping through two (frequency, ratio) pairs.
     Rayleigh {
-        /// The two frequencies [Hz].
+        /// The two frequencies \[Hz\].
         frequencies_hz: [f64; 2],
         /// The damping ratios at those frequencies [-].
         ratios: [f64; 2],

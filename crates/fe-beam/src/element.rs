@@ -1,10 +1,10 @@
 //! The Euler-Bernoulli beam element with Hermite cubic shape functions.
 //!
-//! Local DOF order `[v₁, θ₁, v₂, θ₂]`: vertical displacement [m] (up positive) and rotation
-//! [rad] (counter-clockwise, θ = dv/dx) at the left and right node of an element of length
-//! `h` [m].
+//! Local DOF order `[v₁, θ₁, v₂, θ₂]`: vertical displacement \[m\] (up positive) and rotation
+//! \[rad\] (counter-clockwise, θ = dv/dx) at the left and right node of an element of length
+//! `h` \[m\].
 
-/// Hermite cubic shape functions at `ξ = (x − x₁)/h ∈ [0, 1]` of an element of length `h` [m]:
+/// Hermite cubic shape functions at `ξ = (x − x₁)/h ∈ [0, 1]` of an element of length `h` \[m\]:
 /// `v(x) = N₁ v₁ + N₂ θ₁ + N₃ v₂ + N₄ θ₂`.
 pub fn shape_functions(xi: f64, h: f64) -> [f64; 4] {
     let xi2 = xi * xi;
@@ -17,7 +17,7 @@ pub fn shape_functions(xi: f64, h: f64) -> [f64; 4] {
     ]
 }
 
-/// First and second x-derivatives of the shape functions at `ξ` for length `h` [m].
+/// First and second x-derivatives of the shape functions at `ξ` for length `h` \[m\].
 pub fn shape_derivatives(xi: f64, h: f64) -> ([f64; 4], [f64; 4]) {
     let xi2 = xi * xi;
     (
@@ -36,7 +36,7 @@ pub fn shape_derivatives(xi: f64, h: f64) -> ([f64; 4], [f64; 4]) {
     )
 }
 
-/// Element stiffness matrix for flexural rigidity `ei` [N·m²] and length `h` [m].
+/// Element stiffness matrix for flexural rigidity `ei` [N·m²] and length `h` \[m\].
 pub fn stiffness(ei: f64, h: f64) -> [[f64; 4]; 4] {
     let c = ei / (h * h * h);
     let (h2, sh) = (h * h, 6.0 * h);
@@ -48,7 +48,7 @@ pub fn stiffness(ei: f64, h: f64) -> [[f64; 4]; 4] {
     ]
 }
 
-/// Consistent element mass matrix for mass per length `m` [kg/m] and length `h` [m].
+/// Consistent element mass matrix for mass per length `m` [kg/m] and length `h` \[m\].
 pub fn consistent_mass(m: f64, h: f64) -> [[f64; 4]; 4] {
     let c = m * h / 420.0;
     let h2 = h * h;
@@ -70,7 +70,7 @@ pub fn lumped_mass(m: f64, h: f64) -> [[f64; 4]; 4] {
 }
 
 /// Work-equivalent nodal loads of a uniform load `q` [N/m] (up positive) on an element of
-/// length `h` [m]: `q h [1/2, h/12, 1/2, −h/12]`.
+/// length `h` \[m\]: `q h [1/2, h/12, 1/2, −h/12]`.
 pub fn uniform_load(q: f64, h: f64) -> [f64; 4] {
     [
         q * h / 2.0,

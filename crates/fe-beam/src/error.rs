@@ -21,9 +21,9 @@ pub enum BeamError {
     /// A position is not on the deck.
     #[error("position {position_m} m is off the deck, which spans [0, {length_m}] m")]
     OffDeck {
-        /// The position asked for [m].
+        /// The position asked for \[m\].
         position_m: f64,
-        /// The deck length [m].
+        /// The deck length \[m\].
         length_m: f64,
     },
     /// A file is wrong.

@@ -55,11 +55,11 @@ pub struct ModalSection {
     /// along the walking line, `position_m, mode 1, mode 2, …` (ordinates of the vertical
     /// displacement on the walking line). Lines starting with `#` are comments.
     pub shapes: PathBuf,
-    /// Natural frequency of each mode column [Hz], ascending.
+    /// Natural frequency of each mode column \[Hz\], ascending.
     pub frequencies_hz: Vec<f64>,
     /// Damping ratio of each mode [-], or one for all.
     pub damping_ratios: Vec<f64>,
-    /// Modal mass `∫ m φⱼ²` of each shape as given [kg]; absent: the shapes are
+    /// Modal mass `∫ m φⱼ²` of each shape as given \[kg\]; absent: the shapes are
     /// mass-normalised [1/√kg].
     #[serde(default)]
     pub modal_masses_kg: Option<Vec<f64>>,
@@ -67,13 +67,13 @@ pub struct ModalSection {
     /// out modes that do not move the walking line vertically, or to study their effect.
     #[serde(default)]
     pub columns: Option<Vec<usize>>,
-    /// Keep only the modes up to this frequency [Hz] (default: all).
+    /// Keep only the modes up to this frequency \[Hz\] (default: all).
     #[serde(default)]
     pub max_frequency_hz: Option<f64>,
     /// Interpolation between stations (default cubic).
     #[serde(default)]
     pub interpolation: Interpolation,
-    /// Default response point [m] (default: the middle of the walking line).
+    /// Default response point \[m\] (default: the middle of the walking line).
     #[serde(default)]
     pub response_position_m: Option<f64>,
 }
@@ -107,13 +107,13 @@ pub struct MatrixSection {
     /// numbered from 1 as in the matrix files (0: a fixed point, e.g. a rigid support),
     /// positions strictly increasing from 0.
     pub walking_line: PathBuf,
-    /// Keep only the modes up to this frequency [Hz] (default: all).
+    /// Keep only the modes up to this frequency \[Hz\] (default: all).
     #[serde(default)]
     pub max_frequency_hz: Option<f64>,
     /// Interpolation between stations (default cubic).
     #[serde(default)]
     pub interpolation: Interpolation,
-    /// Default response point [m] (default: the middle of the walking line).
+    /// Default response point \[m\] (default: the middle of the walking line).
     #[serde(default)]
     pub response_position_m: Option<f64>,
 }

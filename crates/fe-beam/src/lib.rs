@@ -15,7 +15,7 @@
 //! * [`modal`]: `K φ = ω² M φ`, M-orthonormal shapes, modal masses by normalisation;
 //! * [`damping`]: Rayleigh and modal damping;
 //! * [`bridge`]: the bridge file, tuning, and updating to measured frequencies;
-//! * [`line`]: the walking line, `r(x)` on the beam or between stations;
+//! * [`line`](mod@line): the walking line, `r(x)` on the beam or between stations;
 //! * [`external`]: modal and matrix bridges from other FE programs.
 //!
 //! Conventions (see ARCHITECTURE.md): SI units; x = 0 at the left end of the deck; vertical

@@ -178,12 +178,12 @@ impl Stations {
         })
     }
 
-    /// Station positions [m].
+    /// Station positions \[m\].
     pub fn positions_m(&self) -> &[f64] {
         &self.positions_m
     }
 
-    /// `ordinates[(s, d)]`: displacement at station s [m] per unit of DOF d.
+    /// `ordinates[(s, d)]`: displacement at station s \[m\] per unit of DOF d.
     pub fn ordinates(&self) -> &Mat<f64> {
         &self.ordinates
     }
@@ -198,7 +198,7 @@ impl Stations {
         self.ordinates.ncols()
     }
 
-    /// Length of the walking line [m] (the last station).
+    /// Length of the walking line \[m\] (the last station).
     pub fn deck_length_m(&self) -> f64 {
         *self.positions_m.last().expect("two stations or more")
     }
@@ -305,7 +305,7 @@ impl WalkingLine {
         }
     }
 
-    /// Length of the deck along the walking line [m].
+    /// Length of the deck along the walking line \[m\].
     pub fn deck_length_m(&self) -> f64 {
         match self {
             WalkingLine::Beam(b) => b.deck_length_m(),
@@ -345,7 +345,7 @@ impl WalkingLine {
         }
     }
 
-    /// The deck displacements [m] at the nodes or stations for DOF values `y`.
+    /// The deck displacements \[m\] at the nodes or stations for DOF values `y`.
     pub fn displacements(&self, y: &[f64]) -> Vec<f64> {
         match self {
             WalkingLine::Beam(_) => y.to_vec(),

@@ -19,7 +19,7 @@ pub enum Normalisation {
     Mass,
     /// Largest absolute displacement ordinate 1.
     UnitMaximum,
-    /// Displacement 1 at this deck position [m].
+    /// Displacement 1 at this deck position \[m\].
     UnitAt(f64),
 }
 
@@ -95,7 +95,7 @@ impl Modes {
         self.omega.is_empty()
     }
 
-    /// Natural frequencies [Hz].
+    /// Natural frequencies \[Hz\].
     pub fn frequencies_hz(&self) -> Vec<f64> {
         self.omega
             .iter()
@@ -111,7 +111,7 @@ impl Modes {
     }
 
     /// The factor `s` by which the mass-normalised shape of mode `j` is multiplied to meet the
-    /// normalisation; the modal mass of the scaled shape is `s²` [kg]. `None` when the
+    /// normalisation; the modal mass of the scaled shape is `s²` \[kg\]. `None` when the
     /// normalisation is impossible (a node of the mode at the chosen position).
     pub fn scale(
         &self,
@@ -135,7 +135,7 @@ impl Modes {
         })
     }
 
-    /// Modal mass [kg] of mode `j` under a normalisation (`None` where it is impossible).
+    /// Modal mass \[kg\] of mode `j` under a normalisation (`None` where it is impossible).
     pub fn modal_mass_kg(
         &self,
         line: &WalkingLine,
@@ -208,7 +208,7 @@ impl ModeShapeField {
         self.k
     }
 
-    /// Deck length [m].
+    /// Deck length \[m\].
     pub fn deck_length_m(&self) -> f64 {
         match &self.kind {
             FieldKind::Hermite { x, .. } => *x.last().expect("nodes"),

@@ -26,9 +26,9 @@ use faer::{Accum, Mat, Par, Side};
 /// Which displacement a full-model DOF is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DofKind {
-    /// Vertical displacement [m], up positive.
+    /// Vertical displacement \[m\], up positive.
     Vertical,
-    /// Rotation [rad], counter-clockwise (θ = dv/dx).
+    /// Rotation \[rad\], counter-clockwise (θ = dv/dx).
     Rotation,
 }
 
@@ -159,13 +159,13 @@ pub struct CondensedBeam {
     pub beam: Beam,
     /// Node index of each condensed DOF.
     pub dof_nodes: Vec<usize>,
-    /// Position of each condensed DOF [m].
+    /// Position of each condensed DOF \[m\].
     pub dof_positions_m: Vec<f64>,
-    /// Condensed mass matrix M_B [kg].
+    /// Condensed mass matrix M_B \[kg\].
     pub mass: Mat<f64>,
     /// Condensed stiffness matrix K_B [N/m].
     pub stiffness: Mat<f64>,
-    /// Recovery matrix R: free rotations [rad] = R · y.
+    /// Recovery matrix R: free rotations \[rad\] = R · y.
     pub recovery: Mat<f64>,
     /// Row of R for each node's rotation (`None` where the rotation is fixed).
     pub rotation_row: Vec<Option<usize>>,
@@ -184,7 +184,7 @@ impl CondensedBeam {
         self.dof_nodes.len()
     }
 
-    /// Deck length [m].
+    /// Deck length \[m\].
     pub fn deck_length_m(&self) -> f64 {
         *self.beam.node_positions_m.last().expect("nodes")
     }
@@ -219,7 +219,7 @@ impl CondensedBeam {
         Ok(row)
     }
 
-    /// Rotations [rad] of every node recovered from condensed displacements `y` [m]
+    /// Rotations \[rad\] of every node recovered from condensed displacements `y` \[m\]
     /// (zero where the rotation is fixed).
     pub fn recover_rotations(&self, y: &[f64]) -> Vec<f64> {
         self.rotation_row

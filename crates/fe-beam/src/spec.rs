@@ -98,9 +98,9 @@ pub enum MassMatrix {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Segment {
-    /// Start of the stretch [m].
+    /// Start of the stretch \[m\].
     pub from_m: f64,
-    /// End of the stretch [m].
+    /// End of the stretch \[m\].
     pub to_m: f64,
     /// Flexural rigidity EI [N·m²] over the stretch (default: the uniform value).
     pub flexural_rigidity_n_m2: Option<f64>,
@@ -112,9 +112,9 @@ pub struct Segment {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointMass {
-    /// Position [m].
+    /// Position \[m\].
     pub position_m: f64,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass_kg: f64,
 }
 
@@ -134,12 +134,12 @@ pub enum Mesh {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BeamSpec {
-    /// Span lengths between supports, left to right [m].
+    /// Span lengths between supports, left to right \[m\].
     pub spans_m: Vec<f64>,
-    /// Left overhang, before the first support [m] (default 0).
+    /// Left overhang, before the first support \[m\] (default 0).
     #[serde(default)]
     pub overhang_left_m: f64,
-    /// Right overhang, after the last support [m] (default 0).
+    /// Right overhang, after the last support \[m\] (default 0).
     #[serde(default)]
     pub overhang_right_m: f64,
     /// One support per span end, left to right (`spans_m.len() + 1` of them).
@@ -166,7 +166,7 @@ pub struct BeamSpec {
 pub struct Beam {
     /// The description it was built from.
     pub spec: BeamSpec,
-    /// Node positions, increasing from 0 to the deck length [m].
+    /// Node positions, increasing from 0 to the deck length \[m\].
     pub node_positions_m: Vec<f64>,
     /// Flexural rigidity of each element [N·m²].
     pub element_flexural_rigidity_n_m2: Vec<f64>,
@@ -200,12 +200,12 @@ impl BeamSpec {
         }
     }
 
-    /// Deck length [m].
+    /// Deck length \[m\].
     pub fn deck_length_m(&self) -> f64 {
         self.overhang_left_m + self.spans_m.iter().sum::<f64>() + self.overhang_right_m
     }
 
-    /// Support positions [m], left to right.
+    /// Support positions \[m\], left to right.
     pub fn support_positions_m(&self) -> Vec<f64> {
         let mut x = self.overhang_left_m;
         let mut out = vec![x];

@@ -23,7 +23,7 @@ pub fn best_lag(a: &[f64], b: &[f64], max_lag: usize) -> Option<isize> {
     Some(best.1)
 }
 
-/// Linear resampling of `x` (rate `fs_in` [Hz]) onto the grid `i / fs_out`, `i = 0..`, up to the
+/// Linear resampling of `x` (rate `fs_in` \[Hz\]) onto the grid `i / fs_out`, `i = 0..`, up to the
 /// last input time.
 pub fn resample_linear(x: &[f64], fs_in: f64, fs_out: f64) -> Vec<f64> {
     if x.is_empty() {

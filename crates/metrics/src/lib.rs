@@ -1,4 +1,4 @@
-//! # metrics
+//! # pbi-metrics
 //!
 //! Signal metrics on plain slices and a sample rate; nothing here knows about bridges.
 //!
@@ -11,7 +11,7 @@
 //!
 //! ```
 //! let x: Vec<f64> = (0..1024).map(|i| (2.0 * std::f64::consts::PI * 4.0 * i as f64 / 1024.0).sin()).collect();
-//! assert!((metrics::rms(&x) - 0.5f64.sqrt()).abs() < 1e-12);
+//! assert!((pbi_metrics::rms(&x) - 0.5f64.sqrt()).abs() < 1e-12);
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -71,6 +71,51 @@ pub fn max_running_rms(x: &[f64], sample_rate_hz: f64, window_s: f64) -> f64 {
         return rms(x);
     }
     running_rms(x, window).into_iter().fold(0.0, f64::max)
+}
+
+/// Mean, sample standard deviation and quantiles of one quantity over realisations or
+/// repetitions: the one spread every summary reports.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Spread {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (0 for one realisation).
+    pub sd: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Spread {
+    /// Every figure NaN (a spread of values that were not finite).
+    pub const NAN: Spread = Spread {
+        mean: f64::NAN,
+        sd: f64::NAN,
+        p50: f64::NAN,
+        p95: f64::NAN,
+        max: f64::NAN,
+    };
+
+    /// The spread of `values`; `None` when there are none or one is NaN.
+    pub fn of(values: &[f64]) -> Option<Spread> {
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let sd = if values.len() > 1 {
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        Some(Spread {
+            mean,
+            sd,
+            p50: quantile(values, 0.5)?,
+            p95: quantile(values, 0.95)?,
+            max: quantile(values, 1.0)?,
+        })
+    }
 }
 
 /// The `p`-quantile (0 ≤ p ≤ 1) of `values` by linear interpolation between order statistics

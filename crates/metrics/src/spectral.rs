@@ -114,7 +114,7 @@ fn segment_spectra(
 /// A one-sided power spectral density.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Psd {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub frequencies_hz: Vec<f64>,
     /// Density [unit²/Hz].
     pub density: Vec<f64>,
@@ -138,15 +138,15 @@ pub fn welch_psd(x: &[f64], fs: f64, seg: &Segments) -> Result<Psd, String> {
 /// A short-time Fourier transform power map.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Spectrogram {
-    /// Centre time of each segment [s].
+    /// Centre time of each segment \[s\].
     pub times_s: Vec<f64>,
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub frequencies_hz: Vec<f64>,
     /// Power density [unit²/Hz], `power[time][frequency]`.
     pub power: Vec<Vec<f64>>,
 }
 
-/// The STFT spectrogram of `x` sampled at `fs` [Hz].
+/// The STFT spectrogram of `x` sampled at `fs` \[Hz\].
 pub fn spectrogram(x: &[f64], fs: f64, seg: &Segments) -> Result<Spectrogram, String> {
     let (starts, power) = segment_spectra(x, fs, seg)?;
     Ok(Spectrogram {

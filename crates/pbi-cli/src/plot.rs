@@ -34,9 +34,9 @@ pub struct Series<'a> {
     pub label: String,
     /// Samples.
     pub values: &'a [f64],
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
-    /// Time of the first sample [s].
+    /// Time of the first sample \[s\].
     pub start_s: f64,
 }
 
@@ -160,7 +160,7 @@ where
 pub fn spectrogram(
     path: &Path,
     title: &str,
-    s: &metrics::spectral::Spectrogram,
+    s: &pbi_metrics::spectral::Spectrogram,
     band_hz: (f64, f64),
     track_hz: &[f64],
     reference_hz: Option<f64>,
@@ -175,7 +175,7 @@ pub fn spectrogram(
 fn draw_spectrogram<DB: DrawingBackend>(
     area: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
-    s: &metrics::spectral::Spectrogram,
+    s: &pbi_metrics::spectral::Spectrogram,
     (lo, hi): (f64, f64),
     track_hz: &[f64],
     reference_hz: Option<f64>,

@@ -827,7 +827,7 @@ fn groups_streams_and_monte_carlo_through_the_cli() {
         let s = &m["statistics"]["peak_accel_m_s2"];
         assert_eq!(
             s["p95"].as_f64().unwrap(),
-            metrics::quantile(&peaks, 0.95).unwrap()
+            pbi_metrics::quantile(&peaks, 0.95).unwrap()
         );
     }
     // The distributions as figures.

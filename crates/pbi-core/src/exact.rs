@@ -259,9 +259,8 @@ impl Split {
     /// The products with `x` of each `size`-long vector (AVX2 where the processor has it).
     fn dots(&self, size: usize, x: &[f64]) -> Vec<C64> {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the features the function is compiled for were just detected.
+        if crate::simd::avx2_fma() {
+            // SAFETY: `simd` runs it only where the processor has the features it is compiled for.
             return unsafe { dots_avx2(&self.re, &self.im, size, x) };
         }
         dots_lanes(&self.re, &self.im, size, x)
@@ -285,8 +284,8 @@ impl Split {
 /// `x ← x + α a + β b` (AVX2 where the processor has it).
 fn axpy2(x: &mut [f64], alpha: f64, a: &[f64], beta: f64, b: &[f64]) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the features the function is compiled for were just detected.
+    if crate::simd::avx2_fma() {
+        // SAFETY: `simd` runs it only where the processor has the features it is compiled for.
         return unsafe { axpy2_avx2(x, alpha, a, beta, b) };
     }
     axpy2_lanes(x, alpha, a, beta, b)
@@ -442,7 +441,7 @@ impl ModalChannel {
     /// allocation once the buffers have grown; O(states) per sample. Uses AVX-512 or AVX2/FMA
     /// where the processor has them (detected at run time).
     pub fn run(&mut self, offset: f64, out: &mut [f64]) {
-        let kernel = Kernel::available(self.lanes.len())
+        let kernel = Kernel::available(self.lanes.len(), crate::simd::in_use())
             .next()
             .unwrap_or(Kernel::Portable);
         self.run_with(kernel, offset, out);
@@ -494,16 +493,13 @@ enum Kernel {
 }
 
 impl Kernel {
-    /// The kernels this processor can run for this many lanes, fastest first (the portable
-    /// one always, last).
-    fn available(lanes: usize) -> impl Iterator<Item = Kernel> {
+    /// The kernels these instruction sets can run for this many lanes, fastest first (the
+    /// portable one always, last).
+    fn available(lanes: usize, sets: crate::simd::InstructionSets) -> impl Iterator<Item = Kernel> {
         #[cfg(target_arch = "x86_64")]
         let fast = {
-            let fma = std::arch::is_x86_feature_detected!("fma");
-            let avx512 = (1..=2 * avx512::PAIRS).contains(&lanes)
-                && fma
-                && std::arch::is_x86_feature_detected!("avx512f");
-            let avx2 = fma && std::arch::is_x86_feature_detected!("avx2");
+            let avx512 = (1..=2 * avx512::PAIRS).contains(&lanes) && sets.avx512;
+            let avx2 = sets.avx2_fma;
             [
                 avx512.then_some(Kernel::Avx512),
                 avx2.then_some(Kernel::Avx2),
@@ -511,7 +507,7 @@ impl Kernel {
         };
         #[cfg(not(target_arch = "x86_64"))]
         let fast: [Option<Kernel>; 0] = {
-            let _ = lanes;
+            let _ = (lanes, sets);
             []
         };
         fast.into_iter().flatten().chain([Kernel::Portable])
@@ -603,74 +599,9 @@ fn run_group<const G: usize, const FMA: bool>(
     }
 }
 
-/// The sample loop in AVX-512 intrinsics for up to 32 eigenvalues: two lanes of four per
-/// 512-bit register, all of them held in registers, with FMA. The lane sums are added in
-/// another order than the AVX2 path's (rounding differs at 1e-16).
+// The kernels in intrinsics, beside the portable versions above (module docs).
 #[cfg(target_arch = "x86_64")]
-mod avx512 {
-    use super::{LANES, Lane, finish};
-    use std::arch::x86_64::*;
-
-    /// Pairs of lanes held in registers at most.
-    pub(super) const PAIRS: usize = 4;
-
-    #[target_feature(enable = "avx512f,avx2,fma")]
-    pub(super) fn run(lanes: &[Lane], acc: &mut [[f64; LANES]], offset: f64, out: &mut [f64]) {
-        match lanes.len().div_ceil(2) {
-            1 => pairs::<1>(lanes, acc),
-            2 => pairs::<2>(lanes, acc),
-            3 => pairs::<3>(lanes, acc),
-            _ => pairs::<PAIRS>(lanes, acc),
-        }
-        finish(offset, acc, out);
-    }
-
-    /// Lanes 2p and 2p + 1 (zero when absent) of one field as one register.
-    #[target_feature(enable = "avx512f,avx2,fma")]
-    fn join(lo: &[f64; LANES], hi: Option<&[f64; LANES]>) -> __m512d {
-        // SAFETY: each array holds four f64.
-        unsafe {
-            let lo = _mm256_loadu_pd(lo.as_ptr());
-            let hi = hi.map_or(_mm256_setzero_pd(), |h| _mm256_loadu_pd(h.as_ptr()));
-            _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(lo), hi)
-        }
-    }
-
-    #[target_feature(enable = "avx512f,avx2,fma")]
-    fn pairs<const P: usize>(lanes: &[Lane], acc: &mut [[f64; LANES]]) {
-        let zero = _mm512_setzero_pd();
-        let (mut previous, mut current) = ([zero; P], [zero; P]);
-        let (mut twice_re, mut norm2) = ([zero; P], [zero; P]);
-        for p in 0..P {
-            let (lo, hi) = (&lanes[2 * p], lanes.get(2 * p + 1));
-            previous[p] = join(&lo.previous, hi.map(|h| &h.previous));
-            current[p] = join(&lo.current, hi.map(|h| &h.current));
-            twice_re[p] = join(&lo.twice_re, hi.map(|h| &h.twice_re));
-            norm2[p] = join(&lo.norm2, hi.map(|h| &h.norm2));
-        }
-        for s in acc.iter_mut() {
-            let mut sum = previous[0];
-            for y in &previous[1..] {
-                sum = _mm512_add_pd(sum, *y);
-            }
-            let half = _mm256_add_pd(
-                _mm512_castpd512_pd256(sum),
-                _mm512_extractf64x4_pd::<1>(sum),
-            );
-            // SAFETY: `s` holds four f64.
-            unsafe { _mm256_storeu_pd(s.as_mut_ptr(), half) };
-            for p in 0..P {
-                let next = _mm512_fmsub_pd(
-                    twice_re[p],
-                    current[p],
-                    _mm512_mul_pd(norm2[p], previous[p]),
-                );
-                previous[p] = current[p];
-                current[p] = next;
-            }
-        }
-    }
-}
+mod avx512;
 
 /// Dense propagation by the matrix exponential, in scaled coordinates
 /// (`e^{Aτ} = S⁻¹ e^{S A S⁻¹ τ} S`).
@@ -684,7 +615,7 @@ pub struct Dense {
 }
 
 impl Dense {
-    /// Exponentiates `a` over the output step `step_s` [s].
+    /// Exponentiates `a` over the output step `step_s` \[s\].
     pub fn new(a: &DMatrix<f64>, scale: &DVector<f64>, step_s: f64) -> Dense {
         let n = a.nrows();
         let scaled_a = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * scale[i] / scale[j]);
@@ -712,77 +643,4 @@ impl Dense {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The recurrence's worst cases over a long record (40 blocks): arguments θ near 0 and
-    /// near π (where the amplification `sin(sθ)/sin θ` is largest), real μ (the double root of
-    /// the recurrence's θ = 0 limit) and |μ| near 1, against `zⱼ μⱼˢ` formed directly as
-    /// `zⱼ e^{s log μⱼ}`. Measured: 2.1e-12 of the terms' size; the same recurrence run
-    /// through without restarts drifts to 1.4e-9 – 7.5e-9 over 20 480 samples (a plain Python
-    /// transcription), which this bound would refuse.
-    #[test]
-    fn sample_recurrence_keeps_its_accuracy_over_long_records() {
-        let lambda_dt = [
-            C64::new(-1e-7, 1e-4),
-            C64::new(-2e-6, 5e-3),
-            C64::new(-1e-6, std::f64::consts::PI - 1e-4),
-            C64::new(-1e-7, 0.0),
-            C64::new(-3e-3, 0.0),
-            C64::new(-1e-5, 0.9),
-        ];
-        let n = lambda_dt.len();
-        let g: Vec<C64> = (0..n).map(|j| C64::new(1.0, 0.3 * j as f64)).collect();
-        let q: Vec<C64> = (0..n).map(|j| C64::new(0.5, -0.2 * j as f64)).collect();
-        let mu: Vec<C64> = lambda_dt.iter().map(|l| l.exp()).collect();
-        let mut channel = ModalChannel::default();
-        let mut out = vec![f64::NAN; 40 * BLOCK];
-        channel.load(&g, &q, &mu);
-        channel.run(0.0, &mut out);
-        let size: f64 = g.iter().zip(&q).map(|(g, q)| (g * q).norm()).sum();
-        let mut worst = 0.0f64;
-        for (s, o) in out.iter().enumerate() {
-            let exact: f64 = (0..n)
-                .map(|j| (g[j] * q[j] * (lambda_dt[j] * s as f64).exp()).re)
-                .sum();
-            worst = worst.max((o - exact).abs() / size);
-        }
-        assert!(worst < 1e-11, "largest error {worst:e} of the terms' size");
-    }
-
-    /// Every sample kernel this processor has against the plain sum `offset + Σ Re(gⱼ qⱼ μⱼˢ)`,
-    /// for every number of eigenvalues from none to more than two groups of lanes, across
-    /// block boundaries.
-    #[test]
-    fn sample_kernel_matches_the_plain_sum() {
-        let mut channel = ModalChannel::default();
-        for n in 0..=(2 * GROUP * LANES + 3) {
-            let g: Vec<C64> = (0..n)
-                .map(|j| C64::new((j as f64 * 0.37).sin(), (j as f64 * 0.71).cos()))
-                .collect();
-            let q: Vec<C64> = (0..n)
-                .map(|j| C64::new(1.0 / (1.0 + j as f64), (j as f64).sqrt()))
-                .collect();
-            let mu: Vec<C64> = (0..n)
-                .map(|j| C64::from_polar(1.0 - 1e-3 * (1 + j % 5) as f64, 0.01 * (j + 1) as f64))
-                .collect();
-            for kernel in Kernel::available(n.div_ceil(LANES)) {
-                let mut out = vec![f64::NAN; 2 * BLOCK + 77];
-                channel.load(&g, &q, &mu);
-                channel.run_with(kernel, 0.25, &mut out);
-                let mut z: Vec<C64> = g.iter().zip(&q).map(|(g, q)| g * q).collect();
-                for (s, o) in out.iter().enumerate() {
-                    let plain = 0.25 + z.iter().map(|z| z.re).sum::<f64>();
-                    let size = 1.0 + z.iter().map(|z| z.norm()).sum::<f64>();
-                    assert!(
-                        (o - plain).abs() <= 1e-12 * size,
-                        "{kernel:?}, {n} eigenvalues, sample {s}"
-                    );
-                    for (z, m) in z.iter_mut().zip(&mu) {
-                        *z *= m;
-                    }
-                }
-            }
-        }
-    }
-}
+mod tests;

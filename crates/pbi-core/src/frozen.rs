@@ -9,9 +9,9 @@ use serde::Serialize;
 /// One coupled mode.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CoupledMode {
-    /// Damped natural frequency |Im λ| / 2π [Hz].
+    /// Damped natural frequency |Im λ| / 2π \[Hz\].
     pub frequency_hz: f64,
-    /// Undamped natural frequency |λ| / 2π [Hz].
+    /// Undamped natural frequency |λ| / 2π \[Hz\].
     pub natural_frequency_hz: f64,
     /// Damping ratio −Re λ / |λ| [-].
     pub damping_ratio: f64,
@@ -20,7 +20,7 @@ pub struct CoupledMode {
 /// The coupled modes with the walker at one position.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FrozenModes {
-    /// Walker position [m].
+    /// Walker position \[m\].
     pub position_m: f64,
     /// Oscillatory modes (Im λ > 0), lowest frequency first.
     pub modes: Vec<CoupledMode>,

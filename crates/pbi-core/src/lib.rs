@@ -11,7 +11,8 @@
 //! * [`exact`]: exact propagation (eigen-decomposition, or the matrix exponential);
 //! * [`stepping`]: Newmark-β and RK4;
 //! * [`solve`]: the event-driven procedure and its options and results;
-//! * [`frozen`]: coupled modes with the walker standing still along the span.
+//! * [`frozen`]: coupled modes with the walker standing still along the span;
+//! * [`simd`]: which instruction set the fast kernels use (`PBI_SIMD=portable` forces none).
 //!
 //! Walkers, the response and its channels, the output options and the [`Simulate`] trait are
 //! the vocabulary this solver shares with the baselines (crate `pbi-types`), re-exported here
@@ -35,6 +36,7 @@ pub mod exact;
 pub mod frozen;
 pub mod reference;
 pub mod secular;
+pub mod simd;
 pub mod solve;
 pub mod stepping;
 pub mod system;

@@ -38,7 +38,7 @@ type C64 = Complex<f64>;
 pub struct WalkerCoupling<'a> {
     /// Modal participation ψ of the contact point [1/√kg].
     pub psi: &'a [f64],
-    /// m_p [kg].
+    /// m_p \[kg\].
     pub mass_kg: f64,
     /// c_p [N·s/m].
     pub damping_n_s_per_m: f64,
@@ -235,9 +235,8 @@ impl Problem {
 
     fn sums(&self, skip: usize, z: C64) -> Sums {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the features the function is compiled for were just detected.
+        if crate::simd::avx2_fma() {
+            // SAFETY: `simd` runs it only where the processor has the features it is compiled for.
             return unsafe { pole_sums_avx2(self, skip, z) };
         }
         pole_sums(self, skip, z)
@@ -306,42 +305,52 @@ pub fn decompose(
 ) -> Option<Modal> {
     match walker {
         None => bridge_only(omega, damping, scale),
-        Some(w) => {
-            let problem = Problem::new(omega, damping, &w);
-            let mut roots = Vec::with_capacity(omega.len() + 2);
-            // Each root's expected nearest pole: its own mode's to begin with.
-            let mut nearest = Vec::with_capacity(omega.len() + 2);
-            for j in 0..omega.len() {
-                push_quadratic_roots(1.0, damping[j], problem.omega2[j], &mut roots);
-                nearest.resize(roots.len(), j);
-            }
-            push_quadratic_roots(
-                w.mass_kg,
-                w.damping_n_s_per_m,
-                w.stiffness_n_per_m,
-                &mut roots,
-            );
-            nearest.resize(roots.len(), 0);
-            // Coupling can merge two real roots into a complex pair (or split one), which the
-            // representatives held to the real axis cannot follow: then all roots again, free
-            // (the guesses of the nearest poles are then only hints).
-            let uncoupled = roots.clone();
-            if aberth(&problem, &mut roots, &mut nearest).is_none() {
-                roots = free_roots(&uncoupled);
-                nearest = vec![0; roots.len()];
-                aberth(&problem, &mut roots, &mut nearest)?;
-                roots = pair_up(&roots)?;
-                nearest = vec![0; roots.len()];
-            }
-            let converged = Converged {
-                problem: &problem,
-                walker: w,
-                roots: &roots,
-                nearest: &nearest,
-            };
-            with_walker(&converged, scale)
-        }
+        Some(w) => with_one_walker(omega, damping, w, scale, with_walker),
     }
+}
+
+/// [`decompose`] with one walker, its eigenvectors formed by `eigenvectors` (the dispatching
+/// [`with_walker`], or one kernel in the parity tests).
+fn with_one_walker(
+    omega: &[f64],
+    damping: &[f64],
+    w: WalkerCoupling,
+    scale: &DVector<f64>,
+    eigenvectors: fn(&Converged, &DVector<f64>) -> Option<Modal>,
+) -> Option<Modal> {
+    let problem = Problem::new(omega, damping, &w);
+    let mut roots = Vec::with_capacity(omega.len() + 2);
+    // Each root's expected nearest pole: its own mode's to begin with.
+    let mut nearest = Vec::with_capacity(omega.len() + 2);
+    for j in 0..omega.len() {
+        push_quadratic_roots(1.0, damping[j], problem.omega2[j], &mut roots);
+        nearest.resize(roots.len(), j);
+    }
+    push_quadratic_roots(
+        w.mass_kg,
+        w.damping_n_s_per_m,
+        w.stiffness_n_per_m,
+        &mut roots,
+    );
+    nearest.resize(roots.len(), 0);
+    // Coupling can merge two real roots into a complex pair (or split one), which the
+    // representatives held to the real axis cannot follow: then all roots again, free
+    // (the guesses of the nearest poles are then only hints).
+    let uncoupled = roots.clone();
+    if aberth(&problem, &mut roots, &mut nearest).is_none() {
+        roots = free_roots(&uncoupled);
+        nearest = vec![0; roots.len()];
+        aberth(&problem, &mut roots, &mut nearest)?;
+        roots = pair_up(&roots)?;
+        nearest = vec![0; roots.len()];
+    }
+    let converged = Converged {
+        problem: &problem,
+        walker: w,
+        roots: &roots,
+        nearest: &nearest,
+    };
+    eigenvectors(&converged, scale)
 }
 
 /// Free approximations for every root: both members of each pair, and the real roots moved
@@ -434,8 +443,8 @@ fn repulsion(roots: &Roots, i: usize, z: C64) -> C64 {
 
 fn repel(roots: &Roots, i: usize, z: C64) -> C64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the features the function is compiled for were just detected.
+    if crate::simd::avx2_fma() {
+        // SAFETY: `simd` runs it only where the processor has the features it is compiled for.
         return unsafe { repulsion_avx2(roots, i, z) };
     }
     repulsion(roots, i, z)
@@ -571,8 +580,8 @@ struct Converged<'a> {
 /// the processor has them.
 fn with_walker(converged: &Converged, scale: &DVector<f64>) -> Option<Modal> {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the features the function is compiled for were just detected.
+    if crate::simd::avx2_fma() {
+        // SAFETY: `simd` runs it only where the processor has the features it is compiled for.
         return unsafe { with_walker_avx2(converged, scale) };
     }
     with_walker_body(converged, scale)
@@ -701,241 +710,9 @@ fn with_walker_body(converged: &Converged, scale: &DVector<f64>) -> Option<Modal
     modal.finish_checked(scale, backward, TOLERANCE)
 }
 
-/// [`pole_sums`] and [`repulsion`] in AVX2 and FMA intrinsics, four poles or roots per
-/// register: the compiler's own vectorisation of the portable versions spills their seven
-/// accumulators. The padding adds exactly nothing (see [`PADDING`]), so the only lane mask is
-/// the skipped index. The same sums in the same order within and across lanes as the portable
-/// versions, with fused multiply-adds; the portable versions are the reference of the tests.
+// The kernels in intrinsics, beside the portable versions above (module docs).
 #[cfg(target_arch = "x86_64")]
-mod avx2 {
-    use super::{C64, LANES, Problem, Roots, Sums};
-    use std::arch::x86_64::*;
-
-    /// `[Σa, Σb, Σc, Σd]`, each in the order `(l0 + l1) + (l2 + l3)` of the portable versions.
-    #[target_feature(enable = "avx2,fma")]
-    fn sum4(a: __m256d, b: __m256d, c: __m256d, d: __m256d) -> [f64; LANES] {
-        let ab = _mm256_hadd_pd(a, b); // [a0 + a1, b0 + b1, a2 + a3, b2 + b3]
-        let cd = _mm256_hadd_pd(c, d);
-        let low = _mm256_permute2f128_pd::<0x20>(ab, cd); // [a0 + a1, b0 + b1, c0 + c1, d0 + d1]
-        let high = _mm256_permute2f128_pd::<0x31>(ab, cd);
-        lanes(_mm256_add_pd(low, high))
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    fn lanes(v: __m256d) -> [f64; LANES] {
-        let mut a = [0.0; LANES];
-        // SAFETY: `a` holds four f64.
-        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
-        a
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn pole_sums(problem: &Problem, skip: usize, z: C64) -> Sums {
-        let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
-        let ar = _mm256_set1_pd(z.re * z.re - z.im * z.im);
-        let ai = _mm256_set1_pd(2.0 * z.re * z.im);
-        let (two_zr, ei) = (_mm256_set1_pd(2.0 * z.re), _mm256_set1_pd(2.0 * z.im));
-        let (one, sign) = (_mm256_set1_pd(1.0), _mm256_set1_pd(-0.0));
-        // usize::MAX (no pole skipped) is no index as f64 either.
-        let skip = _mm256_set1_pd(skip as f64);
-        let step = _mm256_set1_pd(LANES as f64);
-        let zero = _mm256_setzero_pd();
-        let mut j = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
-        let (mut s_r, mut s_i, mut ds_r, mut ds_i) = (zero, zero, zero, zero);
-        let (mut lp_r, mut lp_i, mut abs) = (zero, zero, zero);
-        let (mut best, mut at) = (zero, _mm256_set1_pd(-1.0));
-        for base in (0..problem.omega2.len()).step_by(LANES) {
-            // SAFETY: the pole data are padded to whole lanes.
-            let (om2, dmp, psi2) = unsafe {
-                (
-                    _mm256_loadu_pd(problem.omega2.as_ptr().add(base)),
-                    _mm256_loadu_pd(problem.damping.as_ptr().add(base)),
-                    _mm256_loadu_pd(problem.psi2.as_ptr().add(base)),
-                )
-            };
-            // δ = z² + d z + ω², δ' = 2z + d, 1/δ = conj(δ)/|δ|².
-            let dr = _mm256_add_pd(_mm256_fmadd_pd(dmp, zr, ar), om2);
-            let di = _mm256_fmadd_pd(dmp, zi, ai);
-            let er = _mm256_add_pd(two_zr, dmp);
-            let inv = _mm256_div_pd(one, _mm256_fmadd_pd(dr, dr, _mm256_mul_pd(di, di)));
-            let closeness = _mm256_mul_pd(_mm256_fmadd_pd(er, er, _mm256_mul_pd(ei, ei)), inv);
-            let closer = _mm256_cmp_pd::<_CMP_GT_OQ>(closeness, best);
-            best = _mm256_blendv_pd(best, closeness, closer);
-            at = _mm256_blendv_pd(at, j, closer);
-            let r = _mm256_andnot_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(j, skip), inv);
-            j = _mm256_add_pd(j, step);
-            let (ir, ii) = (
-                _mm256_mul_pd(dr, r),
-                _mm256_xor_pd(_mm256_mul_pd(di, r), sign),
-            );
-            // t = ψ²/δ, u = δ'/δ.
-            let (tr, ti) = (_mm256_mul_pd(psi2, ir), _mm256_mul_pd(psi2, ii));
-            let ur = _mm256_fmsub_pd(er, ir, _mm256_mul_pd(ei, ii));
-            let ui = _mm256_fmadd_pd(er, ii, _mm256_mul_pd(ei, ir));
-            s_r = _mm256_add_pd(s_r, tr);
-            s_i = _mm256_add_pd(s_i, ti);
-            ds_r = _mm256_sub_pd(ds_r, _mm256_fmsub_pd(tr, ur, _mm256_mul_pd(ti, ui)));
-            ds_i = _mm256_sub_pd(ds_i, _mm256_fmadd_pd(tr, ui, _mm256_mul_pd(ti, ur)));
-            lp_r = _mm256_add_pd(lp_r, ur);
-            lp_i = _mm256_add_pd(lp_i, ui);
-            abs = _mm256_add_pd(
-                abs,
-                _mm256_add_pd(_mm256_andnot_pd(sign, tr), _mm256_andnot_pd(sign, ti)),
-            );
-        }
-        let [s_r, s_i, ds_r, ds_i] = sum4(s_r, s_i, ds_r, ds_i);
-        let [lp_r, lp_i, abs, _] = sum4(lp_r, lp_i, abs, zero);
-        Sums {
-            terms: [
-                C64::new(s_r, s_i),
-                C64::new(ds_r, ds_i),
-                C64::new(lp_r, lp_i),
-            ],
-            magnitude: abs,
-            nearest: nearest_of_lanes(best, at),
-        }
-    }
-
-    /// [`super::nearest_of_lanes`] in registers: the largest closeness over the lanes, then the
-    /// lowest index among the lanes that hold it. A lane holds an index exactly when its
-    /// closeness is above 0.
-    #[target_feature(enable = "avx2,fma")]
-    fn nearest_of_lanes(best: __m256d, at: __m256d) -> Option<usize> {
-        let swap_pairs = |v| _mm256_permute4x64_pd::<0b01_00_11_10>(v);
-        let swap_neighbours = |v| _mm256_permute_pd::<0b0101>(v);
-        let most = _mm256_max_pd(best, swap_pairs(best));
-        let most = _mm256_max_pd(most, swap_neighbours(most));
-        let holders = _mm256_and_pd(
-            _mm256_cmp_pd::<_CMP_EQ_OQ>(best, most),
-            _mm256_cmp_pd::<_CMP_GT_OQ>(best, _mm256_setzero_pd()),
-        );
-        let index = _mm256_blendv_pd(_mm256_set1_pd(f64::INFINITY), at, holders);
-        let index = _mm256_min_pd(index, swap_pairs(index));
-        let index = _mm256_min_pd(index, swap_neighbours(index));
-        let index = _mm256_cvtsd_f64(index);
-        // Indices are small whole numbers, exact as f64.
-        index.is_finite().then_some(index as usize)
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn repulsion(roots: &Roots, i: usize, z: C64) -> C64 {
-        let (zr, zi) = (_mm256_set1_pd(z.re), _mm256_set1_pd(z.im));
-        let one = _mm256_set1_pd(1.0);
-        let own = _mm256_set1_pd(i as f64);
-        let step = _mm256_set1_pd(LANES as f64);
-        let zero = _mm256_setzero_pd();
-        let mut j = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
-        let (mut acc_r, mut acc_i) = (zero, zero);
-        for base in (0..roots.re.len()).step_by(LANES) {
-            // SAFETY: the roots are padded to whole lanes.
-            let (re, im, pair) = unsafe {
-                (
-                    _mm256_loadu_pd(roots.re.as_ptr().add(base)),
-                    _mm256_loadu_pd(roots.im.as_ptr().add(base)),
-                    _mm256_loadu_pd(roots.pair.as_ptr().add(base)),
-                )
-            };
-            let other = _mm256_cmp_pd::<_CMP_NEQ_OQ>(j, own);
-            // Not only a zero numerator: z − z̄ⱼ is 0 where a free root meets its conjugate.
-            let paired = _mm256_and_pd(other, _mm256_cmp_pd::<_CMP_NEQ_OQ>(pair, zero));
-            j = _mm256_add_pd(j, step);
-            // z − zⱼ and z − z̄ⱼ share the real part.
-            let (dr, di, ci) = (
-                _mm256_sub_pd(zr, re),
-                _mm256_sub_pd(zi, im),
-                _mm256_add_pd(zi, im),
-            );
-            let dr2 = _mm256_mul_pd(dr, dr);
-            let r1 = _mm256_and_pd(_mm256_div_pd(one, _mm256_fmadd_pd(di, di, dr2)), other);
-            let r2 = _mm256_and_pd(_mm256_div_pd(pair, _mm256_fmadd_pd(ci, ci, dr2)), paired);
-            acc_r = _mm256_add_pd(acc_r, _mm256_fmadd_pd(dr, r1, _mm256_mul_pd(dr, r2)));
-            acc_i = _mm256_sub_pd(acc_i, _mm256_fmadd_pd(di, r1, _mm256_mul_pd(ci, r2)));
-        }
-        let [re, im, _, _] = sum4(acc_r, acc_i, zero, zero);
-        C64::new(re, im)
-    }
-}
+mod avx2;
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The pole nearest z by its Newton distance `|δⱼ/δⱼ'|`, plainly (ties to the lowest index).
-    fn nearest_by_distance(problem: &Problem, z: C64) -> Option<usize> {
-        let distance = |j: usize| {
-            let delta = z * z + z * problem.damping[j] + problem.omega2[j];
-            (delta / (z * 2.0 + problem.damping[j])).norm()
-        };
-        (0..problem.poles).reduce(|a, b| if distance(b) < distance(a) { b } else { a })
-    }
-
-    /// The AVX2 sums against the portable ones, for pole counts that fill whole lanes and
-    /// not, with every pole skipped in turn and none.
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn avx2_sums_match_the_portable_ones() {
-        if !(std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma"))
-        {
-            return;
-        }
-        for k in 1..=9 {
-            let omega: Vec<f64> = (1..=k).map(|j| 10.0 * (j * j) as f64).collect();
-            let damping: Vec<f64> = omega.iter().map(|o| 0.02 * o).collect();
-            let psi: Vec<f64> = (0..k).map(|j| (j as f64 * 0.9).sin() * 0.01).collect();
-            let walker = WalkerCoupling {
-                psi: &psi,
-                mass_kg: 70.0,
-                damping_n_s_per_m: 500.0,
-                stiffness_n_per_m: 2e4,
-            };
-            let problem = Problem::new(&omega, &damping, &walker);
-            let mut roots = Vec::new();
-            for j in 0..k {
-                push_quadratic_roots(1.0, damping[j], problem.omega2[j], &mut roots);
-            }
-            let soa = Roots::new(roots.iter().map(|r| (r.0, 1.0)));
-            let free: Vec<C64> = roots.iter().flat_map(|r| [r.0, r.0.conj()]).collect();
-            let free_soa = Roots::new(free.iter().map(|&z| (z, 0.0)));
-            let close = |a: C64, b: C64| (a - b).norm() <= 1e-13 * (1.0 + b.norm());
-            for z in [
-                C64::new(-0.3, 11.0),
-                C64::new(-1.0, 37.5),
-                C64::new(-5.0, 0.0),
-            ] {
-                for skip in (0..k).chain([usize::MAX]) {
-                    // SAFETY: the features were detected above.
-                    let fast = unsafe { pole_sums_avx2(&problem, skip, z) };
-                    let plain = pole_sums(&problem, skip, z);
-                    for (a, b) in fast.terms.iter().zip(&plain.terms) {
-                        assert!(close(*a, *b), "k {k}, skip {skip}: {a} vs {b}");
-                    }
-                    let (a, b) = (fast.magnitude, plain.magnitude);
-                    assert!((a - b).abs() <= 1e-13 * b);
-                    assert_eq!(fast.nearest, plain.nearest, "k {k}, z {z}");
-                    assert_eq!(
-                        plain.nearest,
-                        nearest_by_distance(&problem, z),
-                        "k {k}, z {z}"
-                    );
-                }
-                for i in 0..roots.len() {
-                    // SAFETY: as above.
-                    let fast = unsafe { repulsion_avx2(&soa, i, z) };
-                    assert!(close(fast, repulsion(&soa, i, z)), "k {k}, root {i}");
-                }
-                // Free roots (no implicit partners), each pair's members both present: a root
-                // meets the conjugate of its partner.
-                for (i, z) in free.iter().enumerate() {
-                    // SAFETY: as above.
-                    let fast = unsafe { repulsion_avx2(&free_soa, i, *z) };
-                    let plain = repulsion(&free_soa, i, *z);
-                    assert!(
-                        close(fast, plain),
-                        "k {k}, free root {i}: {fast} vs {plain}"
-                    );
-                }
-            }
-        }
-    }
-}
+mod tests;

@@ -1,5 +1,15 @@
 //! The paper's solution procedure (Fig. 5): step by step, each step with the contact fixed at
 //! the footfall, the state at the end of one step the initial condition of the next.
+//!
+//! `options`: what the solver is asked for; `cache`: the decompositions it keeps; here, the
+//! events, the engines of each configuration, and the transfer of the state at each event.
+
+mod cache;
+mod options;
+
+pub use cache::CACHE_BUDGET_BYTES;
+use cache::{BYTES_PER_STATE_SQUARED, Cached, Key, configuration_key};
+pub use options::{Integrator, SolverOptions};
 
 use crate::exact::{Dense, Modal, ModalChannel};
 use crate::secular::{self, WalkerCoupling};
@@ -10,67 +20,12 @@ use nalgebra::{Complex, DVector};
 use pbi_param::positive;
 use pbi_types::{BridgeOperators, Channel};
 use pbi_types::{
-    EventRecord, ModelError, OutputOptions, ParameterError, Response, SolveStats, Track, Walker,
-    record_buffers, require_walkers, samples_before,
+    EventRecord, ModelError, ParameterError, Response, SolveStats, Track, Walker, record_buffers,
+    require_walkers, samples_before,
 };
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::sync::Arc;
-
-/// How the coupled system is integrated between events.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Integrator {
-    /// Exact: eigen-decomposition of each configuration, O(states) per sample and channel
-    /// (falls back to `exact_dense` for a configuration whose eigenvectors are
-    /// ill-conditioned). Default.
-    #[default]
-    Exact,
-    /// Exact by the matrix exponential, O(states²) per sample: the reference.
-    ExactDense,
-    /// Newmark-β with time step ≤ `time_step_s` [s] (average acceleration: β = 1/4, γ = 1/2).
-    Newmark {
-        /// β [-] (default 0.25).
-        #[serde(default = "quarter")]
-        beta: f64,
-        /// γ [-] (default 0.5).
-        #[serde(default = "half")]
-        gamma: f64,
-        /// Largest time step [s]; the output step is divided into equal steps no longer.
-        time_step_s: f64,
-    },
-    /// Classic fourth-order Runge-Kutta with time step ≤ `time_step_s` [s], checked against its
-    /// stability limit before the run.
-    Rk4 {
-        /// Largest time step [s].
-        time_step_s: f64,
-    },
-}
-
-fn quarter() -> f64 {
-    0.25
-}
-fn half() -> f64 {
-    0.5
-}
-
-/// What the PBI solver computes and outputs.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct SolverOptions {
-    /// What every model records and how: sample rate, free vibration, response point,
-    /// channels, the walkers' weight.
-    pub output: OutputOptions,
-    /// Integrator (default exact).
-    pub integrator: Integrator,
-    /// Keep the absolute body displacement (and velocity, before the heel-strike rule) continuous
-    /// when the contact moves: `w ← w + (r_old − r_new)·y` (default false: `w` carried over).
-    pub continuous_body_motion: bool,
-    /// Keep the state before and after every event (default false).
-    pub record_events: bool,
-    /// Number of bridge modes kept (default: all, which is exact).
-    pub modes: Option<usize>,
-}
 
 enum Engine {
     Modal { modal: Modal, mu: Vec<Complex<f64>> },
@@ -140,51 +95,12 @@ impl Configuration {
 /// footfall, `None` for an exit).
 type Event = (f64, usize, Option<(f64, f64)>);
 
-/// Key of a configuration: per walker on the deck, its index, then the bit patterns of its
-/// position and of its mass, damping and stiffness.
-type Key = Vec<u64>;
-
-/// The key of these contacts. The walkers' parameters are part of it: a cache may outlive one
-/// set of walkers.
-fn configuration_key(walkers: &[Walker], contacts: &[(usize, f64)]) -> Key {
-    contacts
-        .iter()
-        .flat_map(|&(w, x)| {
-            let p = &walkers[w].pedestrian;
-            [
-                w as u64,
-                x.to_bits(),
-                p.mass_kg.to_bits(),
-                p.damping_n_s_per_m.to_bits(),
-                p.stiffness_n_per_m.to_bits(),
-            ]
-        })
-        .collect()
-}
-
 /// A configuration just built, with what its counters need.
 struct Built {
     configuration: Configuration,
     secular: bool,
     dense_fallback: bool,
     residual: f64,
-}
-
-/// Memory estimate of a configuration per (state count)²: A, the kept eigenvectors and the
-/// rows of V⁻¹ (split re/im), the projections [bytes].
-const BYTES_PER_STATE_SQUARED: usize = 32;
-
-/// Default largest memory of the configuration cache [bytes] (see
-/// [`Solver::set_cache_budget_bytes`]).
-pub const CACHE_BUDGET_BYTES: usize = 64 << 20;
-
-/// A cached configuration.
-struct Cached {
-    configuration: Arc<Configuration>,
-    /// Estimated memory [bytes].
-    bytes: usize,
-    /// The run that last used it.
-    last_run: u64,
 }
 
 /// Event groups whose configurations are built together, in parallel, ahead of propagation.
@@ -368,52 +284,6 @@ impl Solver {
             self.ahead.insert(key, Arc::new(b.configuration));
         }
         Ok(())
-    }
-
-    /// The largest memory the configuration cache may hold [bytes]; [`CACHE_BUDGET_BYTES`]
-    /// unless set. A configuration is cached only where it fits, and at the start of each run
-    /// the configurations the previous run did not use are dropped: a sweep over pace keeps
-    /// all its walker's configurations that fit (a cache that overflowed would otherwise be
-    /// emptied and refilled on every run), a stream, where nothing repeats, holds at most the
-    /// budget, and a new walker's configurations replace the last one's after one run. 0
-    /// caches nothing.
-    pub fn set_cache_budget_bytes(&mut self, bytes: usize) {
-        self.cache_budget_bytes = bytes;
-        self.drop_cached(|_| true);
-    }
-
-    /// Estimated memory of the cached configurations [bytes].
-    pub fn cache_bytes(&self) -> usize {
-        self.cache_bytes
-    }
-
-    /// Keeps the cached configurations for which `keep` holds, then drops more until the
-    /// cache is within its budget.
-    fn drop_cached(&mut self, keep: impl Fn(&Cached) -> bool) {
-        self.cache.retain(|_, c| keep(c));
-        self.cache_bytes = self.cache.values().map(|c| c.bytes).sum();
-        while self.cache_bytes > self.cache_budget_bytes {
-            let Some(key) = self.cache.keys().next().cloned() else {
-                break;
-            };
-            if let Some(c) = self.cache.remove(&key) {
-                self.cache_bytes -= c.bytes;
-            }
-        }
-    }
-
-    /// Caches a configuration in use if it fits in the budget.
-    fn offer(&mut self, key: Key, configuration: &Arc<Configuration>) {
-        let bytes = configuration.bytes;
-        if self.cache_bytes + bytes <= self.cache_budget_bytes {
-            self.cache_bytes += bytes;
-            let cached = Cached {
-                configuration: configuration.clone(),
-                bytes,
-                last_run: self.runs,
-            };
-            self.cache.insert(key, cached);
-        }
     }
 
     /// Counts a built configuration.

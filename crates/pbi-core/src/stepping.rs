@@ -34,7 +34,7 @@ pub struct Newmark {
 }
 
 impl Newmark {
-    /// Prepares Newmark for one configuration with nominal step `h` [s].
+    /// Prepares Newmark for one configuration with nominal step `h` \[s\].
     pub fn new(
         system: &CoupledSystem,
         beta: f64,
@@ -83,7 +83,7 @@ impl Newmark {
         Ok(lu)
     }
 
-    /// Advances the first-order state `x` by `tau` [s] in `ceil(tau/h)` equal steps.
+    /// Advances the first-order state `x` by `tau` \[s\] in `ceil(tau/h)` equal steps.
     pub fn advance(&self, x: &mut DVector<f64>, tau: f64) -> Result<(), ModelError> {
         if tau <= 0.0 {
             return Ok(());
@@ -160,7 +160,7 @@ pub fn rk4_stability_limit(eigenvalues: &[Complex<f64>]) -> f64 {
 }
 
 impl Rk4 {
-    /// RK4 for one configuration with nominal step `h` [s].
+    /// RK4 for one configuration with nominal step `h` \[s\].
     pub fn new(system: &CoupledSystem, h: f64) -> Rk4 {
         Rk4 {
             a: system.a.clone(),
@@ -169,7 +169,7 @@ impl Rk4 {
         }
     }
 
-    /// Advances `x` by `tau` [s] in `ceil(tau/h)` equal steps.
+    /// Advances `x` by `tau` \[s\] in `ceil(tau/h)` equal steps.
     pub fn advance(&self, x: &mut DVector<f64>, tau: f64) {
         if tau <= 0.0 {
             return;

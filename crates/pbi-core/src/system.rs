@@ -12,7 +12,7 @@
 //! ```
 //!
 //! State layout: `x = [η (k), η̇ (k), w₁, ẇ₁, …, w_P, ẇ_P]` for the P walkers on the deck, in
-//! walker order; η in [m·√kg], w in [m]. Between two events `ẋ = A x + b` is linear,
+//! walker order; η in [m·√kg], w in \[m\]. Between two events `ẋ = A x + b` is linear,
 //! time-invariant and autonomous.
 
 #![allow(non_snake_case)]
@@ -25,7 +25,7 @@ use pbi_types::{BridgeOperators, Channel, ModelError, Walker};
 pub struct Contact {
     /// Index into the walkers of the simulation.
     pub walker: usize,
-    /// Contact position [m].
+    /// Contact position \[m\].
     pub position_m: f64,
     /// Interpolation row r(x) over the condensed DOFs.
     pub row: DVector<f64>,

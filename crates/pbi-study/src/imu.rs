@@ -14,7 +14,7 @@ pub struct TrialMeta {
     pub subject: u32,
     /// Trial number.
     pub trial: u32,
-    /// Body mass [kg].
+    /// Body mass \[kg\].
     pub weight: f64,
     /// First and last sample of walking.
     pub trial_boundaries: [usize; 2],
@@ -31,7 +31,7 @@ pub struct TrialMeta {
 pub struct Trial {
     /// Metadata.
     pub meta: TrialMeta,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
     /// Vertical acceleration of the whole record [m/s²] (up positive, gravity removed).
     pub vertical_m_s2: Vec<f64>,

@@ -6,9 +6,9 @@ use std::path::Path;
 /// A uniformly sampled record read from a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
-    /// Time of the first sample [s].
+    /// Time of the first sample \[s\].
     pub start_s: f64,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
     /// The values.
     pub values: Vec<f64>,

@@ -66,22 +66,100 @@ pub struct BridgeRef {
     pub inline: Option<BridgeSpec>,
 }
 
-/// `[pedestrian]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PedestrianRaw {
-    /// A subject of Table 1: SA, SB or SC.
-    pub preset: Option<String>,
-    /// A pedestrian file (the four parameters), relative to the scenario file.
-    pub file: Option<PathBuf>,
-    /// Body mass [kg].
-    pub mass_kg: Option<f64>,
-    /// Damping [N·s/m].
-    pub damping_n_s_per_m: Option<f64>,
-    /// Stiffness [N/m].
-    pub stiffness_n_per_m: Option<f64>,
-    /// Heel-strike velocity [m/s].
-    pub heel_strike_velocity_m_per_s: Option<f64>,
+/// Defines `[pedestrian]`, `[walk]` and `[[walkers]]` from one list of each table's keys:
+/// a `[[walkers]]` table takes the keys of the other two together, plus its own, so that a key
+/// and its documentation are written once (serde's `flatten` does not combine with
+/// `deny_unknown_fields`).
+macro_rules! walker_tables {
+    (
+        pedestrian { $($(#[$pm:meta])* $p:ident: $pt:ty,)* }
+        walk { $($(#[$wm:meta])* $w:ident: $wt:ty,)* }
+        walker { $($(#[$xm:meta])* $x:ident: $xt:ty,)* }
+    ) => {
+        /// `[pedestrian]`: a Table 1 preset, a file, or the four parameters (a preset or file
+        /// with parameters overridden).
+        #[derive(Debug, Clone, Default, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct PedestrianRaw {
+            $($(#[$pm])* pub $p: $pt,)*
+        }
+
+        /// `[walk]`.
+        #[derive(Debug, Clone, Default, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct WalkRaw {
+            $($(#[$wm])* pub $w: $wt,)*
+        }
+
+        /// `[[walkers]]`: one walker, or a group of identical walkers, each with its own body,
+        /// gait, entry time and direction: the keys of `[pedestrian]` and `[walk]` together,
+        /// and `direction`, `count`, `headway_s`.
+        #[derive(Debug, Clone, Default, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct WalkerRaw {
+            $($(#[$pm])* pub $p: $pt,)*
+            $($(#[$wm])* pub $w: $wt,)*
+            $($(#[$xm])* pub $x: $xt,)*
+        }
+
+        impl WalkerRaw {
+            fn split(&self) -> (PedestrianRaw, WalkRaw) {
+                (
+                    PedestrianRaw { $($p: self.$p.clone(),)* },
+                    WalkRaw { $($w: self.$w.clone(),)* },
+                )
+            }
+        }
+    };
+}
+
+walker_tables! {
+    pedestrian {
+        /// A subject of Table 1: SA, SB or SC.
+        preset: Option<String>,
+        /// A pedestrian file (the four parameters), relative to the scenario file.
+        file: Option<PathBuf>,
+        /// Body mass \[kg\].
+        mass_kg: Option<f64>,
+        /// Damping [N·s/m].
+        damping_n_s_per_m: Option<f64>,
+        /// Stiffness [N/m].
+        stiffness_n_per_m: Option<f64>,
+        /// Heel-strike velocity [m/s].
+        heel_strike_velocity_m_per_s: Option<f64>,
+    }
+    walk {
+        /// Pace frequency F_p \[Hz\] (default 1.9).
+        pace_frequency_hz: Option<f64>,
+        /// Step length \[m\] (default 0.7).
+        step_length_m: Option<f64>,
+        /// Walking speed [m/s], instead of the step length (step = speed / F_p).
+        walking_speed_m_per_s: Option<f64>,
+        /// Footfall placement (default nodes).
+        #[serde(default)]
+        placement: PlacementRaw,
+        /// Heel-strike rule (default set).
+        #[serde(default)]
+        heel_strike_rule: HeelStrikeRule,
+        /// Time of the first heel strike \[s\] (default 0).
+        #[serde(default)]
+        start_time_s: f64,
+    }
+    walker {
+        /// `forward` (from x = 0, default) or `backward` (from x = L).
+        #[serde(default)]
+        direction: Direction,
+        /// Walkers in this group (default 1).
+        #[serde(default = "one")]
+        count: usize,
+        /// Time between successive members' entries \[s\] (default 0: in step and in phase).
+        #[serde(default)]
+        headway_s: f64,
+    }
+}
+
+fn one() -> usize {
+    1
 }
 
 /// Footfall placement keyword.
@@ -95,107 +173,15 @@ pub enum PlacementRaw {
     StepLength,
 }
 
-/// `[walk]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WalkRaw {
-    /// Pace frequency F_p [Hz] (default 1.9).
-    pub pace_frequency_hz: Option<f64>,
-    /// Step length [m] (default 0.7).
-    pub step_length_m: Option<f64>,
-    /// Walking speed [m/s], instead of the step length (step = speed / F_p).
-    pub walking_speed_m_per_s: Option<f64>,
-    /// Footfall placement (default nodes).
-    #[serde(default)]
-    pub placement: PlacementRaw,
-    /// Heel-strike rule (default set).
-    #[serde(default)]
-    pub heel_strike_rule: HeelStrikeRule,
-    /// Time of the first heel strike [s] (default 0).
-    #[serde(default)]
-    pub start_time_s: f64,
-}
-
-/// `[[walkers]]`: one walker, or a group of identical walkers, each with its own body, gait,
-/// entry time and direction. The keys of `[pedestrian]` and `[walk]` together, and
-/// `direction`, `count`, `headway_s`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WalkerRaw {
-    /// A subject of Table 1: SA, SB or SC.
-    pub preset: Option<String>,
-    /// A pedestrian file, relative to the scenario file.
-    pub file: Option<PathBuf>,
-    /// Body mass [kg].
-    pub mass_kg: Option<f64>,
-    /// Damping [N·s/m].
-    pub damping_n_s_per_m: Option<f64>,
-    /// Stiffness [N/m].
-    pub stiffness_n_per_m: Option<f64>,
-    /// Heel-strike velocity [m/s].
-    pub heel_strike_velocity_m_per_s: Option<f64>,
-    /// Pace frequency F_p [Hz] (default 1.9).
-    pub pace_frequency_hz: Option<f64>,
-    /// Step length [m] (default 0.7).
-    pub step_length_m: Option<f64>,
-    /// Walking speed [m/s], instead of the step length.
-    pub walking_speed_m_per_s: Option<f64>,
-    /// Footfall placement (default nodes).
-    #[serde(default)]
-    pub placement: PlacementRaw,
-    /// Heel-strike rule (default set).
-    #[serde(default)]
-    pub heel_strike_rule: HeelStrikeRule,
-    /// Time of the first heel strike [s] (default 0).
-    #[serde(default)]
-    pub start_time_s: f64,
-    /// `forward` (from x = 0, default) or `backward` (from x = L).
-    #[serde(default)]
-    pub direction: Direction,
-    /// Walkers in this group (default 1).
-    #[serde(default = "one")]
-    pub count: usize,
-    /// Time between successive members' entries [s] (default 0: in step and in phase).
-    #[serde(default)]
-    pub headway_s: f64,
-}
-
-fn one() -> usize {
-    1
-}
-
-impl WalkerRaw {
-    fn split(&self) -> (PedestrianRaw, WalkRaw) {
-        (
-            PedestrianRaw {
-                preset: self.preset.clone(),
-                file: self.file.clone(),
-                mass_kg: self.mass_kg,
-                damping_n_s_per_m: self.damping_n_s_per_m,
-                stiffness_n_per_m: self.stiffness_n_per_m,
-                heel_strike_velocity_m_per_s: self.heel_strike_velocity_m_per_s,
-            },
-            WalkRaw {
-                pace_frequency_hz: self.pace_frequency_hz,
-                step_length_m: self.step_length_m,
-                walking_speed_m_per_s: self.walking_speed_m_per_s,
-                placement: self.placement,
-                heel_strike_rule: self.heel_strike_rule,
-                start_time_s: self.start_time_s,
-            },
-        )
-    }
-}
-
 /// `[output]`.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputRaw {
-    /// Output sample rate [Hz] (default 1024).
+    /// Output sample rate \[Hz\] (default 1024).
     pub sample_rate_hz: Option<f64>,
-    /// Free vibration after exit [s] (default 10).
+    /// Free vibration after exit \[s\] (default 10).
     pub free_vibration_s: Option<f64>,
-    /// Response point [m] (default midspan).
+    /// Response point \[m\] (default midspan).
     pub response_position_m: Option<f64>,
 }
 
@@ -227,29 +213,29 @@ pub struct BaselineRaw {
     /// Harmonic preset: `paper` (0.4; default) or `design` (0.4, 0.1, 0.1).
     pub harmonics: Option<String>,
     /// Harmonics given one by one, instead of a preset.
-    pub custom_harmonics: Option<Vec<baselines::Harmonic>>,
+    pub custom_harmonics: Option<Vec<pbi_baselines::Harmonic>>,
     /// Steps per output sample.
     pub substeps: Option<usize>,
     /// MO only: where the harmonic force acts, `deck` (default) or `between_body_and_deck`.
-    pub application: Option<baselines::ForceApplication>,
+    pub application: Option<pbi_baselines::ForceApplication>,
 }
 
 impl BaselineRaw {
-    fn harmonics(&self, section: &str) -> Result<baselines::HarmonicSet> {
+    fn harmonics(&self, section: &str) -> Result<pbi_baselines::HarmonicSet> {
         match (&self.harmonics, &self.custom_harmonics) {
             (Some(_), Some(_)) => {
                 bail!("`{section}`: give `harmonics` or `custom_harmonics`, not both")
             }
             (Some(name), None) => {
-                baselines::HarmonicSet::preset(name).map_err(|e| anyhow!(e.within(section)))
+                pbi_baselines::HarmonicSet::preset(name).map_err(|e| anyhow!(e.within(section)))
             }
             (None, Some(list)) => {
-                let set = baselines::HarmonicSet(list.clone());
+                let set = pbi_baselines::HarmonicSet(list.clone());
                 set.validate()
                     .map_err(|e| anyhow!(e.within(format!("{section}.custom_harmonics"))))?;
                 Ok(set)
             }
-            (None, None) => Ok(baselines::HarmonicSet::paper()),
+            (None, None) => Ok(pbi_baselines::HarmonicSet::paper()),
         }
     }
 
@@ -264,12 +250,12 @@ impl BaselineRaw {
     }
 
     /// The moving-force options.
-    pub fn moving_force(&self) -> Result<baselines::MovingForceOptions> {
+    pub fn moving_force(&self) -> Result<pbi_baselines::MovingForceOptions> {
         if self.application.is_some() {
             bail!("`mf.application`: only the moving-oscillator model has a force application");
         }
-        let d = baselines::MovingForceOptions::default();
-        Ok(baselines::MovingForceOptions {
+        let d = pbi_baselines::MovingForceOptions::default();
+        Ok(pbi_baselines::MovingForceOptions {
             modes: self.modes("mf", d.modes)?,
             harmonics: self.harmonics("mf")?,
             substeps: self.substeps.unwrap_or(d.substeps),
@@ -277,9 +263,9 @@ impl BaselineRaw {
     }
 
     /// The moving-oscillator options.
-    pub fn moving_oscillator(&self) -> Result<baselines::MovingOscillatorOptions> {
-        let d = baselines::MovingOscillatorOptions::default();
-        Ok(baselines::MovingOscillatorOptions {
+    pub fn moving_oscillator(&self) -> Result<pbi_baselines::MovingOscillatorOptions> {
+        let d = pbi_baselines::MovingOscillatorOptions::default();
+        Ok(pbi_baselines::MovingOscillatorOptions {
             modes: self.modes("mo", d.modes)?,
             harmonics: self.harmonics("mo")?,
             application: self.application.unwrap_or_default(),
@@ -348,9 +334,9 @@ pub struct Scenario {
     /// Solver options.
     pub options: SolverOptions,
     /// Moving-force options.
-    pub mf: baselines::MovingForceOptions,
+    pub mf: pbi_baselines::MovingForceOptions,
     /// Moving-oscillator options.
-    pub mo: baselines::MovingOscillatorOptions,
+    pub mo: pbi_baselines::MovingOscillatorOptions,
 }
 
 /// The models `pbi run --model` and sweeps know.
@@ -402,12 +388,12 @@ impl Scenario {
     pub fn model(&self, name: &str) -> Result<Box<dyn pbi_core::Simulate>> {
         Ok(match name {
             "pbi" => Box::new(pbi_core::Solver::new(&self.bridge, self.options.clone())?),
-            "mf" => Box::new(baselines::MovingForce::new(
+            "mf" => Box::new(pbi_baselines::MovingForce::new(
                 &self.bridge,
                 self.options.output.clone(),
                 self.mf.clone(),
             )?),
-            "mo" => Box::new(baselines::MovingOscillator::new(
+            "mo" => Box::new(pbi_baselines::MovingOscillator::new(
                 &self.bridge,
                 self.options.output.clone(),
                 self.mo.clone(),

@@ -1,7 +1,8 @@
 //! The summary values of one model run.
 
-use metrics::{ComfortClass, EN1990_VERTICAL_LIMIT_M_S2};
 use pbi_core::{Channel, Response};
+use pbi_metrics::{ComfortClass, EN1990_VERTICAL_LIMIT_M_S2};
+use pbi_types::samples_before;
 use serde::{Deserialize, Serialize};
 
 /// Summary of the response-point acceleration of one model run.
@@ -17,13 +18,13 @@ pub struct RunSummary {
     pub rms_crossing_accel_m_s2: f64,
     /// Largest 1-second running RMS [m/s²].
     pub max_rms_1s_m_s2: f64,
-    /// Time of the peak [s].
+    /// Time of the peak \[s\].
     pub t_peak_s: f64,
-    /// Entry time [s].
+    /// Entry time \[s\].
     pub t_entry_s: f64,
-    /// Exit time [s].
+    /// Exit time \[s\].
     pub t_exit_s: f64,
-    /// Duration of the record [s].
+    /// Duration of the record \[s\].
     pub duration_s: f64,
     /// Number of samples.
     pub samples: usize,
@@ -41,15 +42,17 @@ impl RunSummary {
             .expect("the response acceleration is always computed");
         let fs = response.sample_rate_hz;
         let (entry, exit) = response.on_deck_span_s();
-        let i0 = ((entry * fs).ceil() as usize).min(a.len());
-        let i1 = ((exit * fs).ceil() as usize).clamp(i0, a.len());
-        let (peak, i_peak) = metrics::peak_with_index(a);
+        // The samples while on the deck, by the solver's rule: the first at or after the entry
+        // up to the first at or after the exit.
+        let i0 = samples_before(entry, fs).min(a.len());
+        let i1 = samples_before(exit, fs).clamp(i0, a.len());
+        let (peak, i_peak) = pbi_metrics::peak_with_index(a);
         RunSummary {
             model: model.into(),
             peak_accel_m_s2: peak,
-            rms_accel_m_s2: metrics::rms(a),
-            rms_crossing_accel_m_s2: metrics::rms(&a[i0..i1]),
-            max_rms_1s_m_s2: metrics::max_running_rms(a, fs, 1.0),
+            rms_accel_m_s2: pbi_metrics::rms(a),
+            rms_crossing_accel_m_s2: pbi_metrics::rms(&a[i0..i1]),
+            max_rms_1s_m_s2: pbi_metrics::max_running_rms(a, fs, 1.0),
             t_peak_s: response.time_s(i_peak),
             t_entry_s: entry,
             t_exit_s: exit,

@@ -8,8 +8,8 @@ use crate::summary::RunSummary;
 use anyhow::{Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use crowd::Variability;
-use metrics::ComfortClass;
 use pbi_core::{Channel, Placement, Simulate, Walker};
+use pbi_metrics::{ComfortClass, Spread};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -23,7 +23,7 @@ use std::path::Path;
 pub struct SweepRow {
     /// Subject name.
     pub subject: String,
-    /// Pace frequency F_p [Hz] (nominal; a repetition's realised mean pace scatters about it).
+    /// Pace frequency F_p \[Hz\] (nominal; a repetition's realised mean pace scatters about it).
     pub pace_frequency_hz: f64,
     /// F_p / F_1 [-].
     pub frequency_ratio: f64,
@@ -44,11 +44,11 @@ pub struct SweepPlan {
     pub scenario: Scenario,
     /// Subjects (one, named `crowd`, for a crowd scenario).
     pub subjects: Vec<(String, Pedestrian)>,
-    /// Pace frequencies [Hz].
+    /// Pace frequencies \[Hz\].
     pub paces_hz: Vec<f64>,
     /// Models.
     pub models: Vec<&'static str>,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length_m: f64,
     /// Repetitions per (subject, pace): 1 runs the nominal walk; N > 1 runs N walks with the
     /// walker's own scatter.
@@ -336,7 +336,7 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &(dyn Fn() + Sync)) -> Resu
                 let nrmse = match (&pbi, *model) {
                     (Some(p), m) if m != "pbi" => {
                         let n = p.len().min(a.len());
-                        metrics::error::nrmse_percent(&p[..n], &a[..n])
+                        pbi_metrics::error::nrmse_percent(&p[..n], &a[..n])
                     }
                     _ => None,
                 };
@@ -398,26 +398,28 @@ fn class_name(c: ComfortClass) -> String {
         .unwrap_or_default()
 }
 
-/// Mean and sample standard deviation of one quantity over the repetitions.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
-pub struct Spread {
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation (n − 1); 0 for a single value.
-    pub std: f64,
+/// A spread as the sweep's JSON has it: mean and sample standard deviation (`std`).
+struct MeanAndStd<'a>(&'a Spread);
+
+impl Serialize for MeanAndStd<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("Spread", 2)?;
+        s.serialize_field("mean", &self.0.mean)?;
+        s.serialize_field("std", &self.0.sd)?;
+        s.end()
+    }
 }
 
-impl Spread {
-    fn of(values: &[f64]) -> Spread {
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let std = if values.len() > 1 {
-            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            0.0
-        };
-        Spread { mean, std }
-    }
+fn mean_and_std<S: serde::Serializer>(spread: &Spread, serializer: S) -> Result<S::Ok, S::Error> {
+    MeanAndStd(spread).serialize(serializer)
+}
+
+fn maybe_mean_and_std<S: serde::Serializer>(
+    spread: &Option<Spread>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    spread.as_ref().map(MeanAndStd).serialize(serializer)
 }
 
 /// The repetitions of one (subject, model, pace) summarised.
@@ -427,23 +429,28 @@ pub struct SummaryRow {
     pub subject: String,
     /// Model.
     pub model: String,
-    /// Pace frequency F_p [Hz].
+    /// Pace frequency F_p \[Hz\].
     pub pace_frequency_hz: f64,
     /// F_p / F_1 [-].
     pub frequency_ratio: f64,
     /// Number of repetitions.
     pub repetitions: usize,
     /// Peak acceleration [m/s²].
+    #[serde(serialize_with = "mean_and_std")]
     pub peak_accel_m_s2: Spread,
     /// RMS acceleration [m/s²].
+    #[serde(serialize_with = "mean_and_std")]
     pub rms_accel_m_s2: Spread,
     /// RMS while crossing [m/s²].
+    #[serde(serialize_with = "mean_and_std")]
     pub rms_crossing_accel_m_s2: Spread,
     /// Largest 1 s running RMS [m/s²].
+    #[serde(serialize_with = "mean_and_std")]
     pub max_rms_1s_m_s2: Spread,
     /// Comfort class of the mean peak.
     pub comfort_class: ComfortClass,
     /// NRMSE against PBI [%] (none for PBI).
+    #[serde(serialize_with = "maybe_mean_and_std")]
     pub nrmse_vs_pbi_percent: Option<Spread>,
 }
 
@@ -469,7 +476,7 @@ pub fn summarise(rows: &[SweepRow]) -> Vec<SummaryRow> {
         .into_iter()
         .map(|(_, g)| {
             let spread = |f: &dyn Fn(&SweepRow) -> f64| {
-                Spread::of(&g.iter().map(|r| f(r)).collect::<Vec<_>>())
+                Spread::of(&g.iter().map(|r| f(r)).collect::<Vec<_>>()).unwrap_or(Spread::NAN)
             };
             let nrmse: Vec<f64> = g.iter().filter_map(|r| r.nrmse_vs_pbi_percent).collect();
             let peak = spread(&|r| r.summary.peak_accel_m_s2);
@@ -484,7 +491,8 @@ pub fn summarise(rows: &[SweepRow]) -> Vec<SummaryRow> {
                 max_rms_1s_m_s2: spread(&|r| r.summary.max_rms_1s_m_s2),
                 comfort_class: ComfortClass::of_vertical(peak.mean),
                 peak_accel_m_s2: peak,
-                nrmse_vs_pbi_percent: (nrmse.len() == g.len()).then(|| Spread::of(&nrmse)),
+                nrmse_vs_pbi_percent: (nrmse.len() == g.len())
+                    .then(|| Spread::of(&nrmse).unwrap_or(Spread::NAN)),
             }
         })
         .collect()
@@ -502,7 +510,7 @@ pub fn summary_csv(rows: &[SummaryRow]) -> String {
         let (nm, ns) = r
             .nrmse_vs_pbi_percent
             .map_or((String::new(), String::new()), |n| {
-                (format!("{:.6}", n.mean), format!("{:.6}", n.std))
+                (format!("{:.6}", n.mean), format!("{:.6}", n.sd))
             });
         s.push_str(&format!(
             "{},{},{:.6},{:.6},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{}\n",
@@ -512,13 +520,13 @@ pub fn summary_csv(rows: &[SummaryRow]) -> String {
             r.frequency_ratio,
             r.repetitions,
             r.peak_accel_m_s2.mean,
-            r.peak_accel_m_s2.std,
+            r.peak_accel_m_s2.sd,
             r.rms_accel_m_s2.mean,
-            r.rms_accel_m_s2.std,
+            r.rms_accel_m_s2.sd,
             r.rms_crossing_accel_m_s2.mean,
-            r.rms_crossing_accel_m_s2.std,
+            r.rms_crossing_accel_m_s2.sd,
             r.max_rms_1s_m_s2.mean,
-            r.max_rms_1s_m_s2.std,
+            r.max_rms_1s_m_s2.sd,
             class_name(r.comfort_class),
             nm,
             ns,

@@ -20,7 +20,7 @@ pub enum Channel {
 /// The state just before and just after an event.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EventRecord {
-    /// Event time [s].
+    /// Event time \[s\].
     pub time_s: f64,
     /// State before, in the layout of `contacts_before`.
     pub before: Vec<f64>,
@@ -51,7 +51,7 @@ pub struct SolveStats {
 /// The response of a simulation on the uniform grid `tᵢ = i / sample_rate_hz`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Response {
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
     /// Number of samples.
     pub samples: usize,
@@ -62,9 +62,9 @@ pub struct Response {
     pub data: Vec<Vec<f64>>,
     /// Per walker: its contact position at the samples it is on the deck.
     pub contact_tracks: Vec<Track>,
-    /// Per walker: (entry, exit) times [s].
+    /// Per walker: (entry, exit) times \[s\].
     pub on_deck_s: Vec<(f64, f64)>,
-    /// Response point [m].
+    /// Response point \[m\].
     pub response_position_m: f64,
     /// States around events, when asked for.
     pub events: Vec<EventRecord>,
@@ -72,13 +72,13 @@ pub struct Response {
     pub stats: SolveStats,
 }
 
-/// A walker's contact position [m] over the samples it is on the deck (stored only there, so a
+/// A walker's contact position \[m\] over the samples it is on the deck (stored only there, so a
 /// long stream's response does not hold every walker at every sample).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Track {
     /// Index of the first sample on the deck.
     pub first_sample: usize,
-    /// Position [m] at samples `first_sample..first_sample + len` (NaN at a sample between
+    /// Position \[m\] at samples `first_sample..first_sample + len` (NaN at a sample between
     /// two stays on the deck).
     pub position_m: Vec<f64>,
 }
@@ -122,7 +122,7 @@ impl Track {
 }
 
 impl Response {
-    /// Time of sample `i` [s].
+    /// Time of sample `i` \[s\].
     pub fn time_s(&self, i: usize) -> f64 {
         i as f64 / self.sample_rate_hz
     }
@@ -133,7 +133,7 @@ impl Response {
             .position(|c| *c == channel)
             .map(|i| self.data[i].as_slice())
     }
-    /// The first entry and the last exit of any walker [s].
+    /// The first entry and the last exit of any walker \[s\].
     pub fn on_deck_span_s(&self) -> (f64, f64) {
         self.on_deck_s
             .iter()
@@ -142,7 +142,7 @@ impl Response {
             })
     }
 
-    /// Duration [s] (time of the last sample).
+    /// Duration \[s\] (time of the last sample).
     pub fn duration_s(&self) -> f64 {
         self.time_s(self.samples.saturating_sub(1))
     }

@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Footfall {
-    /// Time of the heel strike [s].
+    /// Time of the heel strike \[s\].
     pub time_s: f64,
-    /// Contact position [m] from x = 0.
+    /// Contact position \[m\] from x = 0.
     pub position_m: f64,
     /// This heel strike's velocity ẇ(t₀) [m/s]; `None`: the pedestrian's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -41,9 +41,9 @@ pub enum Placement {
     /// Every step length from the left end: x_k = k · step, k = 1, 2, … while x_k < deck length,
     /// through the interpolation row of the beam.
     StepLength,
-    /// At these positions [m], in order.
+    /// At these positions \[m\], in order.
     Positions {
-        /// Contact positions [m].
+        /// Contact positions \[m\].
         positions_m: Vec<f64>,
     },
 }
@@ -76,11 +76,11 @@ pub struct Walker {
     pub pedestrian: Pedestrian,
     /// Heel strikes, in time order; the first one is when the walker enters.
     pub footfalls: Vec<Footfall>,
-    /// When the walker leaves the deck [s].
+    /// When the walker leaves the deck \[s\].
     pub exit_time_s: f64,
     /// What a heel strike does to ẇ.
     pub rule: HeelStrikeRule,
-    /// Pace frequency F_p [Hz] (for the moving-force and moving-oscillator models).
+    /// Pace frequency F_p \[Hz\] (for the moving-force and moving-oscillator models).
     pub pace_frequency_hz: f64,
     /// Walking speed c [m/s] (for the moving-force and moving-oscillator models): the mean
     /// footfall spacing × F_p (the node spacing × F_p for footfalls on nodes).
@@ -205,7 +205,7 @@ impl Walker {
         out
     }
 
-    /// The same footfalls at pace `pace_frequency_hz` [Hz]: every time from the entry scaled by
+    /// The same footfalls at pace `pace_frequency_hz` \[Hz\]: every time from the entry scaled by
     /// F_p / F_p', and the walking speed (for MF and MO) by F_p' / F_p.
     pub fn at_pace(&self, pace_frequency_hz: f64) -> Result<Walker, ModelError> {
         positive("pace_frequency_hz", pace_frequency_hz)?;
@@ -221,7 +221,7 @@ impl Walker {
         Ok(out)
     }
 
-    /// Entry time: the first heel strike [s].
+    /// Entry time: the first heel strike \[s\].
     pub fn entry_time_s(&self) -> f64 {
         self.footfalls[0].time_s
     }

@@ -26,7 +26,7 @@ pub struct Args {
     /// IRE leaves out samples where |measured| < this share of its peak.
     #[arg(long, default_value_t = 0.1)]
     ire_threshold: f64,
-    /// Largest shift searched when aligning [s].
+    /// Largest shift searched when aligning \[s\].
     #[arg(long, default_value_t = 5.0)]
     max_lag_s: f64,
     /// Print JSON.
@@ -73,13 +73,13 @@ pub fn run(args: Args) -> Result<()> {
             .expect("always computed");
         simulated.push((
             *m,
-            metrics::align::resample_linear(a, r.sample_rate_hz, fs),
+            pbi_metrics::align::resample_linear(a, r.sample_rate_hz, fs),
             r.on_deck_s[0],
         ));
     }
     // Align the measured record on the first model: measured[i] ↔ simulated[i − lag].
     let max_lag = (max_lag_s * fs).round() as usize;
-    let lag = metrics::align::best_lag(&measured.values, &simulated[0].1, max_lag).unwrap_or(0);
+    let lag = pbi_metrics::align::best_lag(&measured.values, &simulated[0].1, max_lag).unwrap_or(0);
     let mut rows = Vec::new();
     let mut series = vec![Series {
         label: "measured".into(),
@@ -105,8 +105,8 @@ pub fn run(args: Args) -> Result<()> {
             .collect();
         let e: Vec<f64> = both.iter().map(|&i| measured.values[i]).collect();
         let s_: Vec<f64> = both.iter().map(|&i| shifted[i]).collect();
-        let nrmse = metrics::error::nrmse_percent(&e, &s_);
-        let ire = metrics::error::ire(&e, &s_, ire_threshold);
+        let nrmse = pbi_metrics::error::nrmse_percent(&e, &s_);
+        let ire = pbi_metrics::error::ire(&e, &s_, ire_threshold);
         rows.push(json!({
             "model": m,
             "nrmse_percent": nrmse,
@@ -115,8 +115,8 @@ pub fn run(args: Args) -> Result<()> {
             "ire_p95_percent": ire.as_ref().map(|i| i.p95_percent),
             "ire_excluded_fraction": ire.as_ref().map(|i| i.excluded_fraction),
             "compared_samples": both.len(),
-            "peak_measured_m_s2": metrics::peak(&e),
-            "peak_model_m_s2": metrics::peak(&s_),
+            "peak_measured_m_s2": pbi_metrics::peak(&e),
+            "peak_model_m_s2": pbi_metrics::peak(&s_),
         }));
         shifted_all.push((m.to_uppercase(), shifted));
     }

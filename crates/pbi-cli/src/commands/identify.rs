@@ -5,9 +5,6 @@ use pbi_cli::plot::Series;
 use serde_json::json;
 use std::path::PathBuf;
 
-/// Identify a walker's c_p, k_p and ẇ(t₀) from rigid-floor body accelerations: a CSV
-/// `time_s,accel_m_s2` (vertical, gravity removed) or an IMU trial `N-M.json` (beside its
-/// `N-M_lb.txt`).
 /// Which heel-strike rules to fit.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RuleArg {
@@ -19,11 +16,14 @@ pub enum RuleArg {
     Both,
 }
 
+/// Identify a walker's c_p, k_p and ẇ(t₀) from rigid-floor body accelerations: a CSV
+/// `time_s,accel_m_s2` (vertical, gravity removed) or an IMU trial `N-M.json` (beside its
+/// `N-M_lb.txt`).
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The record.
     record: PathBuf,
-    /// Body mass [kg] (an IMU trial's own weight when omitted).
+    /// Body mass \[kg\] (an IMU trial's own weight when omitted).
     #[arg(long)]
     mass: Option<f64>,
     /// Heel strikes, a CSV with one column `time_s`.

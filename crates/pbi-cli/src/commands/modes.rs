@@ -235,7 +235,7 @@ fn origin_line(bridge: &Bridge) -> String {
     }
 }
 
-/// The beam's nodes or the stations [m].
+/// The beam's nodes or the stations \[m\].
 fn line_positions_m(bridge: &Bridge) -> Vec<f64> {
     match &bridge.line {
         fe_beam::WalkingLine::Stations(s) => s.positions_m().to_vec(),

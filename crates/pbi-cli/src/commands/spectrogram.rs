@@ -9,10 +9,10 @@ use std::path::PathBuf;
 pub struct Args {
     /// The signal.
     signal: PathBuf,
-    /// Band of the dominant-frequency track, `LO:HI` [Hz].
+    /// Band of the dominant-frequency track, `LO:HI` \[Hz\].
     #[arg(long, default_value = "1:4")]
     band: String,
-    /// Window length [s].
+    /// Window length \[s\].
     #[arg(long, default_value_t = 4.0)]
     window_s: f64,
     /// Overlap of consecutive windows [share, 0 ≤ overlap < 1].
@@ -21,7 +21,7 @@ pub struct Args {
     /// Zero padding: the FFT is this many times the window (≥ 1).
     #[arg(long, default_value_t = 4)]
     zero_pad: usize,
-    /// Reference frequency drawn on the plot [Hz] (default: the paper beam's 2.15 Hz).
+    /// Reference frequency drawn on the plot \[Hz\] (default: the paper beam's 2.15 Hz).
     #[arg(long, default_value_t = 2.15)]
     reference_hz: f64,
     /// Print JSON.
@@ -72,18 +72,18 @@ pub fn run(args: Args) -> Result<()> {
     if length < 2 {
         bail!("`--window-s` = {window_s}: a window needs at least two samples at {fs} Hz");
     }
-    let seg = metrics::spectral::Segments {
+    let seg = pbi_metrics::spectral::Segments {
         length,
         overlap: ((overlap * length as f64).round() as usize).min(length - 1),
         fft_length: length * zero_pad,
-        window: metrics::spectral::Window::Hann,
+        window: pbi_metrics::spectral::Window::Hann,
     };
-    let s = metrics::spectral::spectrogram(&rec.values, fs, &seg)
+    let s = pbi_metrics::spectral::spectrogram(&rec.values, fs, &seg)
         .map_err(|e| anyhow!("`{}`: {e}", path.display()))?;
-    let track = metrics::spectral::dominant_frequency_track(&s, lo, hi);
+    let track = pbi_metrics::spectral::dominant_frequency_track(&s, lo, hi);
     let times: Vec<f64> = s.times_s.iter().map(|t| t + rec.start_s).collect();
     if let Some(file) = &plot {
-        let shifted = metrics::spectral::Spectrogram {
+        let shifted = pbi_metrics::spectral::Spectrogram {
             times_s: times.clone(),
             ..s.clone()
         };

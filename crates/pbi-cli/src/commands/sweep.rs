@@ -4,7 +4,9 @@ use anyhow::{Result, anyhow, bail};
 use pbi_study::load_scenario;
 use std::path::PathBuf;
 
-/// `pbi sweep`: its flags (each overrides the sweep file's key of the same name).
+/// Sweep pace frequency over F_p/F_1 for several subjects and models, in parallel. With no
+/// arguments: subjects SA, SB, SC, models PBI, MF, MO, the metronome paces 1.7–2.2 Hz and
+/// F_p/F_1 from 0.7 to 1.1 in 81 steps, on the paper's beam. Flags override the file.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Sweep file (TOML): `scenario`, `ratios`, `metronome`, `subjects`, `models`,
@@ -212,8 +214,8 @@ fn plot_sweep(dir: &std::path::Path, rows: &[pbi_study::sweep::SweepRow]) -> Res
         }
         out
     };
-    let peak = bands(&|r| Some((r.peak_accel_m_s2.mean, r.peak_accel_m_s2.std)));
-    let nrmse = bands(&|r| r.nrmse_vs_pbi_percent.map(|n| (n.mean, n.std)));
+    let peak = bands(&|r| Some((r.peak_accel_m_s2.mean, r.peak_accel_m_s2.sd)));
+    let nrmse = bands(&|r| r.nrmse_vs_pbi_percent.map(|n| (n.mean, n.sd)));
     for ext in ["svg", "png"] {
         sweep(
             &dir.join(format!("sweep-peak.{ext}")),

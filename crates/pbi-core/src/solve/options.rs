@@ -1,0 +1,58 @@
+//! What the PBI solver is asked for: the shared output options and its own.
+
+use pbi_types::OutputOptions;
+use serde::{Deserialize, Serialize};
+
+/// How the coupled system is integrated between events.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Exact: eigen-decomposition of each configuration, O(states) per sample and channel
+    /// (falls back to `exact_dense` for a configuration whose eigenvectors are
+    /// ill-conditioned). Default.
+    #[default]
+    Exact,
+    /// Exact by the matrix exponential, O(states²) per sample: the reference.
+    ExactDense,
+    /// Newmark-β with time step ≤ `time_step_s` \[s\] (average acceleration: β = 1/4, γ = 1/2).
+    Newmark {
+        /// β [-] (default 0.25).
+        #[serde(default = "quarter")]
+        beta: f64,
+        /// γ [-] (default 0.5).
+        #[serde(default = "half")]
+        gamma: f64,
+        /// Largest time step \[s\]; the output step is divided into equal steps no longer.
+        time_step_s: f64,
+    },
+    /// Classic fourth-order Runge-Kutta with time step ≤ `time_step_s` \[s\], checked against its
+    /// stability limit before the run.
+    Rk4 {
+        /// Largest time step \[s\].
+        time_step_s: f64,
+    },
+}
+
+fn quarter() -> f64 {
+    0.25
+}
+fn half() -> f64 {
+    0.5
+}
+
+/// What the PBI solver computes and outputs.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SolverOptions {
+    /// What every model records and how: sample rate, free vibration, response point,
+    /// channels, the walkers' weight.
+    pub output: OutputOptions,
+    /// Integrator (default exact).
+    pub integrator: Integrator,
+    /// Keep the absolute body displacement (and velocity, before the heel-strike rule) continuous
+    /// when the contact moves: `w ← w + (r_old − r_new)·y` (default false: `w` carried over).
+    pub continuous_body_motion: bool,
+    /// Keep the state before and after every event (default false).
+    pub record_events: bool,
+    /// Number of bridge modes kept (default: all, which is exact).
+    pub modes: Option<usize>,
+}

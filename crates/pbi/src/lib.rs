@@ -1,0 +1,71 @@
+//! # pbi
+//!
+//! Footbridge vibration under walking people, including the two-way interaction between
+//! walker and structure (the pedestrian-bridge interaction model of Gomez et al.,
+//! *Experimental verification of a substructure-based model to describe pedestrian-bridge
+//! interaction*), the moving-force and moving-oscillator models beside it, and the studies
+//! engineers run with them. This crate re-exports the whole public API, so that a program
+//! depends on it alone; each part is also a crate of its own ([`fe_beam`], [`biodyn`],
+//! [`types`], [`core`], [`baselines`], [`metrics`], [`crowd`], [`study`]).
+//!
+//! A scenario file, then a scenario built in code, through the three models:
+//!
+//! ```
+//! use pbi::{ScenarioFile, WalkRaw, load_scenario, RunSummary, MODELS};
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/crowd/group.toml");
+//! let from_file = load_scenario(Some(path.as_ref()))?;
+//! let walk = WalkRaw { pace_frequency_hz: Some(2.0), ..Default::default() };
+//! let in_code = ScenarioFile { walk: Some(walk), ..Default::default() }.build(None)?;
+//! for scenario in [from_file, in_code] {
+//!     let walkers = scenario.run_walkers()?;
+//!     for model in MODELS {
+//!         let s = RunSummary::of(model, &scenario.simulate(model, &walkers)?);
+//!         println!("{}, {model}: peak {:.3} m/s², {}", scenario.name, s.peak_accel_m_s2,
+//!             s.comfort_class.label());
+//!     }
+//! }
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+//!
+//! One crossing from the parts, without a scenario:
+//!
+//! ```
+//! use pbi::{BridgeSpec, Channel, Gait, HeelStrikeRule, Pedestrian, Placement, Simulate,
+//!     Solver, SolverOptions, Walker};
+//! let bridge = BridgeSpec::paper_beam().build()?;
+//! let gait = Gait { pace_frequency_hz: 1.9, step_length_m: 0.7 };
+//! let walker = Walker::crossing(&bridge, Pedestrian::SA, gait, &Placement::Nodes, 0.0,
+//!     HeelStrikeRule::Set)?;
+//! let response = Solver::new(&bridge, SolverOptions::default())?.simulate(&[walker])?;
+//! let peak = pbi::metrics::peak(response.channel(Channel::ResponseAccel).unwrap());
+//! assert!(peak > 0.5 && peak < 2.0);
+//! # Ok::<(), pbi::ModelError>(())
+//! ```
+
+pub use biodyn;
+pub use crowd;
+pub use fe_beam;
+pub use pbi_baselines as baselines;
+pub use pbi_core as core;
+pub use pbi_metrics as metrics;
+pub use pbi_param as param;
+pub use pbi_study as study;
+pub use pbi_types as types;
+
+pub use biodyn::{Gait, HeelStrikeRule, Pedestrian, PedestrianError};
+pub use crowd::{MonteCarlo, Population, Stream, Variability};
+pub use fe_beam::{BeamError, Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
+pub use pbi_baselines::{
+    MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions,
+};
+pub use pbi_core::{Integrator, Solver, SolverOptions};
+pub use pbi_metrics::ComfortClass;
+pub use pbi_param::{KeyPath, ParameterError};
+pub use pbi_study::scenario::{PedestrianRaw, WalkRaw, WalkerRaw};
+pub use pbi_study::{
+    MODELS, RunSummary, Scenario, ScenarioFile, load_bridge, load_scenario, parse_models,
+};
+pub use pbi_types::{
+    Channel, Direction, Footfall, ModelError, OutputOptions, Placement, Response, Simulate, Track,
+    Walker,
+};
