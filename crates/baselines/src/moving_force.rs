@@ -112,7 +112,7 @@ impl MovingForce {
             .validate()
             .map_err(|e| e.within("harmonics"))?;
         if options.substeps == 0 {
-            return Err(ParameterError::new("mf.substeps", "0", "at least 1").into());
+            return Err(ParameterError::new("substeps", "0", "at least 1").into());
         }
         Ok(MovingForce {
             modal: ModalBridge::new(bridge, options.modes, &output)?,

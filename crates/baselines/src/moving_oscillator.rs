@@ -94,12 +94,12 @@ impl MovingOscillator {
             ParameterError::new(key, v, allowed).into()
         };
         if options.substeps == 0 {
-            return Err(bad("mo.substeps", "0".into(), "at least 1"));
+            return Err(bad("substeps", "0".into(), "at least 1"));
         }
         let (b, g) = (options.beta, options.gamma);
         if !(g >= 0.5 && b >= 0.25 * (0.5 + g).powi(2) - 1e-15 && b <= 0.5) {
             return Err(bad(
-                "mo.beta",
+                "beta",
                 b.to_string(),
                 "unconditional stability needs γ ≥ 1/2 and (γ + 1/2)²/4 ≤ β ≤ 1/2",
             ));

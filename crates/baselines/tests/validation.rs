@@ -475,7 +475,9 @@ fn bad_options_are_rejected() {
             ..Default::default()
         },
     );
-    assert!(bad.is_err());
+    // Keys name the field of the options passed (a scenario puts `mf.` in front).
+    let key = |e: pbi_types::ModelError| e.parameter().map(|p| p.key.to_string());
+    assert_eq!(key(bad.err().unwrap()).as_deref(), Some("substeps"));
     let bad = MovingOscillator::new(
         &bridge,
         OutputOptions::default(),
@@ -484,7 +486,7 @@ fn bad_options_are_rejected() {
             ..Default::default()
         },
     );
-    assert!(bad.err().unwrap().to_string().contains("mo.beta"));
+    assert_eq!(key(bad.err().unwrap()).as_deref(), Some("beta"));
     let bad = MovingForce::new(
         &bridge,
         OutputOptions {

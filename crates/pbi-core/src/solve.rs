@@ -135,10 +135,10 @@ impl Solver {
                 gamma,
                 time_step_s,
             } => {
-                positive("solver.time_step_s", time_step_s)?;
+                positive("integrator.time_step_s", time_step_s)?;
                 if !(gamma >= 0.5 && beta >= 0.25 * (0.5 + gamma).powi(2) - 1e-15 && beta <= 0.5) {
                     return Err(ParameterError::new(
-                        "solver.beta",
+                        "integrator.beta",
                         beta,
                         format!(
                             "with γ = {gamma}, unconditional stability needs γ ≥ 1/2 and \
@@ -149,7 +149,7 @@ impl Solver {
                 }
             }
             Integrator::Rk4 { time_step_s } => {
-                positive("solver.time_step_s", time_step_s)?;
+                positive("integrator.time_step_s", time_step_s)?;
             }
             _ => {}
         }
@@ -416,7 +416,7 @@ impl Solver {
                 .fold(f64::INFINITY, f64::min);
             if shortest < 1.0 / fs {
                 return Err(ParameterError::new(
-                    "walk.pace_frequency_hz",
+                    format!("walkers[{i}].pace_frequency_hz"),
                     1.0 / shortest,
                     format!(
                         "a step ({shortest:e} s) is shorter than one output sample (1/{fs} s): \

@@ -61,6 +61,13 @@ impl KeyPath {
         &self.0
     }
 
+    /// The path after `prefix`, when it starts with it.
+    pub fn strip_prefix(&self, prefix: &KeyPath) -> Option<KeyPath> {
+        self.0
+            .starts_with(&prefix.0)
+            .then(|| KeyPath(self.0[prefix.0.len()..].to_vec()))
+    }
+
     /// Whether the path is empty.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
@@ -229,6 +236,13 @@ mod tests {
         );
         let e = ParameterError::new("[2].amplitude", 9, "x").within("harmonics");
         assert_eq!(e.key.to_string(), "harmonics[2].amplitude");
+        let k = KeyPath::from("walkers[0].footfalls[2].time_s");
+        let prefix = KeyPath::from("walkers").index(0);
+        assert_eq!(
+            k.strip_prefix(&prefix).unwrap().to_string(),
+            "footfalls[2].time_s"
+        );
+        assert_eq!(k.strip_prefix(&KeyPath::from("walk")), None);
     }
 
     #[test]

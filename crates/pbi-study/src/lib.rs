@@ -15,7 +15,7 @@
 //! use pbi_study::{RunSummary, load_scenario};
 //! let scenario = load_scenario(None)?; // the built-in default: paper beam, SA, 1.9 Hz
 //! let walkers = scenario.run_walkers()?;
-//! let response = scenario.simulate("pbi", &walkers)?;
+//! let response = scenario.simulate(pbi_study::Model::Pbi, &walkers)?;
 //! let summary = RunSummary::of("pbi", &response);
 //! assert!(summary.peak_accel_m_s2 > 0.5 && summary.peak_accel_m_s2 < 2.0);
 //! # Ok::<(), anyhow::Error>(())
@@ -29,5 +29,7 @@ pub mod scenario;
 pub mod summary;
 pub mod sweep;
 
-pub use scenario::{MODELS, Scenario, ScenarioFile, load_bridge, load_scenario, parse_models};
+pub use scenario::{
+    MODELS, Model, Scenario, ScenarioFile, load_bridge, load_scenario, parse_models,
+};
 pub use summary::RunSummary;

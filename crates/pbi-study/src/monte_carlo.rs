@@ -1,7 +1,7 @@
 //! `pbi run` on a scenario with `[monte_carlo]`: the realisations of its streams in parallel,
 //! per model, and the distribution of what the guides check.
 
-use crate::scenario::Scenario;
+use crate::scenario::{Model, Scenario};
 use anyhow::{Context, Result, anyhow};
 use crowd::{MonteCarlo, Realisation, Statistics};
 use pbi_core::Channel;
@@ -22,7 +22,7 @@ pub struct ModelRealisations {
 /// calling `progress` after each realisation.
 pub fn realise(
     scenario: &Scenario,
-    models: &[&str],
+    models: &[Model],
     mc: MonteCarlo,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<ModelRealisations>> {
@@ -52,7 +52,10 @@ pub fn realise(
                 },
                 progress,
             )
-            .map_err(|e| anyhow!("{}, model {model}: {e}", scenario.source))?;
+            .map_err(|e| {
+                let e = scenario.file_key(model, e);
+                anyhow!("{}, model {model}: {e}", scenario.source)
+            })?;
         let statistics = Statistics::of(&realisations)
             .ok_or_else(|| anyhow!("{model}: a realisation gave a NaN response"))?;
         out.push(ModelRealisations {

@@ -50,7 +50,10 @@
 use anyhow::{Context, Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::{Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
-use pbi_core::{Direction, Integrator, OutputOptions, Placement, SolverOptions, Walker};
+use pbi_core::{
+    Direction, Integrator, ModelError, OutputOptions, Placement, SolverOptions, Walker,
+};
+use pbi_param::{KeyPath, ParameterError, Segment};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -339,19 +342,64 @@ pub struct Scenario {
     pub mo: pbi_baselines::MovingOscillatorOptions,
 }
 
-/// The models `pbi run --model` and sweeps know.
-pub const MODELS: [&str; 3] = ["pbi", "mf", "mo"];
+/// A model a study runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Model {
+    /// Pedestrian-bridge interaction, the paper's model (`pbi-core`).
+    Pbi,
+    /// Moving force, Eq. 9 (`pbi-baselines`).
+    Mf,
+    /// Moving oscillator (`pbi-baselines`).
+    Mo,
+}
 
-/// Parses a comma-separated model list (`all` for every model).
-pub fn parse_models(list: &str) -> Result<Vec<&'static str>> {
+/// Every model, in the order reports list them.
+pub const MODELS: [Model; 3] = [Model::Pbi, Model::Mf, Model::Mo];
+
+impl Model {
+    /// Short name: `pbi`, `mf`, `mo`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Pbi => "pbi",
+            Model::Mf => "mf",
+            Model::Mo => "mo",
+        }
+    }
+
+    /// The model of this short name.
+    pub fn named(name: &str) -> Option<Model> {
+        MODELS.into_iter().find(|m| m.name() == name)
+    }
+}
+
+impl AsRef<str> for Model {
+    fn as_ref(&self) -> &str {
+        self.name()
+    }
+}
+
+impl std::fmt::Display for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The models of a list of names (`all` for every model), in the order given, repeats in a
+/// row dropped; an error names `key`, the name and the models there are.
+pub fn parse_models<S: AsRef<str>>(names: &[S], key: &str) -> Result<Vec<Model>, ParameterError> {
     let mut out = Vec::new();
-    for m in list.split(',').map(str::trim) {
-        if m == "all" {
-            out.extend(MODELS);
-        } else if let Some(known) = MODELS.iter().find(|k| **k == m) {
-            out.push(*known);
-        } else {
-            bail!("`--model` = \"{m}\": the models are pbi, mf, mo (or all)");
+    for name in names.iter().map(|n| n.as_ref().trim()) {
+        match (name, Model::named(name)) {
+            ("all", _) => out.extend(MODELS),
+            (_, Some(m)) => out.push(m),
+            (_, None) => {
+                return Err(ParameterError::new(
+                    key,
+                    format!("\"{name}\""),
+                    "the models are pbi, mf, mo (or all)",
+                ));
+            }
         }
     }
     out.dedup();
@@ -377,28 +425,61 @@ impl Scenario {
         Ok(walkers)
     }
 
-    /// Runs `model` on these walkers; an error names the scenario and the model.
-    pub fn simulate(&self, model: &str, walkers: &[Walker]) -> Result<pbi_core::Response> {
+    /// Runs `model` on these walkers; an error names the scenario, the model and the key as
+    /// the scenario file writes it.
+    pub fn simulate(&self, model: Model, walkers: &[Walker]) -> Result<pbi_core::Response> {
         self.model(model)
-            .and_then(|mut m| Ok(m.simulate(walkers)?))
+            .and_then(|mut m| Ok(m.simulate(walkers).map_err(|e| self.file_key(model, e))?))
             .with_context(|| format!("{}, model {model}", self.source))
     }
 
-    /// The model of this name, ready to simulate.
-    pub fn model(&self, name: &str) -> Result<Box<dyn pbi_core::Simulate>> {
-        Ok(match name {
-            "pbi" => Box::new(pbi_core::Solver::new(&self.bridge, self.options.clone())?),
-            "mf" => Box::new(pbi_baselines::MovingForce::new(
+    /// A model's error with its key as this scenario's file writes it: the models name their
+    /// own options (`modes`, `integrator.time_step_s`, `substeps`), which sit in `[solver]`,
+    /// `[mf]` or `[mo]`; the walker of a scenario without crowd tables is its `[walk]`.
+    pub fn file_key(&self, model: Model, error: ModelError) -> ModelError {
+        let section = match model {
+            Model::Pbi => "solver",
+            Model::Mf => "mf",
+            Model::Mo => "mo",
+        };
+        let own = |k: &str| match model {
+            Model::Pbi => matches!(k, "integrator" | "modes" | "continuous_body_motion"),
+            Model::Mf | Model::Mo => {
+                matches!(
+                    k,
+                    "modes" | "substeps" | "harmonics" | "application" | "beta"
+                )
+            }
+        };
+        let first_walker = KeyPath::from("walkers").index(0);
+        error.map_key(|key| match key.segments().first() {
+            Some(Segment::Key(k)) if own(k) => key.within(section),
+            _ => match key.strip_prefix(&first_walker) {
+                Some(rest) if !self.crowd => rest.within("walk"),
+                _ => key,
+            },
+        })
+    }
+
+    /// This model on this scenario's bridge with its options, ready to simulate.
+    pub fn model(&self, model: Model) -> Result<Box<dyn pbi_core::Simulate>> {
+        self.build_model(model)
+            .map_err(|e| anyhow!(self.file_key(model, e)))
+    }
+
+    fn build_model(&self, model: Model) -> Result<Box<dyn pbi_core::Simulate>, ModelError> {
+        Ok(match model {
+            Model::Pbi => Box::new(pbi_core::Solver::new(&self.bridge, self.options.clone())?),
+            Model::Mf => Box::new(pbi_baselines::MovingForce::new(
                 &self.bridge,
                 self.options.output.clone(),
                 self.mf.clone(),
             )?),
-            "mo" => Box::new(pbi_baselines::MovingOscillator::new(
+            Model::Mo => Box::new(pbi_baselines::MovingOscillator::new(
                 &self.bridge,
                 self.options.output.clone(),
                 self.mo.clone(),
             )?),
-            other => bail!("unknown model `{other}`: the models are pbi, mf, mo"),
         })
     }
 }

@@ -35,8 +35,9 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// Summarises the response-point acceleration of a response.
-    pub fn of(model: &str, response: &Response) -> RunSummary {
+    /// Summarises the response-point acceleration of a response of `model` (a
+    /// [`crate::Model`], or the name of a model of one's own).
+    pub fn of(model: impl AsRef<str>, response: &Response) -> RunSummary {
         let a = response
             .channel(Channel::ResponseAccel)
             .expect("the response acceleration is always computed");
@@ -48,7 +49,7 @@ impl RunSummary {
         let i1 = samples_before(exit, fs).clamp(i0, a.len());
         let (peak, i_peak) = pbi_metrics::peak_with_index(a);
         RunSummary {
-            model: model.into(),
+            model: model.as_ref().into(),
             peak_accel_m_s2: peak,
             rms_accel_m_s2: pbi_metrics::rms(a),
             rms_crossing_accel_m_s2: pbi_metrics::rms(&a[i0..i1]),

@@ -3,7 +3,7 @@
 //! generator, and the rows are collected in job order, so the output is the same, bit for bit,
 //! whatever the number of threads; a sweep split into shards and merged gives the same bytes.
 
-use crate::scenario::Scenario;
+use crate::scenario::{Model, Scenario};
 use crate::summary::RunSummary;
 use anyhow::{Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
@@ -47,7 +47,7 @@ pub struct SweepPlan {
     /// Pace frequencies \[Hz\].
     pub paces_hz: Vec<f64>,
     /// Models.
-    pub models: Vec<&'static str>,
+    pub models: Vec<Model>,
     /// Step length \[m\].
     pub step_length_m: f64,
     /// Repetitions per (subject, pace): 1 runs the nominal walk; N > 1 runs N walks with the
@@ -141,7 +141,7 @@ impl SweepPlan {
                 .iter()
                 .map(|p| p.to_bits())
                 .collect::<Vec<_>>(),
-            self.models,
+            self.models.iter().map(|m| m.name()).collect::<Vec<_>>(),
             self.step_length_m.to_bits(),
             self.repetitions,
             self.seed,
@@ -313,20 +313,21 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &(dyn Fn() + Sync)) -> Resu
     // rebuilt one, so the rows do not depend on which worker ran which walk.
     let rows: Vec<Result<Vec<SweepRow>>> = jobs
         .par_iter()
-        .map_init(HashMap::<&str, Box<dyn Simulate>>::new, |models, &job| {
+        .map_init(HashMap::<Model, Box<dyn Simulate>>::new, |models, &job| {
             let walkers = plan.walkers(job)?;
             let (name, pace) = (&plan.subjects[job.subject].0, plan.paces_hz[job.pace]);
             let mut out = Vec::new();
             let mut pbi: Option<Vec<f64>> = None;
             for model in &plan.models {
-                let simulator = match models.entry(model) {
+                let simulator = match models.entry(*model) {
                     Entry::Occupied(e) => e.into_mut(),
-                    Entry::Vacant(e) => e.insert(scenario.model(model)?),
+                    Entry::Vacant(e) => e.insert(scenario.model(*model)?),
                 };
                 let r = simulator.simulate(&walkers).map_err(|e| {
                     anyhow!(
-                        "{}, subject {name}, F_p = {pace} Hz, {model}: {e}",
-                        scenario.source
+                        "{}, subject {name}, F_p = {pace} Hz, {model}: {}",
+                        scenario.source,
+                        scenario.file_key(*model, e)
                     )
                 })?;
                 let a = r
@@ -334,7 +335,7 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &(dyn Fn() + Sync)) -> Resu
                     .expect("asked for")
                     .to_vec();
                 let nrmse = match (&pbi, *model) {
-                    (Some(p), m) if m != "pbi" => {
+                    (Some(p), m) if m != Model::Pbi => {
                         let n = p.len().min(a.len());
                         pbi_metrics::error::nrmse_percent(&p[..n], &a[..n])
                     }
@@ -348,7 +349,7 @@ pub fn run(plan: &SweepPlan, jobs: &[Job], progress: &(dyn Fn() + Sync)) -> Resu
                     summary: RunSummary::of(model, &r),
                     nrmse_vs_pbi_percent: nrmse,
                 });
-                if *model == "pbi" {
+                if *model == Model::Pbi {
                     pbi = Some(a);
                 }
             }

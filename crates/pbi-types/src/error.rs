@@ -12,7 +12,7 @@ pub enum ModelError {
     /// An explicit integrator's time step exceeds its stability limit.
     #[error(
         "RK4 time step {time_step_s:e} s exceeds the stability limit {limit_s:e} s of the coupled \
-         system (fastest mode {fastest_hz:.1} Hz); set `solver.time_step_s` ≤ {limit_s:e} or use \
+         system (fastest mode {fastest_hz:.1} Hz); set `solver.integrator.time_step_s` ≤ {limit_s:e} or use \
          the exact integrator"
     )]
     UnstableTimeStep {
@@ -42,6 +42,25 @@ impl ModelError {
             ModelError::Parameter(e) => ModelError::Parameter(e.within(prefix)),
             ModelError::Beam(e) => ModelError::Beam(e.within(prefix)),
             ModelError::Pedestrian(e) => ModelError::Pedestrian(e.within(prefix)),
+            other => other,
+        }
+    }
+
+    /// The same error with `f` applied to the key of the parameter error it holds (its own,
+    /// the bridge's or the pedestrian's).
+    pub fn map_key(self, f: impl FnOnce(KeyPath) -> KeyPath) -> ModelError {
+        let map = |mut e: ParameterError| {
+            e.key = f(e.key);
+            e
+        };
+        match self {
+            ModelError::Parameter(e) => ModelError::Parameter(map(e)),
+            ModelError::Beam(fe_beam::BeamError::Parameter(e)) => {
+                ModelError::Beam(fe_beam::BeamError::Parameter(map(e)))
+            }
+            ModelError::Pedestrian(biodyn::PedestrianError::Parameter(e)) => {
+                ModelError::Pedestrian(biodyn::PedestrianError::Parameter(map(e)))
+            }
             other => other,
         }
     }

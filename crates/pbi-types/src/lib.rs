@@ -2,7 +2,7 @@
 //!
 //! The vocabulary every footbridge model of pbi shares, so that the pedestrian-bridge
 //! interaction solver (`pbi-core`) and the moving-force and moving-oscillator baselines
-//! (`baselines`) are siblings that take the same walkers and return the same response:
+//! (`pbi-baselines`) are siblings that take the same walkers and return the same response:
 //!
 //! * [`walker`]: walkers and their footfalls (where and when each heel strikes the deck);
 //! * [`response`]: the response on a uniform grid, its channels and contact tracks, and the

@@ -34,7 +34,7 @@ impl BridgeOperators {
         let k = modes.unwrap_or(available);
         if k == 0 || k > available {
             return Err(ParameterError::new(
-                "solver.modes",
+                "modes",
                 k,
                 format!("must lie in [1, {available}] (the bridge's modes)"),
             )

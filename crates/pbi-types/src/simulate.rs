@@ -1,5 +1,5 @@
 //! One entry point for every model (PBI in `pbi-core`, moving force and moving oscillator in
-//! `baselines`), so that runs and sweeps treat them alike.
+//! `pbi-baselines`), so that runs and sweeps treat them alike.
 
 use crate::error::ModelError;
 use crate::response::Response;

@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<()> {
     if !(max_lag_s.is_finite() && max_lag_s >= 0.0) {
         bail!("`--max-lag-s` = {max_lag_s}: must be a finite number ≥ 0");
     }
-    let models = super::model_names(&models);
+    let models = super::models(&models);
     let measured = pbi_study::measured::read_record(measured_path, "accel_m_s2", 64)?;
     let scenario = load_scenario(scenario_path.as_deref())?;
     let fs = measured.sample_rate_hz;
@@ -67,7 +67,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut simulated = Vec::new();
     for m in &models {
-        let r = scenario.simulate(m, &scenario.run_walkers()?)?;
+        let r = scenario.simulate(*m, &scenario.run_walkers()?)?;
         let a = r
             .channel(pbi_core::Channel::ResponseAccel)
             .expect("always computed");
@@ -118,7 +118,7 @@ pub fn run(args: Args) -> Result<()> {
             "peak_measured_m_s2": pbi_metrics::peak(&e),
             "peak_model_m_s2": pbi_metrics::peak(&s_),
         }));
-        shifted_all.push((m.to_uppercase(), shifted));
+        shifted_all.push((m.name().to_uppercase(), shifted));
     }
     if let Some(dir) = &plot {
         std::fs::create_dir_all(dir)

@@ -38,7 +38,8 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     json: bool,
-    /// Plot the measured and fitted acceleration (first segment) to this .svg or .png.
+    /// Plot the measured and fitted acceleration (first segment) to this .svg or .png file,
+    /// or to `DIR/identify.svg` and `DIR/identify.png`.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
@@ -167,7 +168,7 @@ pub fn run(args: Args) -> Result<()> {
         .iter()
         .min_by(|a, b| a.1.nrmse_percent.total_cmp(&b.1.nrmse_percent))
         .expect("at least one rule");
-    if let Some(file) = &plot {
+    for file in super::plot_files(plot.as_deref(), "identify")? {
         let (r, f) = best;
         let seg = &segments[0];
         let end = (seg.accel_m_s2.len() - 1) as f64 / fs;
@@ -187,7 +188,7 @@ pub fn run(args: Args) -> Result<()> {
             },
         ];
         pbi_cli::plot::time_history(
-            file,
+            &file,
             &format!("BCOM vertical acceleration, {label}"),
             "acceleration [m/s²]",
             &series,

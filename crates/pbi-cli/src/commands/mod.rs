@@ -11,6 +11,7 @@ pub mod sweep;
 
 use anyhow::Result;
 use fe_beam::{Bridge, BridgeSpec};
+use pbi_study::Model;
 use std::path::Path;
 
 /// A model on the command line (`--models pbi,mf` or `all`).
@@ -26,14 +27,14 @@ pub enum ModelArg {
     All,
 }
 
-/// The models' names in the order given, `all` expanded, repeats in a row dropped.
-pub fn model_names(models: &[ModelArg]) -> Vec<&'static str> {
+/// The models in the order given, `all` expanded, repeats in a row dropped.
+pub fn models(models: &[ModelArg]) -> Vec<Model> {
     let mut out = Vec::new();
     for m in models {
         match m {
-            ModelArg::Pbi => out.push("pbi"),
-            ModelArg::Mf => out.push("mf"),
-            ModelArg::Mo => out.push("mo"),
+            ModelArg::Pbi => out.push(Model::Pbi),
+            ModelArg::Mf => out.push(Model::Mf),
+            ModelArg::Mo => out.push(Model::Mo),
             ModelArg::All => out.extend(pbi_study::MODELS),
         }
     }
@@ -62,6 +63,29 @@ impl Subject {
             Subject::SC => "SC",
         }
     }
+}
+
+/// The figures a `--plot` argument asks for: a `.svg` or `.png` file as named, or a folder
+/// (a path without extension, or an existing folder; created) that gets `STEM.svg` and
+/// `STEM.png`, as every command's `--plot DIR` does.
+pub fn plot_files(plot: Option<&Path>, stem: &str) -> Result<Vec<std::path::PathBuf>> {
+    let Some(plot) = plot else {
+        return Ok(Vec::new());
+    };
+    match plot.extension().and_then(|e| e.to_str()) {
+        Some("svg" | "png") => return Ok(vec![plot.to_path_buf()]),
+        Some(_) if !plot.is_dir() => anyhow::bail!(
+            "`--plot` = `{}`: give a .svg or .png file, or a folder for {stem}.svg and {stem}.png",
+            plot.display()
+        ),
+        _ => {}
+    }
+    std::fs::create_dir_all(plot)
+        .map_err(|e| anyhow::anyhow!("cannot create `{}`: {e}", plot.display()))?;
+    Ok(["svg", "png"]
+        .iter()
+        .map(|ext| plot.join(format!("{stem}.{ext}")))
+        .collect())
 }
 
 /// The bridge of a bridge file, or the paper's beam when none is given.

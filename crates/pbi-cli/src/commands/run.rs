@@ -5,7 +5,7 @@ use crowd::{MonteCarlo, Realisation, Statistics};
 use pbi_cli::plot::Series;
 use pbi_study::monte_carlo::{realise, to_csv};
 use pbi_study::output::write_csv;
-use pbi_study::{RunSummary, Scenario, load_scenario};
+use pbi_study::{Model, RunSummary, Scenario, load_scenario};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -56,7 +56,7 @@ pub fn run(args: Args) -> Result<()> {
         realisations,
         seed,
     } = args;
-    let models = super::model_names(&models);
+    let models = super::models(&models);
     let mut scenario = load_scenario(path.as_deref())?;
     if let Some(dir) = &out {
         std::fs::create_dir_all(dir)
@@ -110,7 +110,7 @@ pub fn run(args: Args) -> Result<()> {
         let series: Vec<Series> = responses
             .iter()
             .map(|(m, r)| Series {
-                label: m.to_uppercase(),
+                label: m.name().to_uppercase(),
                 values: r
                     .channel(pbi_core::Channel::ResponseAccel)
                     .expect("always computed"),
@@ -196,7 +196,7 @@ pub fn run(args: Args) -> Result<()> {
 /// `out` and the two distributions (SVG and PNG) to `plot`.
 fn monte_carlo(
     scenario: &Scenario,
-    models: &[&'static str],
+    models: &[Model],
     mc: MonteCarlo,
     json_out: bool,
     out: Option<&Path>,

@@ -27,7 +27,8 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     json: bool,
-    /// Write the figure to this .svg or .png file.
+    /// Write the figure to this .svg or .png file, or to `DIR/spectrogram.svg` and
+    /// `DIR/spectrogram.png`.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
@@ -82,13 +83,13 @@ pub fn run(args: Args) -> Result<()> {
         .map_err(|e| anyhow!("`{}`: {e}", path.display()))?;
     let track = pbi_metrics::spectral::dominant_frequency_track(&s, lo, hi);
     let times: Vec<f64> = s.times_s.iter().map(|t| t + rec.start_s).collect();
-    if let Some(file) = &plot {
+    for file in super::plot_files(plot.as_deref(), "spectrogram")? {
         let shifted = pbi_metrics::spectral::Spectrogram {
             times_s: times.clone(),
             ..s.clone()
         };
         pbi_cli::plot::spectrogram(
-            file,
+            &file,
             &format!("spectrogram of {}", path.display()),
             &shifted,
             (lo, hi),

@@ -2,7 +2,7 @@
 
 use anyhow::{Result, anyhow, bail};
 use pbi_study::load_scenario;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Sweep pace frequency over F_p/F_1 for several subjects and models, in parallel. With no
 /// arguments: subjects SA, SB, SC, models PBI, MF, MO, the metronome paces 1.7–2.2 Hz and
@@ -115,9 +115,12 @@ pub fn run(args: Args) -> Result<()> {
             .collect::<Result<Vec<_>>>()?
     };
     let models = match (&args.models, &file.models) {
-        (Some(m), _) => super::model_names(m),
-        (None, Some(m)) => pbi_study::scenario::parse_models(&m.join(","))?,
-        (None, None) => pbi_study::scenario::parse_models("pbi,mf,mo")?,
+        (Some(m), _) => super::models(m),
+        (None, Some(m)) => pbi_study::parse_models(m, "models").map_err(|e| {
+            let file = args.sweep.as_deref().unwrap_or(Path::new("the sweep file"));
+            anyhow!("in `{}`: {e}", file.display())
+        })?,
+        (None, None) => pbi_study::MODELS.to_vec(),
     };
     let repetitions = args.repetitions.or(file.repetitions).unwrap_or(1);
     if repetitions == 0 {
