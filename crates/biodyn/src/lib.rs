@@ -63,6 +63,16 @@ pub enum HeelStrikeRule {
 }
 
 impl HeelStrikeRule {
+    /// The rule's name as files write it: `set` or `add`.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeelStrikeRule::Set => "set",
+            HeelStrikeRule::Add => "add",
+        }
+    }
+}
+
+impl HeelStrikeRule {
     /// The relative velocity [m/s] just after a heel strike.
     pub fn apply(self, before_m_per_s: f64, kick_m_per_s: f64) -> f64 {
         match self {

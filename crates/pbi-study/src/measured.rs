@@ -1,4 +1,5 @@
-//! Reading signal files: CSV with a header naming `time_s` and a value column.
+//! Reading signal files: CSV with a header naming `time_s` and a value column, and heel-strike
+//! files (`time_s` alone).
 
 use anyhow::{Result, bail};
 use std::path::Path;
@@ -89,4 +90,36 @@ pub fn read_record(path: &Path, column: &str, min_samples: usize) -> Result<Reco
         sample_rate_hz: 1.0 / dt,
         values: v,
     })
+}
+
+/// Reads a heel-strike file: a header `time_s`, then one time \[s\] per line, increasing.
+/// Errors name the file and the line.
+pub fn read_heel_strikes(path: &Path) -> Result<Vec<f64>> {
+    let name = path.display();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read `{name}`: {e}"))?;
+    let mut lines = text.lines();
+    if lines.next().map(str::trim) != Some("time_s") {
+        bail!("`{name}` line 1: expected the header `time_s`");
+    }
+    let mut out: Vec<f64> = Vec::new();
+    for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let t: f64 = l
+            .trim()
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite())
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "`{name}` line {}: `{}` is not a time in seconds",
+                    i + 2,
+                    l.trim()
+                )
+            })?;
+        if out.last().is_some_and(|&p| t <= p) {
+            bail!("`{name}` line {}: heel strikes must increase", i + 2);
+        }
+        out.push(t);
+    }
+    Ok(out)
 }

@@ -93,39 +93,10 @@ pub fn run(args: Args) -> Result<()> {
             bail!("`--mass` is needed for a CSV record (the body mass in kg)")
         };
         let strikes: Vec<f64> = match (&heel_strikes, detect) {
-            (Some(file), _) => {
-                let text = std::fs::read_to_string(file)
-                    .map_err(|e| anyhow!("cannot read `{}`: {e}", file.display()))?;
-                let mut lines = text.lines();
-                if lines.next().map(str::trim) != Some("time_s") {
-                    bail!("`{}` line 1: expected the header `time_s`", file.display());
-                }
-                let mut out = Vec::new();
-                for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-                    let t: f64 = l
-                        .trim()
-                        .parse()
-                        .ok()
-                        .filter(|t: &f64| t.is_finite())
-                        .ok_or_else(|| {
-                            anyhow!(
-                                "`{}` line {}: `{}` is not a time in seconds",
-                                file.display(),
-                                i + 2,
-                                l.trim()
-                            )
-                        })?;
-                    if out.last().is_some_and(|&p| t <= p) {
-                        bail!(
-                            "`{}` line {}: heel strikes must increase",
-                            file.display(),
-                            i + 2
-                        );
-                    }
-                    out.push(t - rec.start_s);
-                }
-                out
-            }
+            (Some(file), _) => pbi_study::measured::read_heel_strikes(file)?
+                .into_iter()
+                .map(|t| t - rec.start_s)
+                .collect(),
             (None, true) => {
                 pbi_study::imu::detect_heel_strikes(&rec.values, rec.sample_rate_hz, 0.3)
             }
@@ -181,7 +152,7 @@ pub fn run(args: Args) -> Result<()> {
                 start_s: 0.0,
             },
             Series {
-                label: format!("fitted ({r:?} rule)"),
+                label: format!("fitted ({} rule)", r.name()),
                 values: &model.body_accel_m_s2,
                 sample_rate_hz: fs,
                 start_s: 0.0,
@@ -199,7 +170,7 @@ pub fn run(args: Args) -> Result<()> {
         .iter()
         .map(|(r, f)| {
             json!({
-                "rule": format!("{r:?}").to_lowercase(),
+                "rule": r.name(),
                 "mass_kg": f.pedestrian.mass_kg,
                 "damping_n_s_per_m": f.pedestrian.damping_n_s_per_m,
                 "stiffness_n_per_m": f.pedestrian.stiffness_n_per_m,
@@ -221,7 +192,7 @@ pub fn run(args: Args) -> Result<()> {
             "segments": segments.len(),
             "heel_strikes": steps,
             "fits": rows,
-            "better_rule": format!("{:?}", best.0).to_lowercase(),
+            "better_rule": best.0.name(),
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -234,7 +205,7 @@ pub fn run(args: Args) -> Result<()> {
         let p = f.pedestrian;
         println!(
             "{:>4} rule: c = {:.1} ± {:.1} N·s/m, k = {:.0} ± {:.0} N/m, ẇ(t₀) = {:.3} ± {:.3} m/s; f_n = {:.3} Hz, ζ = {:.3}; NRMSE {:.2} %",
-            format!("{r:?}").to_lowercase(),
+            r.name(),
             p.damping_n_s_per_m,
             f.std_dev[0],
             p.stiffness_n_per_m,
@@ -247,7 +218,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     if fits.len() > 1 {
-        println!("the {:?} rule fits better", best.0);
+        println!("the {} rule fits better", best.0.name());
     }
     Ok(())
 }
