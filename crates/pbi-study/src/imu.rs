@@ -1,7 +1,7 @@
 //! Walking records for identification: plain CSV, and three-axis lower-back IMU trials of the
 //! layout of `shared/data/gait-imu` (sensor frame, gravity included, heel-strike indices in JSON).
 
-use anyhow::{Result, anyhow, bail};
+use crate::FileError;
 use biodyn::identify::Segment;
 use serde::Deserialize;
 use std::path::Path;
@@ -45,25 +45,25 @@ pub struct Trial {
 /// standing part before walking starts; the signal is projected on it and |g| removed. The turn
 /// is not steady walking: the segments are the heel strikes from the start of walking to the
 /// turn, and from the end of the turn to the end of walking.
-pub fn read_trial(json: &Path) -> Result<Trial> {
-    let meta: TrialMeta = serde_json::from_str(
-        &std::fs::read_to_string(json)
-            .map_err(|e| anyhow!("cannot read `{}`: {e}", json.display()))?,
-    )
-    .map_err(|e| anyhow!("in `{}`: {e}", json.display()))?;
+pub fn read_trial(json: &Path) -> Result<Trial, FileError> {
+    let meta: TrialMeta =
+        serde_json::from_str(&FileError::read(json)?).map_err(|e| FileError::Syntax {
+            path: json.into(),
+            message: e.to_string(),
+        })?;
     let stem = json.file_stem().and_then(|s| s.to_str()).unwrap_or("");
     let data = json.with_file_name(format!("{stem}_lb.txt"));
-    let text = std::fs::read_to_string(&data)
-        .map_err(|e| anyhow!("cannot read `{}`: {e}", data.display()))?;
+    let text = FileError::read(&data)?;
+    let at = |line: usize, message: String| FileError::at(&data, Some(line), message);
     let mut lines = text.lines();
     let first = lines.next().unwrap_or("");
     let fs: f64 = first
         .strip_prefix("Acquisition frequency:")
         .and_then(|r| r.trim().trim_end_matches("Hz").trim().parse().ok())
         .ok_or_else(|| {
-            anyhow!(
-                "`{}` line 1: expected `Acquisition frequency: <f> Hz`, found `{first}`",
-                data.display()
+            at(
+                1,
+                format!("expected `Acquisition frequency: <f> Hz`, found `{first}`"),
             )
         })?;
     let header: Vec<&str> = lines.next().unwrap_or("").split('\t').collect();
@@ -71,7 +71,7 @@ pub fn read_trial(json: &Path) -> Result<Trial> {
         header
             .iter()
             .position(|h| h.trim() == n)
-            .ok_or_else(|| anyhow!("`{}` line 2: no column `{n}`", data.display()))
+            .ok_or_else(|| at(2, format!("no column `{n}`")))
     };
     let (ix, iy, iz) = (col("Acc_X")?, col("Acc_Y")?, col("Acc_Z")?);
     let mut acc = Vec::new();
@@ -80,38 +80,38 @@ pub fn read_trial(json: &Path) -> Result<Trial> {
             continue;
         }
         let f: Vec<&str> = line.split('\t').collect();
-        let get = |k: usize| -> Result<f64> {
+        let get = |k: usize| -> Result<f64, FileError> {
             f.get(k)
                 .and_then(|s| s.trim().parse::<f64>().ok())
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    anyhow!(
-                        "`{}` line {}: column {} is not a finite number",
-                        data.display(),
-                        i + 3,
-                        k + 1
-                    )
-                })
+                .ok_or_else(|| at(i + 3, format!("column {} is not a finite number", k + 1)))
         };
         acc.push([get(ix)?, get(iy)?, get(iz)?]);
     }
     let [start, end] = meta.trial_boundaries;
     let [turn0, turn1] = meta.u_turn_boundaries;
     if !(start < turn0 && turn0 <= turn1 && turn1 < end && end < acc.len()) {
-        bail!(
-            "`{}`: boundaries {:?} and U-turn {:?} do not fit a record of {} samples",
-            json.display(),
-            meta.trial_boundaries,
-            meta.u_turn_boundaries,
-            acc.len()
-        );
+        return Err(FileError::at(
+            json,
+            None,
+            format!(
+                "boundaries {:?} and U-turn {:?} do not fit a record of {} samples",
+                meta.trial_boundaries,
+                meta.u_turn_boundaries,
+                acc.len()
+            ),
+        ));
     }
     let standing = ((0.5 * fs) as usize).min(start);
     if standing < (0.2 * fs) as usize {
-        bail!(
-            "`{}`: no standing phase before walking (walking starts at sample {start}); gravity's direction cannot be found",
-            json.display()
-        );
+        return Err(FileError::at(
+            json,
+            None,
+            format!(
+                "no standing phase before walking (walking starts at sample {start}); \
+                 gravity's direction cannot be found"
+            ),
+        ));
     }
     let mut g = [0.0; 3];
     for a in &acc[start - standing..start] {
@@ -151,10 +151,11 @@ pub fn read_trial(json: &Path) -> Result<Trial> {
         starts.push(s0);
     }
     if segments.is_empty() {
-        bail!(
-            "`{}`: no straight segment with four heel strikes",
-            json.display()
-        );
+        return Err(FileError::at(
+            json,
+            None,
+            "no straight segment with four heel strikes",
+        ));
     }
     Ok(Trial {
         meta,

@@ -67,3 +67,42 @@ fn the_default_scenario_runs_every_model() {
         assert!(s.peak_accel_m_s2 > 0.1 && s.peak_accel_m_s2 < 5.0, "{s:?}");
     }
 }
+
+/// A record reader's errors say which file, which line and what is wrong, as data.
+#[test]
+fn file_errors_carry_the_file_and_the_line() {
+    use pbi_study::FileError;
+    use pbi_study::measured::{read_heel_strikes, read_record};
+    let dir = tempfile::tempdir().unwrap();
+    let record = dir.path().join("r.csv");
+    std::fs::write(&record, "time_s,accel_m_s2\n0.0,1.0\n0.01,oops\n").unwrap();
+    match read_record(&record, "accel_m_s2", 2) {
+        Err(FileError::Content {
+            path,
+            line,
+            message,
+        }) => {
+            assert_eq!(path, record);
+            assert_eq!(line, Some(3));
+            assert!(message.contains("oops"), "{message}");
+        }
+        other => panic!("expected a content error, got {other:?}"),
+    }
+    let strikes = dir.path().join("h.csv");
+    std::fs::write(&strikes, "time_s\n0.5\n0.4\n").unwrap();
+    let e = read_heel_strikes(&strikes).unwrap_err();
+    assert!(
+        matches!(e, FileError::Content { line: Some(3), .. }),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with("line 3: heel strikes must increase"),
+        "{e}"
+    );
+    let missing = dir.path().join("none.csv");
+    assert!(matches!(
+        read_heel_strikes(&missing),
+        Err(FileError::Read { .. })
+    ));
+}
