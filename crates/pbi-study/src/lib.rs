@@ -55,6 +55,14 @@ pub enum FileError {
         /// The parser's message (with its line and column).
         message: String,
     },
+    /// The bridge the file describes cannot be built (its message names the key).
+    #[error("in `{}`: {error}", path.display())]
+    Bridge {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        error: fe_beam::BeamError,
+    },
     /// A value in the file is wrong.
     #[error("`{}`{}: {message}", path.display(), line.map_or(String::new(), |l| format!(" line {l}")))]
     Content {

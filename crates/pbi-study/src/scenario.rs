@@ -47,6 +47,7 @@
 //! seed = 1
 //! ```
 
+use crate::FileError;
 use anyhow::{Context, Result, anyhow, bail};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::{Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
@@ -485,35 +486,35 @@ impl Scenario {
 }
 
 /// Reads a TOML file into `T`, naming the file in every error.
-pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read `{}`", path.display()))?;
-    toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))
+pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, FileError> {
+    parse_toml(path, &FileError::read(path)?)
+}
+
+fn parse_toml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, FileError> {
+    toml::from_str(text).map_err(|e| FileError::Syntax {
+        path: path.into(),
+        message: e.to_string(),
+    })
 }
 
 /// Loads a bridge file: an fe-beam bridge (`[beam]`), a modal bridge (`[modal]`) or a matrix
 /// bridge (`[matrices]`), told apart by their tables; relative paths inside are relative to
 /// the file.
-pub fn load_bridge(path: &Path) -> Result<Bridge> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read `{}`", path.display()))?;
-    let table: toml::Table =
-        toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
+pub fn load_bridge(path: &Path) -> Result<Bridge, FileError> {
+    let text = FileError::read(path)?;
+    let table: toml::Table = parse_toml(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let built = if table.contains_key("modal") {
-        let spec: ModalBridgeSpec =
-            toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
-        spec.build(dir)
+        parse_toml::<ModalBridgeSpec>(path, &text)?.build(dir)
     } else if table.contains_key("matrices") {
-        let spec: MatrixBridgeSpec =
-            toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
-        spec.build(dir)
+        parse_toml::<MatrixBridgeSpec>(path, &text)?.build(dir)
     } else {
-        let spec: BridgeSpec =
-            toml::from_str(&text).map_err(|e| anyhow!("in `{}`: {e}", path.display()))?;
-        spec.build()
+        parse_toml::<BridgeSpec>(path, &text)?.build()
     };
-    built.map_err(|e| anyhow!("in `{}`: {e}", path.display()))
+    built.map_err(|error| FileError::Bridge {
+        path: path.into(),
+        error,
+    })
 }
 
 impl ScenarioFile {
@@ -624,7 +625,7 @@ impl ScenarioFile {
                 Some(dir) => dir.join(file),
                 None => file.clone(),
             };
-            return load_bridge(&path);
+            return Ok(load_bridge(&path)?);
         }
         if let Some(spec) = &b.inline {
             return spec.build().map_err(|e| anyhow!("`bridge.inline`: {e}"));
