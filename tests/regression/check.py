@@ -205,7 +205,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--exact", action="store_true", help="compare byte for byte")
     parser.add_argument("--record", action="store_true", help="rewrite the expected outputs")
-    parser.add_argument("--pbi", default=str(ROOT / "target/release/pbi"), help="the binary")
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    target = target if target.is_absolute() else ROOT / target
+    parser.add_argument("--pbi", default=str(target / "release/pbi"), help="the binary")
     parser.add_argument("cases", nargs="*", help="only these cases (all by default)")
     args = parser.parse_args()
     pbi = Path(args.pbi)
