@@ -5,7 +5,7 @@
 //! sit beside the portable version they must equal, and each has a parity test against it.
 //! They are chosen here, from what the processor has (detected once, at the first call), unless
 //! the environment variable `PBI_SIMD=portable` forces the portable path, which the tests use
-//! to run the whole solver without intrinsics (`.ci/run` runs pbi-core's tests both ways).
+//! to run the whole solver without intrinsics (`.ci/run` runs every test both ways).
 
 use std::sync::OnceLock;
 
