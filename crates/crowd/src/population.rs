@@ -41,14 +41,7 @@ impl Normal {
 
     /// Checks that every draw is finite and positive: sd ≥ 0 and mean − 3 sd > 0.
     pub fn validate(&self, key: &str) -> Result<(), ModelError> {
-        if !(self.mean.is_finite() && self.mean > 0.0) {
-            return Err(ParameterError::new(
-                format!("{key}.mean"),
-                self.mean,
-                "must be a finite number > 0",
-            )
-            .into());
-        }
+        pbi_param::positive(format!("{key}.mean"), self.mean)?;
         if !(self.sd.is_finite() && self.sd >= 0.0 && self.mean - 3.0 * self.sd > 0.0) {
             return Err(ParameterError::new(
                 format!("{key}.sd"),
