@@ -48,7 +48,7 @@ pub use pbi_types::{
     ParameterError, Placement, Response, Simulate, SolveStats, Track, Walker,
 };
 pub use solve::{Integrator, Solver, SolverOptions};
-pub use system::CoupledSystem;
+pub use system::{CoupledSystem, StateLayout};
 
 impl Simulate for Solver {
     fn model(&self) -> &'static str {

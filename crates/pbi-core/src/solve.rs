@@ -14,7 +14,7 @@ pub use options::{Integrator, SolverOptions};
 use crate::exact::{Dense, Modal, ModalChannel};
 use crate::secular::{self, WalkerCoupling};
 use crate::stepping::{Newmark, Rk4, rk4_stability_limit};
-use crate::system::{Contact, CoupledSystem};
+use crate::system::{Contact, CoupledSystem, StateLayout};
 use fe_beam::Bridge;
 use nalgebra::{Complex, DVector};
 use pbi_param::positive;
@@ -477,7 +477,11 @@ impl Solver {
 
         let n = self.ops.modes;
         let mut contacts: Vec<(usize, f64)> = Vec::new();
-        let mut x = DVector::<f64>::zeros(2 * n);
+        let bridge_only = StateLayout {
+            modes: n,
+            walkers: 0,
+        };
+        let mut x = DVector::<f64>::zeros(bridge_only.size());
         let mut config = self.configuration(walkers, &contacts, &channels)?;
         let mut t = 0.0;
         let mut next_sample = 0usize;
@@ -578,10 +582,12 @@ impl Solver {
         group: &[Event],
     ) -> DVector<f64> {
         let n = self.ops.modes;
-        let mut out = DVector::<f64>::zeros(to.system.size());
-        out.rows_mut(0, 2 * n).copy_from(&x.rows(0, 2 * n));
+        let layout = to.system.layout();
+        let bridge = layout.bridge_states();
+        let mut out = DVector::<f64>::zeros(layout.size());
+        out.rows_mut(0, bridge).copy_from(&x.rows(0, bridge));
         for (p, contact) in to.system.contacts.iter().enumerate() {
-            let i = 2 * n + 2 * p;
+            let i = layout.w(p);
             let walker = &walkers[contact.walker];
             let (mut w, mut v) = match from.system.walker_offset(contact.walker) {
                 Some(j) => (x[j], x[j + 1]),
@@ -599,7 +605,7 @@ impl Solver {
             if self.options.continuous_body_motion
                 && let Some(j) = from.system.walker_offset(contact.walker)
             {
-                let old = &from.system.contacts[(j - 2 * n) / 2].psi;
+                let old = &from.system.contacts[from.system.layout().walker_of_state(j)].psi;
                 let dr = old - &contact.psi;
                 w += dr.dot(&x.rows(0, n));
                 v += dr.dot(&x.rows(n, n));

@@ -41,11 +41,15 @@ impl Newmark {
         gamma: f64,
         h: f64,
     ) -> Result<Newmark, ModelError> {
-        let n = system.dofs;
-        let p = system.contacts.len();
-        let u_index: Vec<usize> = (0..n).chain((0..p).map(|q| 2 * n + 2 * q)).collect();
-        let v_index: Vec<usize> = (n..2 * n)
-            .chain((0..p).map(|q| 2 * n + 2 * q + 1))
+        let l = system.layout();
+        // Displacements (η, w) and velocities (η̇, ẇ) of the second-order form.
+        let u_index: Vec<usize> = (0..l.modes)
+            .map(|j| l.eta(j))
+            .chain((0..l.walkers).map(|q| l.w(q)))
+            .collect();
+        let v_index: Vec<usize> = (0..l.modes)
+            .map(|j| l.eta_dot(j))
+            .chain((0..l.walkers).map(|q| l.w_dot(q)))
             .collect();
         let m = u_index.len();
         let a = &system.a;

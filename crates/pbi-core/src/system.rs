@@ -33,6 +33,61 @@ pub struct Contact {
     pub psi: DVector<f64>,
 }
 
+/// Where each quantity sits in the coupled state `x = [η (k), η̇ (k), w₁, ẇ₁, …, w_P, ẇ_P]`
+/// (module docs): the one layout the system, the transfer at events and the step-by-step
+/// integrators index through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateLayout {
+    /// Bridge modes kept k.
+    pub modes: usize,
+    /// Walkers on the deck P.
+    pub walkers: usize,
+}
+
+impl StateLayout {
+    /// Number of states, 2k + 2P.
+    #[inline]
+    pub fn size(self) -> usize {
+        self.bridge_states() + 2 * self.walkers
+    }
+
+    /// Number of bridge states 2k (η then η̇), which come first.
+    #[inline]
+    pub fn bridge_states(self) -> usize {
+        2 * self.modes
+    }
+
+    /// Index of modal coordinate ηⱼ.
+    #[inline]
+    pub fn eta(self, j: usize) -> usize {
+        j
+    }
+
+    /// Index of modal velocity η̇ⱼ.
+    #[inline]
+    pub fn eta_dot(self, j: usize) -> usize {
+        self.modes + j
+    }
+
+    /// Index of w of the p-th walker on the deck.
+    #[inline]
+    pub fn w(self, p: usize) -> usize {
+        self.bridge_states() + 2 * p
+    }
+
+    /// Index of ẇ of the p-th walker on the deck.
+    #[inline]
+    pub fn w_dot(self, p: usize) -> usize {
+        self.w(p) + 1
+    }
+
+    /// Which walker on the deck (its place p) state `i` (a w or ẇ) belongs to.
+    #[inline]
+    pub fn walker_of_state(self, i: usize) -> usize {
+        (i - self.bridge_states()) / 2
+    }
+}
+
 /// `ẋ = A x + b` for one configuration of contacts.
 #[derive(Debug, Clone)]
 pub struct CoupledSystem {
@@ -63,26 +118,31 @@ impl CoupledSystem {
         gravity_m_s2: Option<f64>,
     ) -> CoupledSystem {
         let k = ops.modes;
-        let size = 2 * k + 2 * contacts.len();
+        let layout = StateLayout {
+            modes: k,
+            walkers: contacts.len(),
+        };
+        let size = layout.size();
         let mut A = DMatrix::<f64>::zeros(size, size);
         let mut b = DVector::<f64>::zeros(size);
         let mut scale = DVector::<f64>::from_element(size, 1.0);
+        let (eta, eta_dot) = (|j| layout.eta(j), |j| layout.eta_dot(j));
         for i in 0..k {
-            A[(i, k + i)] = 1.0;
-            A[(k + i, i)] = -ops.omega[i] * ops.omega[i];
-            scale[i] = ops.omega[i];
+            A[(eta(i), eta_dot(i))] = 1.0;
+            A[(eta_dot(i), eta(i))] = -ops.omega[i] * ops.omega[i];
+            scale[eta(i)] = ops.omega[i];
         }
         for j in 0..k {
             for i in 0..k {
-                A[(k + i, k + j)] = -ops.modal_damping[(i, j)];
+                A[(eta_dot(i), eta_dot(j))] = -ops.modal_damping[(i, j)];
             }
         }
         for (p, contact) in contacts.iter().enumerate() {
             let ped = &walkers[contact.walker].pedestrian;
-            let (iw, iv) = (2 * k + 2 * p, 2 * k + 2 * p + 1);
+            let (iw, iv) = (layout.w(p), layout.w_dot(p));
             for i in 0..k {
-                A[(k + i, iw)] += contact.psi[i] * ped.stiffness_n_per_m;
-                A[(k + i, iv)] += contact.psi[i] * ped.damping_n_s_per_m;
+                A[(eta_dot(i), iw)] += contact.psi[i] * ped.stiffness_n_per_m;
+                A[(eta_dot(i), iv)] += contact.psi[i] * ped.damping_n_s_per_m;
             }
             A[(iw, iv)] = 1.0;
             scale[iw] = ped.omega_n();
@@ -91,8 +151,8 @@ impl CoupledSystem {
         // −ψ_pᵀ A[k..2k, :], then the walker's own terms.
         for (p, contact) in contacts.iter().enumerate() {
             let ped = &walkers[contact.walker].pedestrian;
-            let (iw, iv) = (2 * k + 2 * p, 2 * k + 2 * p + 1);
-            let row = -A.rows(k, k).tr_mul(&contact.psi);
+            let (iw, iv) = (layout.w(p), layout.w_dot(p));
+            let row = -A.rows(layout.eta_dot(0), k).tr_mul(&contact.psi);
             for (j, r) in row.iter().enumerate() {
                 A[(iv, j)] = *r;
             }
@@ -125,12 +185,21 @@ impl CoupledSystem {
         self.a.nrows()
     }
 
+    /// Where each quantity sits in this system's state.
+    pub fn layout(&self) -> StateLayout {
+        StateLayout {
+            modes: self.dofs,
+            walkers: self.contacts.len(),
+        }
+    }
+
     /// Index of walker `walker`'s `w` in the state, if it is on the deck.
     pub fn walker_offset(&self, walker: usize) -> Option<usize> {
+        let layout = self.layout();
         self.contacts
             .iter()
             .position(|c| c.walker == walker)
-            .map(|p| 2 * self.dofs + 2 * p)
+            .map(|p| layout.w(p))
     }
 
     /// The channel as an affine function of the state, `c·x + d`; `None` when the channel's
@@ -158,7 +227,7 @@ impl CoupledSystem {
             }
             Channel::BodyAccel(w) => {
                 let i = self.walker_offset(w)?;
-                let p = (i - 2 * n) / 2;
+                let p = self.layout().walker_of_state(i);
                 let (mut c, mut d) = deck_accel(&self.contacts[p].psi);
                 c.axpy(1.0, &self.a.row(i + 1).transpose(), 1.0);
                 d += self.b[i + 1];
