@@ -9,8 +9,8 @@ file it writes. `expected/<case>/` holds what the last deliberate change of an o
     python3 tests/regression/check.py --record   # rewrite expected/ (a deliberate change)
 
 Text is compared token by token: words exactly, numbers to a relative 1e-9 (or an absolute 1e-12
-of the largest number in the file), because floating-point results may differ in the last bits
-on another processor (other SIMD kernels). A file larger than 64 KiB is stored as its digest and
+of the largest number in the file, or one unit in the last printed digit), because
+floating-point results may differ in the last bits on another processor (other SIMD kernels). A file larger than 64 KiB is stored as its digest and
 a fingerprint (line count, and per column of numbers the sum and the sum of magnitudes), which is
 compared with the same tolerance; PNG images are compared by digest with `--exact` only.
 """
@@ -142,12 +142,25 @@ def stored_form(path, clean):
     return "text", text
 
 
-def numbers_close(a, b, scale):
+def resolution(tok):
+    """One unit in the last printed digit of a number as written (`1.1009` → 1e-4); 0 for an
+    integer (counts must match exactly)."""
+    if "." not in tok and "e" not in tok.lower():
+        return 0.0
+    mantissa, _, exponent = tok.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(exponent or 0) - decimals)
+
+
+def numbers_close(a, b, scale, last_digit=0.0):
     if math.isnan(a) and math.isnan(b):
         return True
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= REL * max(abs(a), abs(b)) or abs(a - b) <= 1e-12 * scale
+    # A value rounded for printing may land on the other side of a rounding boundary when the
+    # last bits differ (another processor's kernels): one unit in the last digit is allowed.
+    return (abs(a - b) <= REL * max(abs(a), abs(b)) or abs(a - b) <= 1e-12 * scale
+            or abs(a - b) <= 1.01 * last_digit)
 
 
 def texts_match(want, got):
@@ -162,7 +175,8 @@ def texts_match(want, got):
         if a == b:
             continue
         x, y = as_number(a), as_number(b)
-        if x is None or y is None or not numbers_close(x, y, scale):
+        unit = max(resolution(a), resolution(b)) if x is not None and y is not None else 0.0
+        if x is None or y is None or not numbers_close(x, y, scale, unit):
             return False, f"`{a}` became `{b}`"
     return True, ""
 
