@@ -2,8 +2,7 @@
 //! at each position, giving the coupled frequencies and damping ratios along the span.
 
 use crate::solve::Solver;
-use pbi_types::ModelError;
-use pbi_types::Walker;
+use pbi_types::{ModelError, Walker};
 use serde::Serialize;
 
 /// One coupled mode.

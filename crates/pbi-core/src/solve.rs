@@ -18,10 +18,9 @@ use crate::system::{Contact, CoupledSystem, StateLayout};
 use fe_beam::Bridge;
 use nalgebra::{Complex, DVector};
 use pbi_param::positive;
-use pbi_types::{BridgeOperators, Channel};
 use pbi_types::{
-    EventRecord, ModelError, ParameterError, Response, SolveStats, Track, Walker, record_buffers,
-    require_walkers, samples_before,
+    BridgeOperators, Channel, EventRecord, ModelError, ParameterError, Response, SolveStats, Track,
+    Walker, record_buffers, require_walkers, samples_before,
 };
 use rayon::prelude::*;
 use std::collections::HashMap;
