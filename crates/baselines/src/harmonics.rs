@@ -20,6 +20,9 @@ pub struct Harmonic {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HarmonicSet(pub Vec<Harmonic>);
 
+/// The highest harmonic order a set may hold.
+pub const MAX_ORDER: u32 = 100;
+
 impl HarmonicSet {
     /// The paper's choice: the first harmonic only, α = 0.4, φ = 0.
     pub fn paper() -> HarmonicSet {
@@ -65,18 +68,24 @@ impl HarmonicSet {
         }
     }
 
-    /// Checks orders ≥ 1 and finite amplitudes and phases; a key names the harmonic by its
-    /// index alone (`[2]`): the caller puts the set's key in front.
+    /// Checks orders in 1..=[`MAX_ORDER`] and finite amplitudes and phases; a key names the
+    /// harmonic by its index alone (`[2].order`): the caller puts the set's key in front.
     pub fn validate(&self) -> Result<(), ModelError> {
         for (i, h) in self.0.iter().enumerate() {
-            if h.order == 0 || !h.amplitude.is_finite() || !h.phase_rad.is_finite() {
+            let key = |k: &str| KeyPath::root().index(i).key(k);
+            if !(1..=MAX_ORDER).contains(&h.order) {
                 return Err(ParameterError::new(
-                    KeyPath::root().index(i),
-                    format!("{h:?}"),
-                    "order ≥ 1, finite amplitude and phase",
+                    key("order"),
+                    h.order,
+                    format!(
+                        "a harmonic's order lies in 1..={MAX_ORDER} (the guides give walking \
+                         forces to the 5th harmonic)"
+                    ),
                 )
                 .into());
             }
+            pbi_param::finite(key("amplitude"), h.amplitude)?;
+            pbi_param::finite(key("phase_rad"), h.phase_rad)?;
         }
         Ok(())
     }

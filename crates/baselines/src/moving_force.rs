@@ -244,6 +244,12 @@ impl Simulate for MovingForce {
         let end = loads.iter().map(|l| l.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
         let channels = self.output.channels(walkers.len(), false);
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
+        pbi_param::limits::STEPS.check(
+            "substeps",
+            self.options.substeps,
+            samples as f64 * self.options.substeps as f64,
+            &format!("{samples} samples × {} substeps each; take fewer", self.options.substeps),
+        )?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = &self.options.harmonics;
         let mut psi = vec![0.0; k];
@@ -314,7 +320,7 @@ impl Simulate for MovingForce {
                 }
             }
         }
-        Ok(Response {
+        let response = Response {
             sample_rate_hz: fs,
             samples,
             channels,
@@ -325,6 +331,8 @@ impl Simulate for MovingForce {
             response_positions_m: self.output.response_positions_m.clone(),
             events: Vec::new(),
             stats: SolveStats::default(),
-        })
+        };
+        response.check_finite()?;
+        Ok(response)
     }
 }

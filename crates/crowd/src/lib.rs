@@ -56,6 +56,21 @@ pub fn group(walker: &Walker, count: usize, headway_s: f64) -> Result<Vec<Walker
             ParameterError::new("headway_s", headway_s, "must be a finite number ≥ 0").into(),
         );
     }
+    pbi_param::limits::WALKERS.check(
+        "count",
+        count,
+        count as f64,
+        "a group this large is a stream: give a `[[streams]]` table with its flow or density",
+    )?;
+    pbi_param::limits::FOOTFALLS.check(
+        "count",
+        count,
+        count as f64 * walker.footfalls.len() as f64,
+        &format!(
+            "each member has {} footfalls; make the group smaller",
+            walker.footfalls.len()
+        ),
+    )?;
     Ok((0..count)
         .map(|i| walker.delayed(i as f64 * headway_s))
         .collect())

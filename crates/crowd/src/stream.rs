@@ -13,6 +13,7 @@
 //! `forward_share`). The walkers walk freely; at the higher densities real crowds slow down
 //! and synchronise, which this stream does not model.
 
+use pbi_param::Num;
 use crate::Population;
 use biodyn::HeelStrikeRule;
 use fe_beam::Bridge;
@@ -188,7 +189,32 @@ impl Stream {
             )
             .into());
         }
-        self.population.validate(&k("population"))
+        self.population.validate(&k("population"))?;
+        // The walkers it draws, on average, before drawing any.
+        let (arrivals_key, value) = match self.arrivals {
+            Arrivals::Flow { persons_per_s } => ("arrivals.persons_per_s", Num(persons_per_s)),
+            Arrivals::Density { persons_per_m2, .. } => {
+                ("arrivals.persons_per_m2", Num(persons_per_m2))
+            }
+            Arrivals::TrafficClass { .. } => ("duration_s", Num(self.duration_s)),
+        };
+        let (key, value) = if self.duration_s > 86_400.0 {
+            ("duration_s", Num(self.duration_s))
+        } else {
+            (arrivals_key, value)
+        };
+        pbi_param::limits::WALKERS.check(
+            k(key),
+            value,
+            self.rate_persons_per_s() * self.duration_s,
+            &format!(
+                "the stream brings {} persons/s for {} s; shorten `duration_s` or lower the \
+                 flow (a Monte Carlo of many shorter realisations samples the same traffic)",
+                Num(self.rate_persons_per_s()),
+                Num(self.duration_s)
+            ),
+        )?;
+        Ok(())
     }
 
     /// One realisation: the walkers in order of entry. Each walks at its step length × pace

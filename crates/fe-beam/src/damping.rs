@@ -124,6 +124,29 @@ impl Damping {
                 ratios,
             } => {
                 let (a0, a1) = Self::rayleigh_coefficients(*frequencies_hz, *ratios);
+                // Φᵀ C Φ = diag(a₀ + a₁ωⱼ²): C is positive semi-definite exactly when every
+                // mode's ratio is ≥ 0.
+                if let Some((j, w)) = modes
+                    .omega
+                    .iter()
+                    .enumerate()
+                    .find(|(_, w)| a0 + a1 * **w * **w < 0.0)
+                {
+                    return Err(ParameterError::new(
+                        "damping.ratios",
+                        format!("{ratios:?} at {frequencies_hz:?} Hz"),
+                        format!(
+                            "gives a negative damping ratio ζ = {:.4} for mode {} ({:.3} Hz): \
+                             the Rayleigh coefficients are a₀ = {a0:.4e} 1/s and a₁ = \
+                             {a1:.4e} s, and the damping matrix is not positive semi-definite; \
+                             keep ζ₂/ζ₁ between f₁/f₂ and f₂/f₁ so that both are ≥ 0",
+                            self.ratio_of_mode(j, *w),
+                            j + 1,
+                            w / (2.0 * PI)
+                        ),
+                    )
+                    .into());
+                }
                 Mat::from_fn(n, n, |i, j| a0 * M[(i, j)] + a1 * K[(i, j)])
             }
             Damping::Modal { .. } => {

@@ -437,6 +437,7 @@ impl MatrixBridgeSpec {
                     )
                     .into());
                 }
+                matrix_market::check_positive_semi_definite(&path, &C, "damping")?;
                 Some(C)
             }
             None => None,

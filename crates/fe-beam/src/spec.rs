@@ -5,7 +5,7 @@
 //! left to right.
 
 use crate::error::BeamError;
-use pbi_param::{ParameterError, non_negative, positive};
+use pbi_param::{Num, ParameterError, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 /// How one support restrains the beam.
@@ -309,6 +309,38 @@ impl BeamSpec {
             positive(format!("{key}.mass_kg"), pm.mass_kg)?;
         }
         self.check_restraint()?;
+        if !length.is_finite() {
+            return Err(ParameterError::new(
+                "spans_m",
+                format!("a deck of {} m", Num(length)),
+                "the spans must add up to a finite length",
+            )
+            .into());
+        }
+        // The mesh's size, before meshing: two DOFs a node, a node more than the elements.
+        let cuts = (self.spans_m.len() + 2 * self.segments.len() + self.point_masses.len()) as f64;
+        let (key, value, elements) = match self.mesh {
+            Mesh::NodeSpacingM(dx) => (
+                "mesh.node_spacing_m",
+                Num(dx),
+                length / positive("mesh.node_spacing_m", dx)? + cuts,
+            ),
+            Mesh::ElementsPerSpan(n) => (
+                "mesh.elements_per_span",
+                Num(n as f64),
+                n as f64 * self.spans_m.len() as f64 + cuts,
+            ),
+        };
+        pbi_param::limits::DOFS.check(
+            key,
+            value,
+            2.0 * (elements + 1.0),
+            &format!(
+                "coarsen the mesh (the deck is {} m long; a footbridge's modes to 30 Hz need \
+                 a few dozen elements a span)",
+                Num(length)
+            ),
+        )?;
 
         // Key points: ends, supports, segment limits, point masses.
         let supports_x = self.support_positions_m();

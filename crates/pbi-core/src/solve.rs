@@ -436,6 +436,20 @@ impl Solver {
         let end = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max)
             + self.options.output.free_vibration_s;
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
+        if let Integrator::Newmark { time_step_s, .. } | Integrator::Rk4 { time_step_s } =
+            &self.options.integrator
+        {
+            let substeps = (1.0 / fs / time_step_s * (1.0 - 1e-12)).ceil().max(1.0);
+            pbi_param::limits::STEPS.check(
+                "integrator.time_step_s",
+                pbi_param::Num(*time_step_s),
+                samples as f64 * substeps,
+                &format!(
+                    "{samples} samples × {substeps} steps each; lengthen the step (the exact \
+                     integrator needs none)"
+                ),
+            )?;
+        }
         // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
         let mut tracks: Vec<Track> = walkers
             .iter()
@@ -560,7 +574,7 @@ impl Solver {
                 }
             }
         }
-        Ok(Response {
+        let response = Response {
             sample_rate_hz: fs,
             samples,
             channels,
@@ -574,7 +588,9 @@ impl Solver {
             response_positions_m: self.options.output.response_positions_m.clone(),
             events: records,
             stats: self.stats.clone(),
-        })
+        };
+        response.check_finite()?;
+        Ok(response)
     }
 
     /// The state after an event group: the bridge carried over, walkers that stay keep (w, ẇ)

@@ -17,6 +17,24 @@
 
 use std::fmt;
 
+pub mod limits;
+
+/// A number as the user would write it: `0.7`, `1e-9`, `1e308` (Rust's `Display` of an `f64`
+/// writes every digit: 309 of them for 1e308).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x != 0.0 && x.is_finite() && !(1e-4..1e7).contains(&x.abs()) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
+        }
+    }
+}
+
 /// One step of a [`KeyPath`]: a table key or an index into an array of tables.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub enum Segment {
@@ -171,7 +189,7 @@ pub fn positive(key: impl Into<KeyPath>, value: f64) -> Result<f64, ParameterErr
     } else {
         Err(ParameterError::new(
             key,
-            value,
+            Num(value),
             "must be a finite number > 0",
         ))
     }
@@ -184,7 +202,7 @@ pub fn non_negative(key: impl Into<KeyPath>, value: f64) -> Result<f64, Paramete
     } else {
         Err(ParameterError::new(
             key,
-            value,
+            Num(value),
             "must be a finite number ≥ 0",
         ))
     }
@@ -195,13 +213,29 @@ pub fn finite(key: impl Into<KeyPath>, value: f64) -> Result<f64, ParameterError
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ParameterError::new(key, value, "must be a finite number"))
+        Err(ParameterError::new(key, Num(value), "must be a finite number"))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_print_as_written() {
+        for (x, text) in [
+            (0.7, "0.7"),
+            (1e-9, "1e-9"),
+            (1e308, "1e308"),
+            (-70.0, "-70"),
+            (0.0, "0"),
+            (1.5e-300, "1.5e-300"),
+            (123456.0, "123456"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(Num(x).to_string(), text);
+        }
+    }
 
     #[test]
     fn written_paths_parse_and_print_back() {

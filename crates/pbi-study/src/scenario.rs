@@ -483,11 +483,54 @@ pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, FileE
     parse_toml(path, &FileError::read(path)?)
 }
 
+/// [`read_toml`] for a file that must set something: an empty file (or one of comments only)
+/// is refused rather than read as every default, since it is most likely the wrong file.
+pub fn read_toml_with_keys<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    what: &str,
+) -> Result<T, FileError> {
+    let text = FileError::read(path)?;
+    let table: toml::Table = parse_toml(path, &text)?;
+    if table.is_empty() {
+        return Err(FileError::at(
+            path,
+            None,
+            format!(
+                "the file is empty (no key set): a {what} file sets at least one key; run \
+                 without a file for the built-in default"
+            ),
+        ));
+    }
+    parse_toml(path, &text)
+}
+
 fn parse_toml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, FileError> {
     toml::from_str(text).map_err(|e| FileError::Syntax {
         path: path.into(),
-        message: e.to_string(),
+        message: toml_message(text, &e),
     })
+}
+
+/// The parser's message with its line, column and the line's text, cut short: the parser's own
+/// rendering echoes the whole line, megabytes of it for an unterminated string.
+pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    const SHOWN: usize = 120;
+    let Some(span) = e.span() else {
+        return e.message().to_string();
+    };
+    let start = span.start.min(text.len());
+    let before = &text.as_bytes()[..start];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+    let source = text[line_start..].lines().next().unwrap_or("");
+    let shown: String = source.chars().take(SHOWN).collect();
+    let cut = if source.chars().count() > SHOWN { "…" } else { "" };
+    format!(
+        "line {line}, column {column} (`{}{cut}`): {}",
+        shown.trim(),
+        e.message().trim_end()
+    )
 }
 
 /// Loads a bridge file: an fe-beam bridge (`[beam]`), a modal bridge (`[modal]`) or a matrix
@@ -591,6 +634,7 @@ impl ScenarioFile {
             modes: self.solver.modes,
             ..SolverOptions::default()
         };
+        self.check_sizes(&walkers, &walker_keys, &options.output)?;
         let signal = self.output.signal.unwrap_or_default();
         let fs = options.output.sample_rate_hz;
         if fs.is_finite() && fs > 0.0 {
@@ -618,6 +662,90 @@ impl ScenarioFile {
             }),
             options,
         })
+    }
+
+    /// The sizes the scenario implies, before any model allocates them: the record's samples
+    /// (the latest exit plus the free vibration, at the sample rate), the response points and
+    /// the realisations, each against its budget ([`pbi_param::limits`]), the error naming the
+    /// key that makes it large.
+    fn check_sizes(
+        &self,
+        walkers: &[Walker],
+        walker_keys: &[KeyPath],
+        output: &OutputOptions,
+    ) -> Result<(), ScenarioProblem> {
+        use pbi_param::{Num, limits};
+        let (fs, free) = (output.sample_rate_hz, output.free_vibration_s);
+        pbi_param::positive("output.sample_rate_hz", fs)?;
+        pbi_param::non_negative("output.free_vibration_s", free)?;
+        // The latest end of a walk, and the key that sets it.
+        let mut latest = (0.0f64, KeyPath::from("walk"), String::new());
+        for (w, key) in walkers.iter().zip(walker_keys) {
+            if w.exit_time_s <= latest.0 {
+                continue;
+            }
+            let (entry, crossing) = (w.entry_time_s(), w.exit_time_s - w.entry_time_s());
+            let raw = match key.segments() {
+                [Segment::Key(k), Segment::Index(i)] if k == "walkers" => self.walkers.get(*i),
+                _ => None,
+            };
+            let (name, value) = if entry <= crossing {
+                ("pace_frequency_hz", Num(w.pace_frequency_hz))
+            } else if let Some(r) = raw.filter(|r| r.headway_s * (r.count.max(1) - 1) as f64 > r.start_time_s) {
+                ("headway_s", Num(r.headway_s))
+            } else {
+                ("start_time_s", Num(entry))
+            };
+            latest = (w.exit_time_s, key.clone().key(name), value.to_string());
+        }
+        for (i, st) in self.streams.iter().enumerate() {
+            let end = st.start_time_s + st.duration_s;
+            if end > latest.0 {
+                let key = KeyPath::from("streams").index(i);
+                latest = if st.start_time_s > st.duration_s {
+                    (end, key.key("start_time_s"), Num(st.start_time_s).to_string())
+                } else {
+                    (end, key.key("duration_s"), Num(st.duration_s).to_string())
+                };
+            }
+        }
+        let (end, key, value) = if free > latest.0 {
+            (free, KeyPath::from("output.free_vibration_s"), Num(free).to_string())
+        } else {
+            latest
+        };
+        let (key, value) = if fs > 1e5 {
+            (KeyPath::from("output.sample_rate_hz"), Num(fs).to_string())
+        } else {
+            (key, value)
+        };
+        let record_s = end + free;
+        limits::SAMPLES.check(
+            key,
+            value,
+            record_s * fs + 1.0,
+            &format!(
+                "the record would run {} s at {} Hz; shorten the walks or the free vibration, \
+                 or lower `output.sample_rate_hz`",
+                Num(record_s),
+                Num(fs)
+            ),
+        )?;
+        limits::RESPONSE_POINTS.check(
+            "output.response_positions_m",
+            format!("{} positions", output.response_positions_m.len()),
+            output.response_positions_m.len() as f64,
+            "pick the points to report; the CSV has three columns for each",
+        )?;
+        if let Some(mc) = &self.monte_carlo {
+            limits::JOBS.check(
+                "monte_carlo.realisations",
+                mc.realisations,
+                mc.realisations as f64,
+                "a few hundred realisations give the 95th percentile to a few per cent",
+            )?;
+        }
+        Ok(())
     }
 
     /// The name for reports: `name`, else the file's path, else what the scenario is.
@@ -804,7 +932,7 @@ fn gait_of(w: &WalkRaw, key: &KeyPath) -> Result<(Gait, Placement), ScenarioProb
 /// Loads a scenario file, or the built-in default when `path` is `None`.
 pub fn load_scenario(path: Option<&Path>) -> Result<Scenario, StudyError> {
     match path {
-        Some(p) => read_toml::<ScenarioFile>(p)?.build(Some(p)),
+        Some(p) => read_toml_with_keys::<ScenarioFile>(p, "scenario")?.build(Some(p)),
         None => ScenarioFile::default().build(None),
     }
 }

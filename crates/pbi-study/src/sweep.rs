@@ -246,7 +246,7 @@ pub struct SweepFile {
 impl SweepFile {
     /// Reads a sweep file; errors name the file and the key.
     pub fn load(path: &Path) -> Result<SweepFile, FileError> {
-        let mut file: SweepFile = crate::scenario::read_toml(path)?;
+        let mut file: SweepFile = crate::scenario::read_toml_with_keys(path, "sweep")?;
         file.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Ok(file)
     }
@@ -593,6 +593,12 @@ pub fn parse_grid(text: &str, key: impl Into<KeyPath>) -> Result<Vec<f64>, Param
     if !(a > 0.0 && b >= a && a.is_finite() && b.is_finite()) || n == 0 || (n == 1 && a != b) {
         return Err(bad());
     }
+    pbi_param::limits::JOBS.check(
+        key.clone(),
+        format!("\"{text}\""),
+        n as f64,
+        "a sweep's grid of a few hundred ratios resolves its peaks",
+    )?;
     Ok((0..n)
         .map(|i| {
             if n == 1 {

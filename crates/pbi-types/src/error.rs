@@ -32,6 +32,20 @@ pub enum ModelError {
     /// A numerical failure.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// The response overflowed: a channel holds NaN or infinity.
+    #[error(
+        "the response is not finite ({channel} is {value} from t = {time_s} s): the numbers \
+         overflowed; look for an extreme value among the walkers' and the bridge's parameters \
+         (a stiffness, mass or mode-shape ordinate many orders of magnitude from the usual)"
+    )]
+    NotFinite {
+        /// The channel, as the CSV names it.
+        channel: String,
+        /// The first value that is not finite.
+        value: f64,
+        /// When \[s\].
+        time_s: f64,
+    },
 }
 
 impl ModelError {

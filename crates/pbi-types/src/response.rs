@@ -153,14 +153,38 @@ impl Response {
             })
     }
 
+    /// `Ok` when every channel is finite: the deck's at every sample, a walker's while it is on
+    /// the deck (off it, its channels are NaN by design). Every model checks its response so,
+    /// before anything reads it: no summary, verdict, file or figure is made of NaN.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        for (c, data) in self.channels.iter().zip(&self.data) {
+            let span = match c {
+                Channel::ContactForce(w) | Channel::BodyAccel(w) => {
+                    let (a, b) = self.on_deck_s.get(*w).copied().unwrap_or((0.0, 0.0));
+                    let fs = self.sample_rate_hz;
+                    samples_before(a, fs).min(data.len())..samples_before(b, fs).min(data.len())
+                }
+                _ => 0..data.len(),
+            };
+            if let Some(i) = span.clone().find(|&i| !data[i].is_finite()) {
+                return Err(ModelError::NotFinite {
+                    channel: format!("{c:?}"),
+                    value: data[i],
+                    time_s: self.time_s(i),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Duration \[s\] (time of the last sample).
     pub fn duration_s(&self) -> f64 {
         self.time_s(self.samples.saturating_sub(1))
     }
 }
 
-/// Most output samples a record may hold (2³¹, 24 days at 1024 Hz; 16 GiB a channel).
-pub const MAX_SAMPLES: usize = 1 << 31;
+/// Most output samples a record may hold ([`pbi_param::limits::SAMPLES`]).
+pub const MAX_SAMPLES: usize = pbi_param::limits::SAMPLES.limit;
 
 /// The samples `tₛ = s / fs ≤ end_s` of a record and its buffers, one per channel, NaN until
 /// written; an error that says what to shorten when the record is longer than [`MAX_SAMPLES`]

@@ -3,7 +3,7 @@
 use crate::error::{ModelError, ParameterError};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::Bridge;
-use pbi_param::positive;
+use pbi_param::{Num, positive};
 use serde::{Deserialize, Serialize};
 
 /// One heel strike: from `time_s` the contact is at `position_m` until the next footfall.
@@ -141,6 +141,23 @@ impl Walker {
             Placement::Nodes => bridge.line.footfall_nodes_m(),
             Placement::StepLength => {
                 let step = gait.step_length_m;
+                if step >= length {
+                    return Err(ParameterError::new(
+                        "step_length_m",
+                        Num(step),
+                        format!(
+                            "is not shorter than the deck ({} m): no footfall would land on it",
+                            Num(length)
+                        ),
+                    )
+                    .into());
+                }
+                pbi_param::limits::FOOTFALLS.check(
+                    "step_length_m",
+                    Num(step),
+                    length / step,
+                    &format!("lengthen the step (the deck is {} m long)", Num(length)),
+                )?;
                 (1..)
                     .map(|k| k as f64 * step)
                     .take_while(|&x| x < length * (1.0 - 1e-12))
@@ -181,6 +198,19 @@ impl Walker {
         } else {
             gait.step_length_m
         };
+        let exit_time_s = start_time_s + positions.len() as f64 * step;
+        if !exit_time_s.is_finite() {
+            return Err(ParameterError::new(
+                "pace_frequency_hz",
+                Num(gait.pace_frequency_hz),
+                format!(
+                    "{} footfalls {} s apart would take longer than any record can hold",
+                    positions.len(),
+                    Num(step)
+                ),
+            )
+            .into());
+        }
         let footfalls = positions
             .iter()
             .enumerate()
@@ -188,7 +218,7 @@ impl Walker {
             .collect::<Vec<_>>();
         Ok(Walker {
             pedestrian,
-            exit_time_s: start_time_s + positions.len() as f64 * step,
+            exit_time_s,
             footfalls,
             rule,
             pace_frequency_hz: gait.pace_frequency_hz,

@@ -87,8 +87,20 @@ pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
             format!("a {rows} × {cols} matrix: bridge matrices are square and not empty"),
         ));
     }
+    pbi_param::limits::DOFS
+        .check(
+            "size",
+            rows,
+            rows as f64,
+            "pbi holds a bridge's matrices dense; condense the model in the FE program, or \
+             give its modes as a modal bridge (docs/external-bridges.md)",
+        )
+        .map_err(|e| file_error(path, Some(size_line), format!("the size line: {e}")))?;
     let mut a = Mat::zeros(rows, cols);
     if coordinate {
+        // Where each entry was given: an entry listed twice would be summed by a reader that
+        // adds duplicates; here it is refused.
+        let mut seen = std::collections::HashMap::new();
         let entries = parse_usize(size_line, sizes[2])?;
         let mut count = 0;
         for (line, text) in data {
@@ -114,9 +126,27 @@ pub fn read_matrix_market(path: &Path) -> Result<Mat<f64>, BeamError> {
                     ),
                 ));
             }
-            a[(i - 1, j - 1)] += v;
+            if symmetric && i < j {
+                return Err(file_error(
+                    path,
+                    Some(line),
+                    format!(
+                        "entry ({i}, {j}) is in the upper triangle: a `symmetric` Matrix Market \
+                         file lists the lower triangle only (row ≥ column), each off-diagonal \
+                         entry once; give ({j}, {i}) instead, or write the file as `general`"
+                    ),
+                ));
+            }
+            if let Some(first) = seen.insert((i, j), line) {
+                return Err(file_error(
+                    path,
+                    Some(line),
+                    format!("entry ({i}, {j}) is listed twice (first on line {first})"),
+                ));
+            }
+            a[(i - 1, j - 1)] = v;
             if symmetric && i != j {
-                a[(j - 1, i - 1)] += v;
+                a[(j - 1, i - 1)] = v;
             }
             count += 1;
         }
@@ -210,6 +240,32 @@ pub(super) fn check_positive_definite(
             ),
         )
     })
+}
+
+/// Checks that the symmetric `a` has no eigenvalue below −1e-12 of its largest in magnitude
+/// (a damping matrix that is not positive semi-definite feeds energy into the structure).
+pub(super) fn check_positive_semi_definite(
+    path: &Path,
+    a: &Mat<f64>,
+    what: &str,
+) -> Result<(), BeamError> {
+    let eig = a
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map_err(|e| file_error(path, None, format!("the {what} matrix: no eigenvalues ({e:?})")))?;
+    let big = eig.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let low = eig.iter().copied().fold(f64::INFINITY, f64::min);
+    if low < -1e-12 * big {
+        return Err(file_error(
+            path,
+            None,
+            format!(
+                "the {what} matrix is not positive semi-definite: its smallest eigenvalue is \
+                 {low:e} (largest in magnitude {big:e}); a negative one would feed energy into \
+                 the structure"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// `a` as a Matrix Market file (`coordinate real symmetric`: the nonzero lower triangle).

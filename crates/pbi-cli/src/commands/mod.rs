@@ -73,7 +73,10 @@ pub fn plot_files(plot: Option<&Path>, stem: &str) -> Result<Vec<std::path::Path
         return Ok(Vec::new());
     };
     match plot.extension().and_then(|e| e.to_str()) {
-        Some("svg" | "png") => return Ok(vec![plot.to_path_buf()]),
+        Some("svg" | "png") => {
+            output_folder(plot, "--plot")?;
+            return Ok(vec![plot.to_path_buf()]);
+        }
         Some(_) if !plot.is_dir() => anyhow::bail!(
             "`--plot` = `{}`: give a .svg or .png file, or a folder for {stem}.svg and {stem}.png",
             plot.display()
@@ -86,6 +89,41 @@ pub fn plot_files(plot: Option<&Path>, stem: &str) -> Result<Vec<std::path::Path
         .iter()
         .map(|ext| plot.join(format!("{stem}.{ext}")))
         .collect())
+}
+
+/// Checks that the folder of the file `path` (given as `flag`) exists, before any work: a
+/// figure or table asked for is never dropped after the computation.
+pub fn output_folder(path: &Path, flag: &str) -> Result<()> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(dir) = parent
+        && !dir.is_dir()
+    {
+        anyhow::bail!(
+            "`{flag}` = `{}`: the folder `{}` does not exist",
+            path.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// Checks a `--plot DIR` (or `--out DIR`) given as `flag` before any work: a folder, or a
+/// name to create as one, not a file (nor a name that looks like one, `run.png`).
+pub fn folder_flag(dir: &Path, flag: &str) -> Result<()> {
+    if dir.is_dir() {
+        return Ok(());
+    }
+    if dir.exists() {
+        anyhow::bail!("`{flag}` = `{}`: a file, not a folder", dir.display());
+    }
+    if dir.extension().is_some() {
+        anyhow::bail!(
+            "`{flag}` = `{}`: names a folder to write into, and this looks like a file name; \
+             give a folder (it is created)",
+            dir.display()
+        );
+    }
+    Ok(())
 }
 
 /// The bridge of a bridge file, or the paper's beam when none is given.

@@ -83,8 +83,10 @@ pub fn run(args: Args) -> Result<()> {
         super::set_signal(&mut scenario, signal, "`--signal`")?;
     }
     if let Some(dir) = &out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        super::folder_flag(dir, "--out")?;
+    }
+    if let Some(dir) = &plot {
+        super::folder_flag(dir, "--plot")?;
     }
     if realisations.is_some() || seed.is_some() {
         if scenario.streams.is_empty() {
@@ -101,6 +103,14 @@ pub fn run(args: Args) -> Result<()> {
         }
         if realisations == Some(0) {
             bail!("`--realisations` = 0: run at least one realisation");
+        }
+        if let Some(n) = realisations {
+            pbi_param::limits::JOBS.check(
+                "--realisations",
+                n,
+                n as f64,
+                "a few hundred realisations give the 95th percentile to a few per cent",
+            )?;
         }
         let mut mc = scenario.monte_carlo.unwrap_or_default();
         mc.realisations = realisations.unwrap_or(mc.realisations);
@@ -159,10 +169,6 @@ pub fn run(args: Args) -> Result<()> {
         let response = scenario.simulate(model, &walkers)?;
         // The acceleration as the signal, made once for the summary, the CSV and the figure.
         let filtered = pbi_study::summary::as_signal(&response, scenario.signal)?.into_owned();
-        if let Some(dir) = &out {
-            let path = dir.join(format!("{model}.csv"));
-            write_csv(&path, &response, scenario.signal, &filtered)?;
-        }
         summaries.push(RunSummary::of_filtered(
             model,
             &response,
@@ -170,6 +176,15 @@ pub fn run(args: Args) -> Result<()> {
             &filtered,
         )?);
         responses.push((model, response, filtered));
+    }
+    // Files only once every model has run: a model that fails leaves no other's file behind.
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+        for (model, response, filtered) in &responses {
+            let path = dir.join(format!("{model}.csv"));
+            write_csv(&path, response, scenario.signal, filtered)?;
+        }
     }
     if let Some(dir) = &plot {
         plot_run(dir, &scenario, &responses)?;

@@ -88,14 +88,38 @@ pub fn run(args: Args) -> Result<()> {
             fs / 2.0
         );
     }
-    let length = (window_s * fs).round() as usize;
+    let samples = rec.values.len();
+    let length = window_s * fs;
+    if length.round() > samples as f64 {
+        bail!(
+            "`--window-s` = {window_s}: a window of {} samples is longer than the record \
+             ({samples} samples, {:.3} s at {fs} Hz)",
+            length.round(),
+            samples as f64 / fs
+        );
+    }
+    let length = length.round() as usize;
     if length < 2 {
         bail!("`--window-s` = {window_s}: a window needs at least two samples at {fs} Hz");
     }
+    let fft_length = pbi_param::limits::FFT_POINTS.check(
+        "--zero-pad",
+        zero_pad,
+        length as f64 * zero_pad as f64,
+        &format!("windows of {length} samples × {zero_pad}; 4 to 8 is plenty"),
+    )?;
+    let step = (length - ((overlap * length as f64).round() as usize).min(length - 1)) as f64;
+    let windows = ((samples - length) as f64 / step).floor() + 1.0;
+    pbi_param::limits::FFT_POINTS.check(
+        "--overlap",
+        overlap,
+        windows * (fft_length / 2 + 1) as f64,
+        &format!("{windows} windows × {} bins; overlap less", fft_length / 2 + 1),
+    )?;
     let seg = pbi_metrics::spectral::Segments {
         length,
         overlap: ((overlap * length as f64).round() as usize).min(length - 1),
-        fft_length: length * zero_pad,
+        fft_length,
         window: pbi_metrics::spectral::Window::Hann,
     };
     let s = pbi_metrics::spectral::spectrogram(&rec.values, fs, &seg)

@@ -140,6 +140,24 @@ pub fn run(args: Args) -> Result<()> {
     if repetitions == 0 {
         bail!("`repetitions` = 0: give at least one walk per subject and pace");
     }
+    let walks = subjects.len() as f64 * paces.len() as f64 * models.len() as f64;
+    let (key, value) = match (args.repetitions, file.repetitions) {
+        (Some(r), _) => ("--repetitions".to_string(), r.to_string()),
+        (None, Some(r)) => (format!("{}: `repetitions`", file_name(&args.sweep)), r.to_string()),
+        (None, None) => (key.to_string(), ratios.clone()),
+    };
+    pbi_param::limits::JOBS.check(
+        key,
+        value,
+        walks * repetitions as f64,
+        &format!(
+            "{} subjects × {} paces × {} models × {repetitions} repetitions; split the study \
+             (or `--shard K/N` it over machines)",
+            subjects.len(),
+            paces.len(),
+            models.len()
+        ),
+    )?;
     let mut variability = file.variability.unwrap_or_default();
     if let Some(cv) = args.step_time_cv {
         variability.step_time_cv = cv;
@@ -147,7 +165,15 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(cv) = args.kick_cv {
         variability.heel_strike_velocity_cv = cv;
     }
-    variability.validate()?;
+    variability.validate().map_err(|e| match (&e, args.step_time_cv, args.kick_cv) {
+        (pbi_core::ModelError::Parameter(p), Some(_), _) if p.key.to_string().ends_with("step_time_cv") => {
+            anyhow!("`--step-time-cv` = {}: {}", p.value, p.allowed)
+        }
+        (pbi_core::ModelError::Parameter(p), _, Some(_)) if p.key.to_string().ends_with("heel_strike_velocity_cv") => {
+            anyhow!("`--kick-cv` = {}: {}", p.value, p.allowed)
+        }
+        _ => anyhow!("{}: {e}", file_name(&args.sweep)),
+    })?;
     if args.threads == Some(0) {
         bail!("`--threads` = 0: give at least one thread");
     }
