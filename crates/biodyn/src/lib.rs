@@ -98,9 +98,6 @@ pub struct Pedestrian {
     pub heel_strike_velocity_m_per_s: f64,
 }
 
-/// The lowest natural frequency a walker's oscillator may have \[Hz\].
-pub const MIN_NATURAL_FREQUENCY_HZ: f64 = 0.01;
-
 /// The highest natural frequency a walker's oscillator may have \[Hz\] (a stiffer body is, for
 /// the bridge, a moving mass).
 pub const MAX_NATURAL_FREQUENCY_HZ: f64 = 1000.0;
@@ -150,10 +147,11 @@ impl Pedestrian {
             "heel_strike_velocity_m_per_s",
             self.heel_strike_velocity_m_per_s,
         )?;
-        // The oscillator must be one the solver can resolve next to a bridge's modes; the
-        // walkers identified in the paper (Table 1) lie at 2.2–2.6 Hz.
+        // A stiff enough body is, for the bridge, a moving mass; a far stiffer one (or a far
+        // lighter) only makes the coupled system's numbers overflow. The walkers identified in
+        // the paper (Table 1) lie at 2.2–2.6 Hz.
         let f = self.natural_frequency_hz();
-        if !(MIN_NATURAL_FREQUENCY_HZ..=MAX_NATURAL_FREQUENCY_HZ).contains(&f) {
+        if !(f <= MAX_NATURAL_FREQUENCY_HZ) {
             // Blame the parameter further (in orders of magnitude) from subject SA's.
             let off = |v: f64, typical: f64| (v / typical).log10().abs();
             let (key, value) = if off(self.stiffness_n_per_m, Pedestrian::SA.stiffness_n_per_m)
@@ -168,7 +166,7 @@ impl Pedestrian {
                 pbi_param::Num(value),
                 format!(
                     "gives the walker a natural frequency √(k_p/m_p)/2π of {} Hz (k_p = {} N/m, \
-                     m_p = {} kg); it must lie in {MIN_NATURAL_FREQUENCY_HZ}–\
+                     m_p = {} kg); it must not exceed \
                      {MAX_NATURAL_FREQUENCY_HZ} Hz (identified walkers: 2.2–2.6 Hz, Table 1)",
                     pbi_param::Num(f),
                     pbi_param::Num(self.stiffness_n_per_m),

@@ -130,54 +130,20 @@ type Table = (Vec<String>, Vec<(usize, Vec<f64>)>);
 /// Condensed stiffness, mass and damping matrices.
 type Condensed = (Mat<f64>, Mat<f64>, Option<Mat<f64>>);
 
-/// Reads a CSV of numbers with a header row; `#` lines are comments.
+/// Reads a CSV of numbers with a header row ([`pbi_table`]: `#` comments, a byte-order mark,
+/// `,` `;` or tab, quotes); errors name the file, the line and the column.
 fn read_numbers(path: &Path) -> Result<Table, BeamError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| file_error(path, None, format!("cannot read: {e}")))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .from_reader(text.as_bytes());
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| file_error(path, None, e.to_string()))?
-        .iter()
-        .map(String::from)
-        .collect();
-    let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            file_error(path, e.position().map(|p| p.line() as usize), e.to_string())
-        })?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
-        if record.len() != header.len() {
-            return Err(file_error(
-                path,
-                Some(line),
-                format!(
-                    "{} values, but the header names {} columns",
-                    record.len(),
-                    header.len()
-                ),
-            ));
-        }
-        let values = record
-            .iter()
-            .enumerate()
-            .map(|(c, v)| {
-                v.parse::<f64>().map_err(|_| {
-                    file_error(
-                        path,
-                        Some(line),
-                        format!("column `{}`: `{v}` is not a number", header[c]),
-                    )
-                })
-            })
-            .collect::<Result<Vec<f64>, _>>()?;
-        rows.push((line, values));
-    }
-    Ok((header, rows))
+    let table = pbi_table::parse(&text).map_err(|e| {
+        let message = match &e.column {
+            Some((c, name)) => format!("column {c} (`{name}`): {}", e.message),
+            None => e.message.clone(),
+        };
+        file_error(path, e.line, message)
+    })?;
+    let rows = table.rows.into_iter().map(|r| (r.line, r.values)).collect();
+    Ok((table.header, rows))
 }
 
 /// The stations, checked with errors naming the file and line.

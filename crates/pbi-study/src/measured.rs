@@ -42,57 +42,26 @@ pub fn read_record_at(
 ) -> Result<Record, FileError> {
     let text = FileError::read(path)?;
     let at = |line: usize, message: String| FileError::at(path, Some(line), message);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let Some((_, header)) = lines.next() else {
-        return Err(at(1, format!("empty; expected a header `time_s,{column}`")));
-    };
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |c: &str| cols.iter().position(|h| *h == c);
-    let (Some(it), Some(iv)) = (find("time_s"), find(column)) else {
+    let table = pbi_table::parse(&text).map_err(|e| table_error(path, e))?;
+    let (Some(it), Some(iv)) = (table.column("time_s"), table.column(column)) else {
         return Err(at(
             1,
             format!(
-                "the header `{header}` lacks `time_s` or `{column}` (expected `time_s,{column}`)"
+                "the header `{}` lacks `time_s` or `{column}` (expected `time_s,{column}`)",
+                table.header.join(",")
             ),
         ));
     };
-    let mut t = Vec::new();
-    let mut v = Vec::new();
+    let t: Vec<f64> = table.rows.iter().map(|r| r.values[it]).collect();
+    let v: Vec<f64> = table.rows.iter().map(|r| r.values[iv]).collect();
+    let rows: Vec<usize> = table.rows.iter().map(|r| r.line).collect();
     // Decimals of the stamp written with the most.
-    let mut decimals = 0usize;
-    let mut rows = Vec::new();
-    for (i, line) in lines {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let get = |k: usize, what: &str| -> Result<f64, FileError> {
-            let s = fields
-                .get(k)
-                .ok_or_else(|| at(i + 1, format!("missing `{what}`")))?;
-            let x: f64 = s
-                .parse()
-                .map_err(|_| at(i + 1, format!("`{what}` = \"{s}\" is not a number")))?;
-            if !x.is_finite() {
-                return Err(at(i + 1, format!("`{what}` = {s} is not finite")));
-            }
-            Ok(x)
-        };
-        t.push(get(it, "time_s")?);
-        v.push(get(iv, column)?);
-        decimals = decimals.max(stamp_decimals(fields[it]));
-        rows.push(i + 1);
-        let n = t.len();
-        if n >= 2 && !(t[n - 1] > t[n - 2]) {
-            return Err(at(
-                i + 1,
-                format!(
-                    "time {} s does not increase (previous {} s)",
-                    t[n - 1],
-                    t[n - 2]
-                ),
-            ));
-        }
+    let decimals = table.decimals[it];
+    if let Some(k) = (1..t.len()).find(|&k| !(t[k] > t[k - 1])) {
+        return Err(at(
+            rows[k],
+            format!("time {} s does not increase (previous {} s)", t[k], t[k - 1]),
+        ));
     }
     if t.len() < min_samples.max(2) {
         return Err(FileError::at(
@@ -180,37 +149,38 @@ pub fn read_record_at(
     })
 }
 
-/// The decimals a time stamp is written with (17, full precision, for exponent form, whose
-/// precision the caller's relative allowance covers).
-fn stamp_decimals(stamp: &str) -> usize {
-    let s = stamp.trim();
-    if s.contains(['e', 'E']) {
-        return 17;
-    }
-    s.split_once('.').map_or(0, |(_, f)| f.len())
-}
-
 /// Reads a heel-strike file: a header `time_s`, then one time \[s\] per line, increasing.
 /// Errors name the file and the line.
 pub fn read_heel_strikes(path: &Path) -> Result<Vec<f64>, FileError> {
     let text = FileError::read(path)?;
-    let at = |line: usize, message: String| FileError::at(path, Some(line), message);
-    let mut lines = text.lines();
-    if lines.next().map(str::trim) != Some("time_s") {
-        return Err(at(1, "expected the header `time_s`".into()));
-    }
-    let mut out: Vec<f64> = Vec::new();
-    for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let t: f64 = l
-            .trim()
-            .parse()
-            .ok()
-            .filter(|t: &f64| t.is_finite())
-            .ok_or_else(|| at(i + 2, format!("`{}` is not a time in seconds", l.trim())))?;
+    let table = pbi_table::parse(&text).map_err(|e| table_error(path, e))?;
+    let Some(it) = table.column("time_s") else {
+        return Err(FileError::at(
+            path,
+            Some(1),
+            format!("the header `{}` lacks `time_s`", table.header.join(",")),
+        ));
+    };
+    let mut out: Vec<f64> = Vec::with_capacity(table.rows.len());
+    for row in &table.rows {
+        let t = row.values[it];
         if out.last().is_some_and(|&p| t <= p) {
-            return Err(at(i + 2, "heel strikes must increase".into()));
+            return Err(FileError::at(
+                path,
+                Some(row.line),
+                format!("heel strikes must increase: {t} s after {} s", out[out.len() - 1]),
+            ));
         }
         out.push(t);
     }
     Ok(out)
+}
+
+/// A table's error as the file's: its line, and the column in the message.
+fn table_error(path: &Path, e: pbi_table::TableError) -> FileError {
+    let message = match &e.column {
+        Some((c, name)) => format!("column {c} (`{name}`): {}", e.message),
+        None => e.message.clone(),
+    };
+    FileError::at(path, e.line, message)
 }

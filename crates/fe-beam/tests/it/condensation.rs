@@ -142,7 +142,12 @@ proptest! {
         }
         let f = modes.frequencies_hz();
         let rayleigh = Damping::Rayleigh { frequencies_hz: [f[0], f[2]], ratios: [za, zb] };
-        let c = rayleigh.matrix(&beam, &modes).unwrap();
+        // A pair whose C is not positive semi-definite (a mode with ζ < 0) is refused, and
+        // only such a pair.
+        let negative = modes.omega.iter().any(|w| rayleigh.ratio_of_mode(0, *w) < 0.0);
+        let built = rayleigh.matrix(&beam, &modes);
+        prop_assert_eq!(built.is_err(), negative);
+        let Ok(c) = built else { return Ok(()) };
         let modal_c = phi.transpose() * &c * phi;
         for (j, zj) in [(0, za), (2, zb)] {
             let zeta = modal_c[(j, j)] / (2.0 * modes.omega[j]);

@@ -41,7 +41,7 @@ fn scenario_errors_carry_the_key_path_of_the_file() {
     )
     .unwrap();
     let e = bad_harmonic.build(None).unwrap_err().to_string();
-    assert!(e.contains("`mf.custom_harmonics[1]`"), "{e}");
+    assert!(e.contains("`mf.custom_harmonics[1].order` = 0"), "{e}");
 }
 
 /// The errors are data: a program tells a wrong value from a conflict or a model's refusal,
@@ -230,7 +230,7 @@ fn file_errors_carry_the_file_and_the_line() {
     );
     assert!(
         e.to_string()
-            .ends_with("line 3: heel strikes must increase"),
+            .ends_with("line 3: heel strikes must increase: 0.4 s after 0.5 s"),
         "{e}"
     );
     let missing = dir.path().join("none.csv");
