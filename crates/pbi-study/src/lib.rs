@@ -25,6 +25,7 @@
 //! ```
 
 mod error;
+pub mod from_bytes;
 pub mod imu;
 pub mod measured;
 mod model;

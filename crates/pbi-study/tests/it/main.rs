@@ -2,5 +2,6 @@
 //! reference of the input keys): one binary, each file a module (one link and one
 //! monomorphisation of the dependencies' generics instead of one per file).
 
+mod from_bytes;
 mod reference;
 mod study;
