@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         name: "two-span deck 2 × 22 m".into(),
         beam: BeamSpec {
             spans_m: vec![SPAN_M, SPAN_M],
-            supports: vec![Support::Pin, Support::Roller, Support::Roller],
+            supports: vec![Support::Pin {}, Support::Roller {}, Support::Roller {}],
             ..BeamSpec::simply_supported(SPAN_M, 1e9, 1200.0, Mesh::NodeSpacingM(0.5))
         },
         damping: Damping::Modal {

@@ -148,6 +148,10 @@ def stored_form(path, clean):
     if path.suffix == ".png":
         return "png", f"sha256 {hashlib.sha256(data).hexdigest()}\n"
     text = clean(data.decode("utf-8"))
+    if path.name == "manifest.json":
+        # The files' sizes and hashes follow their last digits, which may differ on another
+        # processor; the files themselves are compared, the manifest by its list of names.
+        text = re.sub(r'"(bytes|fnv1a)": [^,\n]+', r'"\1": …', text)
     if len(data) > BIG:
         digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
         return "fingerprint", f"sha256 {digest}\n" + fingerprint(text)

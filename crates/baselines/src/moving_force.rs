@@ -248,7 +248,10 @@ impl Simulate for MovingForce {
             "substeps",
             self.options.substeps,
             samples as f64 * self.options.substeps as f64,
-            &format!("{samples} samples × {} substeps each; take fewer", self.options.substeps),
+            &format!(
+                "{samples} samples × {} substeps each; take fewer",
+                self.options.substeps
+            ),
         )?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = &self.options.harmonics;

@@ -222,7 +222,10 @@ impl Simulate for MovingOscillator {
             "substeps",
             self.options.substeps,
             samples as f64 * self.options.substeps as f64,
-            &format!("{samples} samples × {} substeps each; take fewer", self.options.substeps),
+            &format!(
+                "{samples} samples × {} substeps each; take fewer",
+                self.options.substeps
+            ),
         )?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = self.options.harmonics.clone();

@@ -13,10 +13,10 @@
 //! `forward_share`). The walkers walk freely; at the higher densities real crowds slow down
 //! and synchronise, which this stream does not model.
 
-use pbi_param::Num;
 use crate::Population;
 use biodyn::HeelStrikeRule;
 use fe_beam::Bridge;
+use pbi_param::Num;
 use pbi_types::{Direction, ModelError, ParameterError, Placement, Walker};
 use rand::Rng;
 use serde::{Deserialize, Serialize};

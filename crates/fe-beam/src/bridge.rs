@@ -412,6 +412,18 @@ pub fn update(
     }
     for (i, f) in measured.iter().enumerate() {
         positive(format!("measured.frequencies_hz[{i}]"), *f)?;
+        if i > 0 && !(*f > measured[i - 1]) {
+            return Err(ParameterError::new(
+                format!("measured.frequencies_hz[{i}]"),
+                f,
+                format!(
+                    "the measured frequencies are the lowest modes in ascending order, each \
+                     above the one before ({} Hz)",
+                    measured[i - 1]
+                ),
+            )
+            .into());
+        }
     }
     if parameters.is_empty() || parameters.len() > measured.len() {
         return Err(ParameterError::new(

@@ -300,6 +300,26 @@ impl ModalBridgeSpec {
         let ordinates = Mat::from_fn(rows.len(), kept, |s, j| {
             rows[s].1[columns[j] + 1] / masses[columns[j]].sqrt()
         });
+        // A mass-normalised ordinate ψ is 1/√(modal mass) for a unit displacement: above
+        // 1/√kg the mode would have less than a kilogram of modal mass, and the coupled
+        // system's numbers overflow long before it is that absurd. A footbridge's ψ are below
+        // about 0.1/√kg (modal masses of tonnes).
+        for j in 0..kept {
+            if let Some(s) = (0..rows.len()).find(|&s| !(ordinates[(s, j)].abs() <= 1.0)) {
+                return Err(file_error(
+                    &path,
+                    Some(rows[s].0),
+                    format!(
+                        "column `{}`: the mass-normalised ordinate is {:e}/√kg, a modal mass \
+                         below 1 kg for a unit displacement; a footbridge's modes have modal \
+                         masses of tonnes (ordinates below about 0.1/√kg): check the units of \
+                         the shapes and of `modal_masses_kg`",
+                        header[columns[j] + 1],
+                        ordinates[(s, j)]
+                    ),
+                ));
+            }
+        }
         let line = stations(&path, &lines, positions, ordinates, m.interpolation)?;
         let omega: Vec<f64> = columns
             .iter()

@@ -12,13 +12,16 @@ use serde::{Deserialize, Serialize};
 #[derive(schemars::JsonSchema, Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Support {
+    // The three rigid supports are empty struct variants, not unit ones: serde applies
+    // `deny_unknown_fields` to struct variants only, and a key given to a pin (a stiffness)
+    // must be refused, not ignored.
     /// Vertical displacement fixed, rotation free.
-    Pin,
+    Pin {},
     /// Vertical displacement fixed, rotation free (same as `pin` in a plane beam without axial
     /// DOFs).
-    Roller,
+    Roller {},
     /// Vertical displacement and rotation fixed.
-    Fixed,
+    Fixed {},
     /// An elastic vertical support.
     VerticalSpring {
         /// Vertical stiffness [N/m].
@@ -41,11 +44,14 @@ pub enum Support {
 impl Support {
     /// Vertical displacement rigidly fixed.
     pub fn fixes_displacement(&self) -> bool {
-        matches!(self, Support::Pin | Support::Roller | Support::Fixed)
+        matches!(
+            self,
+            Support::Pin {} | Support::Roller {} | Support::Fixed {}
+        )
     }
     /// Rotation rigidly fixed.
     pub fn fixes_rotation(&self) -> bool {
-        matches!(self, Support::Fixed)
+        matches!(self, Support::Fixed {})
     }
     /// Vertical spring stiffness [N/m] (0 when none).
     pub fn vertical_stiffness(&self) -> f64 {
@@ -73,9 +79,9 @@ impl Support {
     }
     fn name(&self) -> &'static str {
         match self {
-            Support::Pin => "pin",
-            Support::Roller => "roller",
-            Support::Fixed => "fixed",
+            Support::Pin {} => "pin",
+            Support::Roller {} => "roller",
+            Support::Fixed {} => "fixed",
             Support::VerticalSpring { .. } => "vertical_spring",
             Support::RotationalSpring { .. } => "rotational_spring",
             Support::Spring { .. } => "spring",
@@ -192,7 +198,7 @@ impl BeamSpec {
             spans_m: vec![span_m],
             overhang_left_m: 0.0,
             overhang_right_m: 0.0,
-            supports: vec![Support::Pin, Support::Roller],
+            supports: vec![Support::Pin {}, Support::Roller {}],
             flexural_rigidity_n_m2,
             mass_per_length_kg_per_m,
             segments: vec![],

@@ -21,6 +21,7 @@ macro_rules! render {
     ($path:expr, $size:expr, $draw:ident($($arg:expr),* $(,)?)) => {{
         register_font();
         let path: &Path = $path;
+        pbi_study::output::check_target(path)?;
         let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
         let partial = pbi_study::output::temporary_beside(path, extension)
             .map_err(|e| anyhow!("`{}`: {e}", path.display()))?;
@@ -29,6 +30,8 @@ macro_rules! render {
             "png" => $draw(BitMapBackend::new(&partial, $size).into_drawing_area(), $($arg),*),
             _ => Err(anyhow!("`{}`: plots are .svg or .png", path.display())),
         }
+        // The backend's error (a folder that is not there, a full disk) with the file named.
+        .map_err(|e| anyhow!("cannot draw `{}`: {e:#}", path.display()))
         .and_then(|()| {
             std::fs::rename(&partial, path)
                 .map_err(|e| anyhow!("cannot write `{}`: {e}", path.display()))

@@ -9,7 +9,8 @@
 //! why = "what is absurd about it"
 //! args = ["run", "s.toml"]           # run in a fresh folder holding [files]
 //! expect = ["walk.step_length_m", "1e-9"]
-//! exit = 1                           # optional: 1 (default), 2 (usage) or 0 (runs, with a warning)
+//! exit = 1                           # optional: 1 (default), 2 (usage) or 0 (must run; `expect`
+//!                                    # then reads stdout and stderr)
 //! [files]
 //! "s.toml" = "..."
 //! ```
@@ -131,7 +132,11 @@ fn replay(name: &str, case: &Case) -> Result<(), String> {
     );
     let shown = || {
         let cut: String = stderr.chars().take(600).collect();
-        format!("{name} ({}): exit {:?}, stderr:\n{cut}", case.why, status.code())
+        format!(
+            "{name} ({}): exit {:?}, stderr:\n{cut}",
+            case.why,
+            status.code()
+        )
     };
     if stderr.contains("panicked") || stderr.contains("RUST_BACKTRACE") {
         return Err(format!("panic: {}", shown()));
@@ -142,8 +147,14 @@ fn replay(name: &str, case: &Case) -> Result<(), String> {
     if stderr.len() > MAX_STDERR_BYTES {
         return Err(format!("{} bytes of stderr: {}", stderr.len(), shown()));
     }
+    // A refusal is read on stderr; a run that must succeed, on both.
+    let said = if case.exit == 0 {
+        format!("{stdout}{stderr}")
+    } else {
+        stderr.to_string()
+    };
     for needle in &case.expect {
-        if !stderr.contains(&expand(needle)) {
+        if !said.contains(&expand(needle)) {
             return Err(format!("`{needle}` not in the message: {}", shown()));
         }
     }
@@ -178,13 +189,19 @@ fn every_bad_input_gets_a_clear_refusal() {
         }
         let text = std::fs::read_to_string(path).unwrap();
         let case: Case = toml::from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(!case.expect.is_empty(), "{name}: a case names what the message must hold");
+        assert!(
+            !case.expect.is_empty(),
+            "{name}: a case names what the message must hold"
+        );
         replayed += 1;
         if let Err(e) = replay(&name, &case) {
             failures.push(e);
         }
     }
-    assert!(only.is_some() || replayed >= 100, "the corpus holds {replayed} cases");
+    assert!(
+        only.is_some() || replayed >= 100,
+        "the corpus holds {replayed} cases"
+    );
     assert!(
         failures.is_empty(),
         "{} of {replayed} cases failed:\n\n{}",

@@ -264,7 +264,7 @@ fn bad_input_is_a_clear_error_never_a_panic() {
     for model in ["pbi", "mf", "mo"] {
         fails_with(
             &["run", &s, "--model", model],
-            &["long.toml", model, "output.free_vibration_s", "samples"],
+            &["long.toml", "output.free_vibration_s", "samples"],
         );
     }
     let s = scenario(&dir, "rate.toml", "[output]\nsample_rate_hz = -1.0\n");
@@ -426,11 +426,11 @@ fn bad_measured_files_name_the_line() {
         ),
         (
             &*format!("time_s,accel_m_s2\n0,nan\n{good}"),
-            vec!["line 2", "not finite"],
+            vec!["line 2", "not a finite number"],
         ),
         (
             &*format!("time_s,accel_m_s2\n0,abc\n{good}"),
-            vec!["line 2", "not a number"],
+            vec!["line 2", "column 2", "`abc` is not a finite number"],
         ),
         (
             "time_s,accel_m_s2\n0,1\n0.01,2\n",
@@ -472,7 +472,7 @@ fn bad_measured_files_name_the_line() {
     fails_with(&["spectrogram", &f, "--band", "1:80"], &["Nyquist"]);
     fails_with(
         &["spectrogram", &f, "--window-s", "10"],
-        &["shorter than one segment"],
+        &["longer than the record"],
     );
     fails_with(
         &["compare", &f, "--ire-threshold", "2"],
@@ -723,8 +723,153 @@ fn sweep_repetitions_shards_and_merge() {
     fails_with(&["sweep", "--repetitions", "0"], &["repetitions"]);
     fails_with(
         &["sweep", "--step-time-cv", "0.5", "--repetitions", "2"],
-        &["step_time_cv", "0.5", "[0, 0.25]"],
+        &["--step-time-cv", "0.5", "[0, 0.25]"],
     );
+}
+
+/// A merge joins only the complete shards of one plan: a shard whose files were changed after
+/// the run (a row dropped), whose `shard.json` is another run's, that was never completed (no
+/// manifest), or that ran on a bridge with other damping is refused, as is `--out` onto a shard.
+#[test]
+fn a_merge_refuses_what_is_not_one_complete_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |s: &str| dir.path().join(s).to_str().unwrap().to_string();
+    let bridge =
+        std::fs::read_to_string(workspace().join("fixtures/bridges/paper-beam.toml")).unwrap();
+    std::fs::write(dir.path().join("a.toml"), &bridge).unwrap();
+    std::fs::write(
+        dir.path().join("b.toml"),
+        bridge.replace("ratios = [0.0028, 0.0048, 0.0031]", "ratios = [0.005]"),
+    )
+    .unwrap();
+    for s in ["a", "b"] {
+        std::fs::write(
+            dir.path().join(format!("scenario-{s}.toml")),
+            format!("[bridge]\nfile = \"{s}.toml\"\n[output]\nfree_vibration_s = 1.0\n"),
+        )
+        .unwrap();
+    }
+    let shard = |scenario: &str, k: usize, out: &str| {
+        let o = pbi(&[
+            "sweep",
+            "--scenario",
+            &d(scenario),
+            "--ratios",
+            "0.9:1.0:2",
+            "--metronome",
+            "false",
+            "--subjects",
+            "SA",
+            "--models",
+            "pbi",
+            "--quiet",
+            "--shard",
+            &format!("{k}/2"),
+            "--out",
+            &d(out),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    shard("scenario-a.toml", 1, "a1");
+    shard("scenario-a.toml", 2, "a2");
+    shard("scenario-b.toml", 2, "b2");
+    let merged = pbi(&["merge", &d("a1"), &d("a2"), "--out", &d("ok")]);
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    assert!(dir.path().join("ok/manifest.json").exists());
+    // Other damping, the same frequencies: another plan.
+    fails_with(
+        &["merge", &d("a1"), &d("b2"), "--out", &d("x")],
+        &["not the same sweep"],
+    );
+    fails_with(
+        &["merge", &d("a1"), &d("a2"), "--out", &d("a1")],
+        &["is one of the shards"],
+    );
+    // A row dropped from a shard after the run.
+    let copy = |from: &str, to: &str| {
+        std::fs::create_dir_all(dir.path().join(to)).unwrap();
+        for f in ["sweep.csv", "sweep.json", "shard.json", "manifest.json"] {
+            std::fs::copy(dir.path().join(from).join(f), dir.path().join(to).join(f)).unwrap();
+        }
+    };
+    copy("a2", "edited");
+    let rows_path = dir.path().join("edited/sweep.json");
+    let mut rows: Vec<Value> =
+        serde_json::from_str(&std::fs::read_to_string(&rows_path).unwrap()).unwrap();
+    rows.pop();
+    std::fs::write(&rows_path, serde_json::to_string_pretty(&rows).unwrap()).unwrap();
+    fails_with(
+        &["merge", &d("a1"), &d("edited"), "--out", &d("x")],
+        &["sweep.json", "changed or replaced"],
+    );
+    // Another run's shard.json beside these rows.
+    copy("a2", "stale");
+    std::fs::copy(
+        dir.path().join("a1/shard.json"),
+        dir.path().join("stale/shard.json"),
+    )
+    .unwrap();
+    fails_with(
+        &["merge", &d("a1"), &d("stale"), "--out", &d("x")],
+        &["shard.json", "changed or replaced"],
+    );
+    // A shard whose run did not finish writing.
+    copy("a2", "unfinished");
+    std::fs::remove_file(dir.path().join("unfinished/manifest.json")).unwrap();
+    fails_with(
+        &["merge", &d("a1"), &d("unfinished"), "--out", &d("x")],
+        &["manifest.json", "incomplete"],
+    );
+    assert!(
+        !dir.path().join("x").exists(),
+        "a refused merge writes nothing"
+    );
+}
+
+/// No output is written through a symbolic link (it would overwrite the link's target), nor
+/// onto a file the command reads.
+#[cfg(unix)]
+#[test]
+fn outputs_never_go_through_a_link_or_onto_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let precious = dir.path().join("precious.txt");
+    std::fs::write(&precious, "keep").unwrap();
+    std::os::unix::fs::symlink(&precious, out.join("pbi.csv")).unwrap();
+    fails_with(
+        &["run", "--out", out.to_str().unwrap()],
+        &["pbi.csv", "symbolic link"],
+    );
+    assert_eq!(std::fs::read_to_string(&precious).unwrap(), "keep");
+    // `pbi export --out .` beside the modal bridge it reads.
+    let d = dir.path().join("modal");
+    std::fs::create_dir(&d).unwrap();
+    std::fs::write(
+        d.join("b.toml"),
+        "[modal]\nshapes = \"shapes.csv\"\nfrequencies_hz = [2.0]\ndamping_ratios = [0.01]\n",
+    )
+    .unwrap();
+    let shapes = "position_m,mode_1\n0,0\n5,0.01\n10,0\n";
+    std::fs::write(d.join("shapes.csv"), shapes).unwrap();
+    fails_with(
+        &[
+            "export",
+            d.join("b.toml").to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+        ],
+        &["shapes.csv", "an input of this run"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("shapes.csv")).unwrap(),
+        shapes
+    );
+    assert!(!d.join("modal.toml").exists(), "nothing written");
 }
 
 /// A sweep file sets the campaign; flags override it; unknown keys are named.

@@ -213,7 +213,11 @@ pub fn finite(key: impl Into<KeyPath>, value: f64) -> Result<f64, ParameterError
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ParameterError::new(key, Num(value), "must be a finite number"))
+        Err(ParameterError::new(
+            key,
+            Num(value),
+            "must be a finite number",
+        ))
     }
 }
 

@@ -50,6 +50,15 @@ pub const WALKERS: Budget = Budget {
     why: "a run of a few hours",
 };
 
+/// Walkers on the deck at one time (a stream's flow × crossing time): the crowd engine holds
+/// their coupled system dense, O(s³) a footfall in its size s = 2·modes + 2·walkers, about a
+/// second a footfall at this many.
+pub const WALKERS_ON_DECK: Budget = Budget {
+    unit: "walkers on the deck at once",
+    limit: 500,
+    why: "the coupled system is decomposed densely at every footfall",
+};
+
 /// Footfalls of one run (the events the exact solver steps from).
 pub const FOOTFALLS: Budget = Budget {
     unit: "footfalls",

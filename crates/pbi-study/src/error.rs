@@ -57,6 +57,7 @@ pub enum FileError {
 impl FileError {
     /// The text of `path`, or the error that says it cannot be read.
     pub fn read(path: &Path) -> Result<String, FileError> {
+        crate::output::read_from(path);
         std::fs::read_to_string(path).map_err(|io| FileError::Read {
             path: path.into(),
             io,

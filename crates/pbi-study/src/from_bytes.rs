@@ -10,8 +10,11 @@
 use crate::Model;
 use std::path::{Path, PathBuf};
 
+/// A reader driven from bytes.
+pub type Target = fn(&[u8]);
+
 /// The fuzz targets, by name, with the function each runs.
-pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+pub const TARGETS: &[(&str, Target)] = &[
     ("scenario", scenario),
     ("bridge", bridge),
     ("sweep_file", sweep_file),

@@ -42,16 +42,9 @@ pub fn read_record_at(
 ) -> Result<Record, FileError> {
     let text = FileError::read(path)?;
     let at = |line: usize, message: String| FileError::at(path, Some(line), message);
-    let table = pbi_table::parse(&text).map_err(|e| table_error(path, e))?;
-    let (Some(it), Some(iv)) = (table.column("time_s"), table.column(column)) else {
-        return Err(at(
-            1,
-            format!(
-                "the header `{}` lacks `time_s` or `{column}` (expected `time_s,{column}`)",
-                table.header.join(",")
-            ),
-        ));
-    };
+    let table =
+        pbi_table::parse_columns(&text, &["time_s", column]).map_err(|e| table_error(path, e))?;
+    let (it, iv) = (0, 1);
     let t: Vec<f64> = table.rows.iter().map(|r| r.values[it]).collect();
     let v: Vec<f64> = table.rows.iter().map(|r| r.values[iv]).collect();
     let rows: Vec<usize> = table.rows.iter().map(|r| r.line).collect();
@@ -60,7 +53,11 @@ pub fn read_record_at(
     if let Some(k) = (1..t.len()).find(|&k| !(t[k] > t[k - 1])) {
         return Err(at(
             rows[k],
-            format!("time {} s does not increase (previous {} s)", t[k], t[k - 1]),
+            format!(
+                "time {} s does not increase (previous {} s)",
+                t[k],
+                t[k - 1]
+            ),
         ));
     }
     if t.len() < min_samples.max(2) {
@@ -153,14 +150,8 @@ pub fn read_record_at(
 /// Errors name the file and the line.
 pub fn read_heel_strikes(path: &Path) -> Result<Vec<f64>, FileError> {
     let text = FileError::read(path)?;
-    let table = pbi_table::parse(&text).map_err(|e| table_error(path, e))?;
-    let Some(it) = table.column("time_s") else {
-        return Err(FileError::at(
-            path,
-            Some(1),
-            format!("the header `{}` lacks `time_s`", table.header.join(",")),
-        ));
-    };
+    let table = pbi_table::parse_columns(&text, &["time_s"]).map_err(|e| table_error(path, e))?;
+    let it = 0;
     let mut out: Vec<f64> = Vec::with_capacity(table.rows.len());
     for row in &table.rows {
         let t = row.values[it];
@@ -168,7 +159,10 @@ pub fn read_heel_strikes(path: &Path) -> Result<Vec<f64>, FileError> {
             return Err(FileError::at(
                 path,
                 Some(row.line),
-                format!("heel strikes must increase: {t} s after {} s", out[out.len() - 1]),
+                format!(
+                    "heel strikes must increase: {t} s after {} s",
+                    out[out.len() - 1]
+                ),
             ));
         }
         out.push(t);

@@ -2,7 +2,7 @@
 //! per model, and the distribution of what the guides check; in shards that merge into exactly
 //! the files of one run ([`realise_part`], [`merge`]).
 
-use crate::output::{create_dir, csv_of, json, write};
+use crate::output::{csv_of, json};
 use crate::shard::{ShardInfo, in_order, read_json};
 use crate::{Model, Scenario, StudyError};
 use crowd::{MonteCarlo, Realisation, Statistics};
@@ -141,19 +141,28 @@ pub fn fingerprint(scenario: &Scenario, models: &[Model], mc: MonteCarlo) -> Str
     crate::shard::fingerprint(&format!("{scenario:?}|{models:?}|{mc:?}"))
 }
 
-/// Creates `dir` and writes `monte-carlo.csv` (the realisations) and `monte-carlo.json` (the
-/// report) into it.
+/// Writes `monte-carlo.csv` (the realisations), `monte-carlo.json` (the report) and the
+/// manifest into `dir`.
 pub fn write_report(dir: &Path, report: &MonteCarloReport) -> Result<(), StudyError> {
-    create_dir(dir)?;
-    write(&dir.join("monte-carlo.csv"), &to_csv(report))?;
-    write(&dir.join("monte-carlo.json"), &json(report))
+    crate::output::write_folder(
+        dir,
+        &[
+            ("monte-carlo.csv", to_csv(report)),
+            ("monte-carlo.json", json(report)),
+        ],
+    )
 }
 
-/// Writes one shard's realisations (`realisations.json`) and `shard.json` into `dir`.
+/// Writes one shard's realisations (`realisations.json`), `shard.json` and the manifest into
+/// `dir`.
 pub fn write_shard(dir: &Path, part: &MonteCarloPart, info: &ShardInfo) -> Result<(), StudyError> {
-    create_dir(dir)?;
-    write(&dir.join("realisations.json"), &json(part))?;
-    write(&dir.join("shard.json"), &json(info))
+    crate::output::write_folder(
+        dir,
+        &[
+            ("realisations.json", json(part)),
+            ("shard.json", json(info)),
+        ],
+    )
 }
 
 /// Reads the shard folders of a Monte Carlo and joins their realisations in shard order into
@@ -162,9 +171,12 @@ pub fn write_shard(dir: &Path, part: &MonteCarloPart, info: &ShardInfo) -> Resul
 pub fn merge(dirs: &[&Path]) -> Result<MonteCarloReport, StudyError> {
     let mut parts = Vec::new();
     for &dir in dirs {
+        crate::output::verify_folder(dir)?;
         let info: ShardInfo = read_json(&dir.join("shard.json"), "a shard description")?;
         let part: MonteCarloPart =
             read_json(&dir.join("realisations.json"), "a Monte Carlo shard")?;
+        let rows = part.models.iter().map(|m| m.realisations.len()).sum();
+        crate::shard::check_rows(dir, &info, rows)?;
         parts.push((info, part, dir));
     }
     let parts = in_order(parts, "Monte Carlo")?;

@@ -22,6 +22,11 @@ pub fn write_csv(
     signal: Signal,
     filtered: &[f64],
 ) -> Result<(), StudyError> {
+    write(path, &time_history_csv(response, signal, filtered))
+}
+
+/// The text [`write_csv`] writes.
+pub fn time_history_csv(response: &Response, signal: Signal, filtered: &[f64]) -> String {
     let accel = crate::summary::response_accel(response);
     let mut columns: Vec<(String, Option<&[f64]>)> = vec![("accel_m_s2".into(), Some(accel))];
     if signal != Signal::Raw {
@@ -80,7 +85,7 @@ pub fn write_csv(
             None => text.push_str(",\n"),
         }
     }
-    write(path, &text)
+    text
 }
 
 /// Records as CSV with a header of their field names (numbers in the shortest form that reads
@@ -99,6 +104,111 @@ pub(crate) fn json<T: Serialize + ?Sized>(value: &T) -> String {
     serde_json::to_string_pretty(value).expect("numbers, names and lists serialise")
 }
 
+/// The name of the file that completes a multi-file output ([`write_folder`]).
+pub const MANIFEST: &str = "manifest.json";
+
+/// What a multi-file output holds, written last: a folder with a manifest whose files all
+/// match it is complete; one without is not (a run stopped or failed while writing).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// The pbi that wrote it.
+    pub pbi_version: String,
+    /// The files, in the order written.
+    pub files: Vec<ManifestFile>,
+}
+
+/// One file of a [`Manifest`].
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManifestFile {
+    /// Its name in the folder.
+    pub name: String,
+    /// Its size \[bytes\].
+    pub bytes: usize,
+    /// FNV-1a of its bytes, 16 hex digits (a check against a changed or replaced file, not a
+    /// cryptographic seal).
+    pub fnv1a: String,
+}
+
+/// Writes `files` (name, text) into `dir`, each atomically ([`write()`]), then [`MANIFEST`]
+/// listing them. An earlier manifest is removed first, so a folder being rewritten never looks
+/// complete with files of two runs in it.
+pub fn write_folder(dir: &Path, files: &[(&str, String)]) -> Result<(), StudyError> {
+    create_dir(dir)?;
+    for (name, _) in files {
+        check_target(&dir.join(name))?;
+    }
+    let manifest_path = dir.join(MANIFEST);
+    check_target(&manifest_path)?;
+    match std::fs::remove_file(&manifest_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(StudyError::Write {
+                path: manifest_path,
+                io: e,
+            });
+        }
+        _ => {}
+    }
+    for (name, text) in files {
+        write(&dir.join(name), text)?;
+    }
+    let manifest = Manifest {
+        pbi_version: env!("CARGO_PKG_VERSION").into(),
+        files: files
+            .iter()
+            .map(|(name, text)| ManifestFile {
+                name: (*name).into(),
+                bytes: text.len(),
+                fnv1a: crate::shard::fingerprint_bytes(text.as_bytes()),
+            })
+            .collect(),
+    };
+    write(&manifest_path, &json(&manifest))
+}
+
+/// The manifest of the folder `dir`, after checking that every file it lists is there as
+/// written; an error says which file differs, or that the folder is incomplete.
+pub fn verify_folder(dir: &Path) -> Result<Manifest, StudyError> {
+    let path = dir.join(MANIFEST);
+    if !path.exists() {
+        return Err(crate::FileError::at(
+            dir,
+            None,
+            format!(
+                "no `{MANIFEST}`: the output is incomplete (a run stopped or failed while \
+                 writing it) or was not written by `pbi`; run it again"
+            ),
+        )
+        .into());
+    }
+    let manifest: Manifest = crate::shard::read_json(&path, "a pbi manifest")?;
+    for f in &manifest.files {
+        let file = dir.join(&f.name);
+        read_from(&file);
+        let bytes = std::fs::read(&file).map_err(|io| crate::FileError::Read {
+            path: file.clone(),
+            io,
+        })?;
+        let hash = crate::shard::fingerprint_bytes(&bytes);
+        if bytes.len() != f.bytes || hash != f.fnv1a {
+            return Err(crate::FileError::at(
+                &file,
+                None,
+                format!(
+                    "is not the file `{MANIFEST}` lists ({} bytes, FNV-1a {}; found {} bytes, \
+                     {hash}): it was changed or replaced after the run wrote it",
+                    f.bytes,
+                    f.fnv1a,
+                    bytes.len()
+                ),
+            )
+            .into());
+        }
+    }
+    Ok(manifest)
+}
+
 /// Creates the folder `dir` (and its parents).
 pub(crate) fn create_dir(dir: &Path) -> Result<(), StudyError> {
     std::fs::create_dir_all(dir).map_err(|io| StudyError::Write {
@@ -112,6 +222,7 @@ pub(crate) fn create_dir(dir: &Path) -> Result<(), StudyError> {
 /// (the previous file stays whole until the new one is complete). Every writer of the study
 /// and of the CLI goes through it.
 pub fn write(path: &Path, text: &str) -> Result<(), StudyError> {
+    check_target(path)?;
     let error = |io| StudyError::Write {
         path: path.into(),
         io,
@@ -128,6 +239,49 @@ pub fn write(path: &Path, text: &str) -> Result<(), StudyError> {
         let _ = std::fs::remove_file(&temporary);
     }
     written.map_err(error)
+}
+
+/// The files this process has read (scenarios, bridges and their companion files, records,
+/// shards), canonical: no output may be written onto one of them.
+static INPUTS: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Records `path` as an input of this process (every reader of the study calls it), so that
+/// [`write()`] refuses to overwrite it.
+pub fn read_from(path: &Path) {
+    if let Ok(p) = path.canonicalize() {
+        let mut inputs = INPUTS.lock().unwrap_or_else(|e| e.into_inner());
+        if !inputs.contains(&p) {
+            inputs.push(p);
+        }
+    }
+}
+
+/// `Ok` when an output may be written at `path`: not through a symbolic link (the link would
+/// be replaced, or its target outside the output folder overwritten), not onto a file this
+/// process has read ([`read_from`]): `pbi export --out .` beside its own bridge file, a
+/// sweep's `--out` naming its scenario.
+pub fn check_target(path: &Path) -> Result<(), StudyError> {
+    let refuse = |why: &str| StudyError::Write {
+        path: path.into(),
+        io: std::io::Error::new(std::io::ErrorKind::AlreadyExists, why.to_string()),
+    };
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(refuse(
+            "it is a symbolic link; pbi writes files, not through links: remove the link or \
+             write elsewhere",
+        ));
+    }
+    if let Ok(p) = path.canonicalize()
+        && INPUTS
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .contains(&p)
+    {
+        return Err(refuse(
+            "it is an input of this run (read from it): write the output elsewhere",
+        ));
+    }
+    Ok(())
 }
 
 /// A name for a temporary file in `path`'s folder, hidden and unique to this process,

@@ -521,11 +521,21 @@ pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
     let start = span.start.min(text.len());
     let before = &text.as_bytes()[..start];
     let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+    let line_start = before
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    let column = String::from_utf8_lossy(&before[line_start..])
+        .chars()
+        .count()
+        + 1;
     let source = text[line_start..].lines().next().unwrap_or("");
     let shown: String = source.chars().take(SHOWN).collect();
-    let cut = if source.chars().count() > SHOWN { "…" } else { "" };
+    let cut = if source.chars().count() > SHOWN {
+        "…"
+    } else {
+        ""
+    };
     format!(
         "line {line}, column {column} (`{}{cut}`): {}",
         shown.trim(),
@@ -541,9 +551,19 @@ pub fn load_bridge(path: &Path) -> Result<Bridge, FileError> {
     let table: toml::Table = parse_toml(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let built = if table.contains_key("modal") {
-        parse_toml::<ModalBridgeSpec>(path, &text)?.build(dir)
+        let spec = parse_toml::<ModalBridgeSpec>(path, &text)?;
+        crate::output::read_from(&dir.join(&spec.modal.shapes));
+        spec.build(dir)
     } else if table.contains_key("matrices") {
-        parse_toml::<MatrixBridgeSpec>(path, &text)?.build(dir)
+        let spec = parse_toml::<MatrixBridgeSpec>(path, &text)?;
+        let m = &spec.matrices;
+        for file in [&m.mass, &m.stiffness, &m.walking_line]
+            .into_iter()
+            .chain(m.damping.as_ref())
+        {
+            crate::output::read_from(&dir.join(file));
+        }
+        spec.build(dir)
     } else {
         parse_toml::<BridgeSpec>(path, &text)?.build()
     };
@@ -634,7 +654,12 @@ impl ScenarioFile {
             modes: self.solver.modes,
             ..SolverOptions::default()
         };
-        self.check_sizes(&walkers, &walker_keys, &options.output)?;
+        self.check_sizes(
+            bridge.line.deck_length_m(),
+            &walkers,
+            &walker_keys,
+            &options.output,
+        )?;
         let signal = self.output.signal.unwrap_or_default();
         let fs = options.output.sample_rate_hz;
         if fs.is_finite() && fs > 0.0 {
@@ -670,6 +695,7 @@ impl ScenarioFile {
     /// key that makes it large.
     fn check_sizes(
         &self,
+        deck_m: f64,
         walkers: &[Walker],
         walker_keys: &[KeyPath],
         output: &OutputOptions,
@@ -691,7 +717,9 @@ impl ScenarioFile {
             };
             let (name, value) = if entry <= crossing {
                 ("pace_frequency_hz", Num(w.pace_frequency_hz))
-            } else if let Some(r) = raw.filter(|r| r.headway_s * (r.count.max(1) - 1) as f64 > r.start_time_s) {
+            } else if let Some(r) =
+                raw.filter(|r| r.headway_s * (r.count.max(1) - 1) as f64 > r.start_time_s)
+            {
                 ("headway_s", Num(r.headway_s))
             } else {
                 ("start_time_s", Num(entry))
@@ -703,14 +731,46 @@ impl ScenarioFile {
             if end > latest.0 {
                 let key = KeyPath::from("streams").index(i);
                 latest = if st.start_time_s > st.duration_s {
-                    (end, key.key("start_time_s"), Num(st.start_time_s).to_string())
+                    (
+                        end,
+                        key.key("start_time_s"),
+                        Num(st.start_time_s).to_string(),
+                    )
                 } else {
                     (end, key.key("duration_s"), Num(st.duration_s).to_string())
                 };
             }
         }
+        for (i, st) in self.streams.iter().enumerate() {
+            let speed = st.population.mean_walking_speed_m_per_s();
+            let key = KeyPath::from("streams").index(i).key("arrivals");
+            let (name, value) = match st.arrivals {
+                crowd::Arrivals::Flow { persons_per_s } => ("persons_per_s", Num(persons_per_s)),
+                crowd::Arrivals::Density { persons_per_m2, .. } => {
+                    ("persons_per_m2", Num(persons_per_m2))
+                }
+                crowd::Arrivals::TrafficClass { deck_width_m, .. } => {
+                    ("deck_width_m", Num(deck_width_m))
+                }
+            };
+            limits::WALKERS_ON_DECK.check(
+                key.key(name),
+                value,
+                st.rate_persons_per_s() * deck_m / speed,
+                &format!(
+                    "{} persons/s crossing {deck_m} m at {} m/s; a jam is about 5.4 persons/m² \
+                     (Weidmann 1993), a dense crowd 1.5 (HiVoSS TC5)",
+                    Num(st.rate_persons_per_s()),
+                    Num(speed)
+                ),
+            )?;
+        }
         let (end, key, value) = if free > latest.0 {
-            (free, KeyPath::from("output.free_vibration_s"), Num(free).to_string())
+            (
+                free,
+                KeyPath::from("output.free_vibration_s"),
+                Num(free).to_string(),
+            )
         } else {
             latest
         };
@@ -819,6 +879,21 @@ fn walker_of(
     };
     let pedestrian = pedestrian_of(p, origin, &ped_key)?;
     let (gait, placement) = gait_of(w, &walk_key)?;
+    if let (Some(v), Placement::StepLength) = (w.walking_speed_m_per_s, &placement) {
+        // The step is the speed's: a refusal names the key written.
+        let deck = bridge.line.deck_length_m();
+        pbi_param::limits::FOOTFALLS.check(
+            walk_key.clone().key("walking_speed_m_per_s"),
+            pbi_param::Num(v),
+            deck / gait.step_length_m,
+            &format!(
+                "at F_p = {} Hz a step of {} m; walk faster (the deck is {} m long)",
+                gait.pace_frequency_hz,
+                pbi_param::Num(gait.step_length_m),
+                deck
+            ),
+        )?;
+    }
     let mut walker = Walker::crossing_in(
         direction,
         bridge,

@@ -56,16 +56,38 @@ pub struct ShardInfo {
     pub plan: String,
     /// Jobs of the whole study (walks, or realisations).
     pub jobs: usize,
+    /// Rows (results) this shard holds: a merge checks them.
+    pub rows: usize,
 }
 
-/// FNV-1a of a plan's canonical description, as 16 hex digits.
+/// FNV-1a of a plan's canonical description and the pbi version (a shard of another version
+/// may compute other rows), as 16 hex digits.
 pub(crate) fn fingerprint(description: &str) -> String {
+    fingerprint_bytes(format!("pbi {}|{description}", env!("CARGO_PKG_VERSION")).as_bytes())
+}
+
+/// FNV-1a of `bytes`, as 16 hex digits.
+pub(crate) fn fingerprint_bytes(bytes: &[u8]) -> String {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in description.bytes() {
+    for &b in bytes {
         hash ^= u64::from(b);
         hash = hash.wrapping_mul(0x0100_0000_01b3);
     }
     format!("{hash:016x}")
+}
+
+/// Checks that a shard folder holds the rows its `shard.json` says it wrote.
+pub(crate) fn check_rows(dir: &Path, info: &ShardInfo, rows: usize) -> Result<(), StudyError> {
+    if rows != info.rows {
+        return Err(StudyError::Shards(format!(
+            "`{}`: shard {}/{} holds {rows} rows, its `shard.json` says it wrote {}",
+            dir.display(),
+            info.shard.index,
+            info.shard.count,
+            info.rows
+        )));
+    }
+    Ok(())
 }
 
 /// Reads `path` as JSON of `T`; `what` says what it should be, for the error.

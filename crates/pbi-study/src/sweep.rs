@@ -3,7 +3,7 @@
 //! generator, and the rows are collected in job order, so the output is the same, bit for bit,
 //! whatever the number of threads; a sweep split into shards and merged gives the same bytes.
 
-use crate::output::{create_dir, csv_of, json, write};
+use crate::output::{csv_of, json};
 pub use crate::shard::{Shard, ShardInfo};
 use crate::shard::{fingerprint, in_order, read_json};
 use crate::summary::RunSummary;
@@ -93,8 +93,9 @@ impl SweepPlan {
         jobs
     }
 
-    /// A fingerprint of everything that decides the rows (FNV-1a of a canonical description;
-    /// the bridge by its frequencies, the options by their debug form).
+    /// A fingerprint of everything that decides the rows (FNV-1a of a canonical description:
+    /// the bridge whole, its matrices, modes and damping, the options by their debug form, the
+    /// pbi version).
     pub fn fingerprint(&self) -> String {
         let description = format!(
             "{:?}|{:?}|{:?}|{}|{}|{}|{:?}|{:?}|{:?}|{}|{:?}|{:?}|{:?}|{:?}",
@@ -108,7 +109,7 @@ impl SweepPlan {
             self.repetitions,
             self.seed,
             self.variability,
-            self.scenario.bridge.modes.frequencies_hz(),
+            self.scenario.bridge,
             self.scenario.options,
             self.scenario.signal,
             self.scenario.mf,
@@ -537,26 +538,33 @@ pub fn summary_csv(rows: &[SummaryRow]) -> String {
     }))
 }
 
-/// Creates `dir` and writes the rows as `sweep.csv` and `sweep.json`.
-fn write_rows(dir: &Path, rows: &[SweepRow]) -> Result<(), StudyError> {
-    create_dir(dir)?;
-    write(&dir.join("sweep.csv"), &to_csv(rows))?;
-    write(&dir.join("sweep.json"), &json(rows))
-}
-
 /// Writes a whole sweep's files into `dir`: `sweep.csv`, `sweep.json` (the rows),
-/// `summary.csv` and `summary.json` (mean ± standard deviation per subject, model and pace).
+/// `summary.csv` and `summary.json` (mean ± standard deviation per subject, model and pace),
+/// then the [`MANIFEST`](crate::output::MANIFEST) that completes them.
 pub fn write_sweep(dir: &Path, rows: &[SweepRow]) -> Result<(), StudyError> {
-    write_rows(dir, rows)?;
     let summary = summarise(rows);
-    write(&dir.join("summary.csv"), &summary_csv(&summary))?;
-    write(&dir.join("summary.json"), &json(&summary))
+    crate::output::write_folder(
+        dir,
+        &[
+            ("sweep.csv", to_csv(rows)),
+            ("sweep.json", json(rows)),
+            ("summary.csv", summary_csv(&summary)),
+            ("summary.json", json(&summary)),
+        ],
+    )
 }
 
-/// Writes one shard's rows (`sweep.csv`, `sweep.json`) and `shard.json` into `dir`.
+/// Writes one shard's rows (`sweep.csv`, `sweep.json`), `shard.json` and the manifest into
+/// `dir`.
 pub fn write_shard(dir: &Path, rows: &[SweepRow], info: &ShardInfo) -> Result<(), StudyError> {
-    write_rows(dir, rows)?;
-    write(&dir.join("shard.json"), &json(info))
+    crate::output::write_folder(
+        dir,
+        &[
+            ("sweep.csv", to_csv(rows)),
+            ("sweep.json", json(rows)),
+            ("shard.json", json(info)),
+        ],
+    )
 }
 
 /// Reads shard directories and joins their rows in shard order, checking that they are the N
@@ -564,8 +572,10 @@ pub fn write_shard(dir: &Path, rows: &[SweepRow], info: &ShardInfo) -> Result<()
 pub fn merge(dirs: &[&Path]) -> Result<Vec<SweepRow>, StudyError> {
     let mut parts = Vec::new();
     for &dir in dirs {
+        crate::output::verify_folder(dir)?;
         let info: ShardInfo = read_json(&dir.join("shard.json"), "a shard description")?;
         let rows: Vec<SweepRow> = read_json(&dir.join("sweep.json"), "a sweep's rows")?;
+        crate::shard::check_rows(dir, &info, rows.len())?;
         parts.push((info, rows, dir));
     }
     Ok(in_order(parts, "sweep")?.into_iter().flatten().collect())

@@ -84,8 +84,19 @@ fn quoted(text: &str) -> String {
     }
 }
 
-/// Parses `text` (see the crate's documentation).
+/// Parses `text` (see the crate's documentation): every column.
 pub fn parse(text: &str) -> Result<Table, TableError> {
+    read(text, None)
+}
+
+/// Parses the columns `names` of `text`, in that order, and only them: the other columns may
+/// hold anything, empty cells included (a time history whose walker columns are empty while
+/// the walker is off the deck). A missing column is an error on line 1.
+pub fn parse_columns(text: &str, names: &[&str]) -> Result<Table, TableError> {
+    read(text, Some(names))
+}
+
+fn read(text: &str, names: Option<&[&str]>) -> Result<Table, TableError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let header_line = text
         .lines()
@@ -137,8 +148,33 @@ pub fn parse(text: &str) -> Result<Table, TableError> {
         .iter()
         .map(|h| quoted(h.trim()))
         .collect();
+    // The columns read, by index into the file's header.
+    let picked: Vec<usize> = match names {
+        None => (0..header.len()).collect(),
+        Some(names) => names
+            .iter()
+            .map(|n| {
+                header
+                    .iter()
+                    .position(|h| h == n)
+                    .ok_or_else(|| TableError {
+                        line: Some(line_of(0)),
+                        column: None,
+                        message: format!(
+                            "the header `{}` lacks `{n}` (expected the columns {})",
+                            quoted(&header.join(",")),
+                            names
+                                .iter()
+                                .map(|n| format!("`{n}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+    };
     let mut rows = Vec::new();
-    let mut decimals = vec![0; header.len()];
+    let mut decimals = vec![0; picked.len()];
     for record in reader.records() {
         let record = record.map_err(|e| TableError {
             line: e.position().map(|p| line_of(p.byte())),
@@ -160,10 +196,10 @@ pub fn parse(text: &str) -> Result<Table, TableError> {
                 ),
             });
         }
-        let values = record
+        let values = picked
             .iter()
-            .enumerate()
-            .map(|(c, v)| {
+            .map(|&c| {
+                let v = &record[c];
                 v.parse::<f64>()
                     .ok()
                     .filter(|x| x.is_finite())
@@ -174,13 +210,13 @@ pub fn parse(text: &str) -> Result<Table, TableError> {
                     })
             })
             .collect::<Result<Vec<f64>, _>>()?;
-        for (d, v) in decimals.iter_mut().zip(record.iter()) {
-            *d = (*d).max(written_decimals(v));
+        for (d, &c) in decimals.iter_mut().zip(&picked) {
+            *d = (*d).max(written_decimals(&record[c]));
         }
         rows.push(Row { line, values });
     }
     Ok(Table {
-        header,
+        header: picked.iter().map(|&c| header[c].clone()).collect(),
         rows,
         decimals,
     })
@@ -220,6 +256,18 @@ mod tests {
     }
 
     #[test]
+    fn selected_columns_ignore_the_others() {
+        let text = "time_s,force_n,accel_m_s2\n0,,1\n0.5,3,2\n";
+        assert!(parse(text).is_err(), "an empty cell is not a number");
+        let t = parse_columns(text, &["time_s", "accel_m_s2"]).unwrap();
+        assert_eq!(t.header, ["time_s", "accel_m_s2"]);
+        assert_eq!(t.rows[1].values, [0.5, 2.0]);
+        let e = parse_columns(text, &["time_s", "velocity_m_s"]).unwrap_err();
+        assert_eq!(e.line, Some(1));
+        assert!(e.message.contains("lacks `velocity_m_s`"), "{}", e.message);
+    }
+
+    #[test]
     fn errors_name_the_line_and_the_column() {
         let e = parse("a,b\n1,2\n3\n").unwrap_err();
         assert_eq!(e.line, Some(3));
@@ -230,7 +278,12 @@ mod tests {
             assert_eq!(e.column, Some((2, "b".into())), "{bad}");
         }
         assert!(parse("").unwrap_err().message.contains("empty"));
-        assert!(parse("\u{feff}# only\n\n").unwrap_err().message.contains("empty"));
+        assert!(
+            parse("\u{feff}# only\n\n")
+                .unwrap_err()
+                .message
+                .contains("empty")
+        );
         let long = "x".repeat(100_000);
         let e = parse(&format!("a\n{long}\n")).unwrap_err();
         assert!(e.to_string().len() < 200, "{}", e.to_string().len());

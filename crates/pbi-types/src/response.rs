@@ -166,6 +166,11 @@ impl Response {
                 }
                 _ => 0..data.len(),
             };
+            let walker = matches!(c, Channel::ContactForce(_) | Channel::BodyAccel(_));
+            if walker && data[span.clone()].iter().all(|v| v.is_nan()) {
+                // Not computed by this model (the moving force has no body).
+                continue;
+            }
             if let Some(i) = span.clone().find(|&i| !data[i].is_finite()) {
                 return Err(ModelError::NotFinite {
                     channel: format!("{c:?}"),

@@ -249,9 +249,13 @@ pub(super) fn check_positive_semi_definite(
     a: &Mat<f64>,
     what: &str,
 ) -> Result<(), BeamError> {
-    let eig = a
-        .self_adjoint_eigenvalues(Side::Lower)
-        .map_err(|e| file_error(path, None, format!("the {what} matrix: no eigenvalues ({e:?})")))?;
+    let eig = a.self_adjoint_eigenvalues(Side::Lower).map_err(|e| {
+        file_error(
+            path,
+            None,
+            format!("the {what} matrix: no eigenvalues ({e:?})"),
+        )
+    })?;
     let big = eig.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let low = eig.iter().copied().fold(f64::INFINITY, f64::min);
     if low < -1e-12 * big {

@@ -124,7 +124,7 @@ fn bad_beams_are_rejected_with_the_key_and_the_allowed_range() {
 
     let mut spec = BridgeSpec::paper_beam();
     spec.beam.supports = vec![
-        Support::Pin,
+        Support::Pin {},
         Support::Spring {
             vertical_stiffness_n_per_m: 0.0,
             rotational_stiffness_n_m_per_rad: 0.0,
@@ -150,7 +150,10 @@ fn bad_beams_are_rejected_with_the_key_and_the_allowed_range() {
             Box::new(|s| s.beam.mesh = Mesh::NodeSpacingM(20.0)),
             "mesh.node_spacing_m",
         ),
-        (Box::new(|s| s.beam.supports.push(Support::Pin)), "supports"),
+        (
+            Box::new(|s| s.beam.supports.push(Support::Pin {})),
+            "supports",
+        ),
         (
             Box::new(|s| s.damping = Damping::Modal { ratios: vec![1.5] }),
             "damping.ratios[0]",

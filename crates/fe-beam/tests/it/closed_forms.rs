@@ -83,13 +83,13 @@ const FREE: Support = Support::Spring {
 fn cantilever_and_fixed_fixed_frequencies_match_closed_form() {
     let cases = [
         (
-            Support::Fixed,
+            Support::Fixed {},
             FREE,
             [1.875_104_068_711_961, 4.694_091_132_974_175],
         ),
         (
-            Support::Fixed,
-            Support::Fixed,
+            Support::Fixed {},
+            Support::Fixed {},
             [4.730_040_744_862_704, 7.853_204_624_095_838],
         ),
     ];
@@ -216,7 +216,7 @@ pub fn solve(beam: &CondensedBeam, f: &[f64]) -> Vec<f64> {
 fn a_shape_with_two_equal_peaks_takes_the_sign_of_the_first() {
     let mut spec = BeamSpec::simply_supported(22.0, 3e9, 1200.0, Mesh::ElementsPerSpan(22));
     spec.spans_m = vec![22.0, 22.0];
-    spec.supports = vec![Support::Pin, Support::Roller, Support::Roller];
+    spec.supports = vec![Support::Pin {}, Support::Roller {}, Support::Roller {}];
     let modes = Modes::of(&CondensedBeam::new(&spec.build().unwrap()).unwrap()).unwrap();
     let mut ties = 0;
     for j in 0..modes.len().min(8) {

@@ -10,11 +10,11 @@ fn continuous_beam() -> BeamSpec {
     spec.overhang_left_m = 1.5;
     spec.overhang_right_m = 0.8;
     spec.supports = vec![
-        Support::Pin,
+        Support::Pin {},
         Support::VerticalSpring {
             stiffness_n_per_m: 4e6,
         },
-        Support::Roller,
+        Support::Roller {},
     ];
     spec.point_masses = vec![PointMass {
         position_m: 5.0,
@@ -76,8 +76,8 @@ fn closed_forms_solve(beam: &CondensedBeam, f: &[f64]) -> Vec<f64> {
 
 fn support() -> impl Strategy<Value = Support> {
     prop_oneof![
-        Just(Support::Pin),
-        Just(Support::Fixed),
+        Just(Support::Pin {}),
+        Just(Support::Fixed {}),
         (1e4..1e9f64).prop_map(|k| Support::VerticalSpring {
             stiffness_n_per_m: k
         }),

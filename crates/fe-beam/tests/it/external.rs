@@ -223,7 +223,9 @@ fn bad_input_names_the_file_and_the_row() {
     );
     let e = modal("position_m,mode_1,mode_2\n0,0,0\n5,0.01,x\n10,0,0\n", "");
     assert!(
-        e.contains("line 3") && e.contains("column 3 (`mode_2`)") && e.contains("`x` is not a finite number"),
+        e.contains("line 3")
+            && e.contains("column 3 (`mode_2`)")
+            && e.contains("`x` is not a finite number"),
         "{e}"
     );
     let e = modal(

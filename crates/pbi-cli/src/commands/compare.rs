@@ -68,6 +68,11 @@ pub fn run(args: Args) -> Result<()> {
     if !(max_lag_s.is_finite() && max_lag_s >= 0.0) {
         bail!("`--max-lag-s` = {max_lag_s}: must be a finite number ≥ 0");
     }
+    if let Some(fs) = sample_rate_hz
+        && !(fs.is_finite() && fs > 0.0)
+    {
+        bail!("`--sample-rate-hz` = {fs}: must be a finite number > 0");
+    }
     let models = super::models(&models);
     let mut measured =
         pbi_study::measured::read_record_at(measured_path, "accel_m_s2", 64, sample_rate_hz)?;
@@ -81,6 +86,21 @@ pub fn run(args: Args) -> Result<()> {
         .apply(&measured.values, fs)
         .map_err(|e| anyhow!("the signal `{signal}` for the measured record: {e}"))?
         .into_owned();
+    if !(pbi_metrics::peak(&measured.values) > 0.0) {
+        bail!(
+            "`{}`: the measured acceleration is zero throughout (as the {}): there is nothing \
+             to compare the models with",
+            measured_path.display(),
+            signal.describe()
+        );
+    }
+    let duration_s = measured.values.len() as f64 / fs;
+    if max_lag_s > duration_s {
+        bail!(
+            "`--max-lag-s` = {max_lag_s}: longer than the measured record ({duration_s:.3} s); \
+             a lag can be at most the record's length"
+        );
+    }
     let mut notes = vec![format!(
         "both records compared as the {} acceleration",
         signal.describe()

@@ -1,6 +1,6 @@
 //! `pbi export`: a bridge in the forms other programs exchange.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
 
 /// Write a bridge in the forms other programs exchange: `DIR/modal.toml` with
@@ -29,16 +29,21 @@ pub fn run(args: Args) -> Result<()> {
     if modes == Some(0) {
         bail!("`--modes` = 0: export at least one mode");
     }
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create `{}`", out.display()))?;
-    let write = |name: &str, text: &str| {
-        let p = out.join(name);
-        pbi_study::output::write(&p, text)
-    };
+    if let Some(k) = modes
+        && k > bridge.modes.len()
+    {
+        bail!(
+            "`--modes` = {k}: the bridge has {} modes",
+            bridge.modes.len()
+        );
+    }
+    super::folder_flag(out, "--out")?;
     let k = modes.unwrap_or(bridge.modes.len());
     let (modal, shapes) = fe_beam::external::export_modal(&bridge, k, Path::new("shapes.csv"))?;
-    write("shapes.csv", &shapes)?;
-    write("modal.toml", &toml::to_string(&modal)?)?;
-    let mut written = vec!["modal.toml", "shapes.csv"];
+    let mut files = vec![
+        ("modal.toml", toml::to_string(&modal)?),
+        ("shapes.csv", shapes),
+    ];
     if let Some(spec) = bridge.beam_spec() {
         let (m, k, line) = fe_beam::external::export_full_matrices(spec)?;
         let matrices = fe_beam::MatrixBridgeSpec {
@@ -54,12 +59,16 @@ pub fn run(args: Args) -> Result<()> {
             },
             damping: Some(spec.damping.clone()),
         };
-        write("M.mtx", &m)?;
-        write("K.mtx", &k)?;
-        write("line.csv", &line)?;
-        write("matrices.toml", &toml::to_string(&matrices)?)?;
-        written.extend(["matrices.toml", "M.mtx", "K.mtx", "line.csv"]);
+        files.extend([
+            ("matrices.toml", toml::to_string(&matrices)?),
+            ("M.mtx", m),
+            ("K.mtx", k),
+            ("line.csv", line),
+        ]);
     }
-    println!("wrote {} in `{}`", written.join(", "), out.display());
+    // Into the folder only once every file is made; the manifest completes it.
+    pbi_study::output::write_folder(out, &files)?;
+    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    println!("wrote {} in `{}`", names.join(", "), out.display());
     Ok(())
 }

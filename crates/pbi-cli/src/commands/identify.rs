@@ -93,10 +93,32 @@ pub fn run(args: Args) -> Result<()> {
             bail!("`--mass` is needed for a CSV record (the body mass in kg)")
         };
         let strikes: Vec<f64> = match (&heel_strikes, detect) {
-            (Some(file), _) => pbi_study::measured::read_heel_strikes(file)?
-                .into_iter()
-                .map(|t| t - rec.start_s)
-                .collect(),
+            (Some(file), _) => {
+                let strikes = pbi_study::measured::read_heel_strikes(file)?;
+                let end_s = rec.start_s + (rec.values.len() - 1) as f64 / rec.sample_rate_hz;
+                if let Some((k, t)) = strikes
+                    .iter()
+                    .enumerate()
+                    .find(|(_, t)| !(rec.start_s..=end_s).contains(*t))
+                {
+                    bail!(
+                        "`{}`: heel strike {} at {t} s lies outside the record `{}` ({} to {end_s} \
+                         s); a heel-strike file gives the times of its own record",
+                        file.display(),
+                        k + 1,
+                        record.display(),
+                        rec.start_s
+                    );
+                }
+                if strikes.len() < 4 {
+                    bail!(
+                        "`{}`: {} heel strikes; a fit needs at least 4 (two steps after settling)",
+                        file.display(),
+                        strikes.len()
+                    );
+                }
+                strikes.into_iter().map(|t| t - rec.start_s).collect()
+            }
             (None, true) => {
                 pbi_study::imu::detect_heel_strikes(&rec.values, rec.sample_rate_hz, 0.3)
             }

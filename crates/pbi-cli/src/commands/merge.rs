@@ -22,6 +22,26 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let dirs: Vec<&Path> = args.shards.iter().map(|p| p.as_path()).collect();
+    super::folder_flag(&args.out, "--out")?;
+    for dir in &dirs {
+        if !dir.is_dir() {
+            anyhow::bail!(
+                "`{}`: not a folder (give the shards' `--out` folders)",
+                dir.display()
+            );
+        }
+        let same = |a: &Path, b: &Path| {
+            a.canonicalize()
+                .ok()
+                .is_some_and(|a| b.canonicalize().ok() == Some(a))
+        };
+        if same(dir, &args.out) || args.plot.as_deref().is_some_and(|p| same(dir, p)) {
+            anyhow::bail!(
+                "`--out` (or `--plot`) = `{}` is one of the shards: write the merge elsewhere",
+                dir.display()
+            );
+        }
+    }
     if dirs[0].join("realisations.json").exists() {
         let report = pbi_study::monte_carlo::merge(&dirs)?;
         pbi_study::monte_carlo::write_report(&args.out, &report)?;

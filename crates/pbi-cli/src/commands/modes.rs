@@ -14,9 +14,9 @@ use std::path::PathBuf;
 pub struct Args {
     /// Bridge file (TOML); the paper's beam when omitted.
     bridge: Option<PathBuf>,
-    /// Number of modes to report.
-    #[arg(long, default_value_t = 5)]
-    modes: usize,
+    /// Number of modes to report (default 5, or all the bridge has when fewer).
+    #[arg(long)]
+    modes: Option<usize>,
     /// Fit the flexural rigidity and support springs to the measured frequencies.
     #[arg(long)]
     update: bool,
@@ -39,10 +39,15 @@ pub fn run(args: Args) -> Result<()> {
     } = args;
     let pedestrian = pedestrian.map(|p| p.name().to_string());
     let bridge = super::bridge_or_paper_beam(path.as_deref())?;
-    if count == 0 {
-        bail!("`--modes` = 0: ask for at least one mode");
-    }
-    let count = count.min(bridge.modes.len());
+    let count = match count {
+        Some(0) => bail!("`--modes` = 0: ask for at least one mode"),
+        Some(n) if n > bridge.modes.len() => bail!(
+            "`--modes` = {n}: the bridge has {} modes",
+            bridge.modes.len()
+        ),
+        Some(n) => n,
+        None => bridge.modes.len().min(5),
+    };
     let mid = bridge.midspan_m();
     let freqs = bridge.modes.frequencies_hz();
     let ratios: Vec<f64> = (0..count).map(|j| bridge.damping_ratio(j)).collect();

@@ -6,7 +6,6 @@ use pbi_cli::plot::Series;
 use pbi_study::monte_carlo::{
     MonteCarloPart, MonteCarloReport, fingerprint, realise, realise_part, write_report, write_shard,
 };
-use pbi_study::output::write_csv;
 use pbi_study::shard::{Shard, ShardInfo};
 use pbi_study::{Model, RunReport, RunSummary, Scenario, load_scenario};
 use std::path::{Path, PathBuf};
@@ -179,12 +178,18 @@ pub fn run(args: Args) -> Result<()> {
     }
     // Files only once every model has run: a model that fails leaves no other's file behind.
     if let Some(dir) = &out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
-        for (model, response, filtered) in &responses {
-            let path = dir.join(format!("{model}.csv"));
-            write_csv(&path, response, scenario.signal, filtered)?;
-        }
+        let names: Vec<String> = responses.iter().map(|(m, ..)| format!("{m}.csv")).collect();
+        let files: Vec<(&str, String)> = names
+            .iter()
+            .zip(&responses)
+            .map(|(name, (_, response, filtered))| {
+                (
+                    name.as_str(),
+                    pbi_study::output::time_history_csv(response, scenario.signal, filtered),
+                )
+            })
+            .collect();
+        pbi_study::output::write_folder(dir, &files)?;
     }
     if let Some(dir) = &plot {
         plot_run(dir, &scenario, &responses)?;
@@ -468,6 +473,7 @@ fn monte_carlo_shard(
         shard,
         plan: fingerprint(scenario, models, mc),
         jobs: mc.realisations,
+        rows: part.models.iter().map(|m| m.realisations.len()).sum(),
     };
     write_shard(dir, &part, &info)?;
     eprintln!(

@@ -114,7 +114,10 @@ pub fn run(args: Args) -> Result<()> {
         "--overlap",
         overlap,
         windows * (fft_length / 2 + 1) as f64,
-        &format!("{windows} windows × {} bins; overlap less", fft_length / 2 + 1),
+        &format!(
+            "{windows} windows × {} bins; overlap less",
+            fft_length / 2 + 1
+        ),
     )?;
     let seg = pbi_metrics::spectral::Segments {
         length,

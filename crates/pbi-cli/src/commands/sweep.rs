@@ -143,7 +143,10 @@ pub fn run(args: Args) -> Result<()> {
     let walks = subjects.len() as f64 * paces.len() as f64 * models.len() as f64;
     let (key, value) = match (args.repetitions, file.repetitions) {
         (Some(r), _) => ("--repetitions".to_string(), r.to_string()),
-        (None, Some(r)) => (format!("{}: `repetitions`", file_name(&args.sweep)), r.to_string()),
+        (None, Some(r)) => (
+            format!("{}: `repetitions`", file_name(&args.sweep)),
+            r.to_string(),
+        ),
         (None, None) => (key.to_string(), ratios.clone()),
     };
     pbi_param::limits::JOBS.check(
@@ -165,15 +168,21 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(cv) = args.kick_cv {
         variability.heel_strike_velocity_cv = cv;
     }
-    variability.validate().map_err(|e| match (&e, args.step_time_cv, args.kick_cv) {
-        (pbi_core::ModelError::Parameter(p), Some(_), _) if p.key.to_string().ends_with("step_time_cv") => {
-            anyhow!("`--step-time-cv` = {}: {}", p.value, p.allowed)
-        }
-        (pbi_core::ModelError::Parameter(p), _, Some(_)) if p.key.to_string().ends_with("heel_strike_velocity_cv") => {
-            anyhow!("`--kick-cv` = {}: {}", p.value, p.allowed)
-        }
-        _ => anyhow!("{}: {e}", file_name(&args.sweep)),
-    })?;
+    variability
+        .validate()
+        .map_err(|e| match (&e, args.step_time_cv, args.kick_cv) {
+            (pbi_core::ModelError::Parameter(p), Some(_), _)
+                if p.key.to_string().ends_with("step_time_cv") =>
+            {
+                anyhow!("`--step-time-cv` = {}: {}", p.value, p.allowed)
+            }
+            (pbi_core::ModelError::Parameter(p), _, Some(_))
+                if p.key.to_string().ends_with("heel_strike_velocity_cv") =>
+            {
+                anyhow!("`--kick-cv` = {}: {}", p.value, p.allowed)
+            }
+            _ => anyhow!("{}: {e}", file_name(&args.sweep)),
+        })?;
     if args.threads == Some(0) {
         bail!("`--threads` = 0: give at least one thread");
     }
@@ -184,6 +193,12 @@ pub fn run(args: Args) -> Result<()> {
         .transpose()?;
     if shard.is_some() && args.out.is_none() {
         bail!("`--shard` needs `--out DIR`: a shard's rows are for `pbi merge`");
+    }
+    if let Some(dir) = &args.out {
+        super::folder_flag(dir, "--out")?;
+    }
+    if let Some(dir) = &args.plot {
+        super::folder_flag(dir, "--plot")?;
     }
     let step = scenario.gait.step_length_m;
     let plan = SweepPlan {
@@ -214,6 +229,7 @@ pub fn run(args: Args) -> Result<()> {
                 shard,
                 plan: plan.fingerprint(),
                 jobs: all.len(),
+                rows: rows.len(),
             },
         )?,
         (Some(dir), None) => write_sweep(dir, &rows)?,

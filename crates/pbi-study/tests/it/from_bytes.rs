@@ -32,6 +32,9 @@ fn every_fuzz_target_has_a_binary_and_a_seed() {
         assert!(manifest.contains(&format!("name = \"{name}\"")), "{name}");
         let source = std::fs::read_to_string(root.join(format!("fuzz_targets/{name}.rs"))).unwrap();
         assert!(source.contains(&format!("from_bytes::{name}(")), "{name}");
-        assert!(!inputs(&root.join("seeds").join(name)).is_empty(), "{name} has no seed");
+        assert!(
+            !inputs(&root.join("seeds").join(name)).is_empty(),
+            "{name} has no seed"
+        );
     }
 }

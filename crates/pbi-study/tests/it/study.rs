@@ -272,6 +272,7 @@ fn monte_carlo_shards_merge_into_one_run() {
             shard,
             plan: fingerprint(&scenario, &models, mc),
             jobs: mc.realisations,
+            rows: part.models.iter().map(|m| m.realisations.len()).sum(),
         };
         let out = dir.path().join(format!("{k}-{}", mc.seed));
         write_shard(&out, &part, &info).unwrap();
