@@ -872,6 +872,35 @@ fn outputs_never_go_through_a_link_or_onto_an_input() {
     assert!(!d.join("modal.toml").exists(), "nothing written");
 }
 
+/// A record too long to fit a walker to is refused before the fit (which simulates the whole
+/// record at every evaluation), with the file, the size and what to do.
+#[test]
+fn identify_refuses_a_record_beyond_its_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let samples = pbi_param::limits::FIT_SAMPLES.limit + 20;
+    let text: String = std::iter::once("time_s,accel_m_s2\n".to_string())
+        .chain((0..samples).map(|i| {
+            let t = i as f64 / 100.0;
+            format!(
+                "{t:.2},{:.3}\n",
+                1.5 * (2.0 * std::f64::consts::PI * 1.9 * t).sin()
+            )
+        }))
+        .collect();
+    let path = dir.path().join("long.csv");
+    std::fs::write(&path, text).unwrap();
+    fails_with(
+        &[
+            "identify",
+            path.to_str().unwrap(),
+            "--mass",
+            "70",
+            "--detect",
+        ],
+        &["long.csv", "samples to fit", "steady walking"],
+    );
+}
+
 /// A sweep file sets the campaign; flags override it; unknown keys are named.
 #[test]
 fn sweep_file_and_its_errors() {

@@ -81,6 +81,16 @@ pub const JOBS: Budget = Budget {
     why: "about a day on two cores",
 };
 
+/// Samples of a record a walker is identified from: every evaluation of the fit simulates the
+/// whole record, and `pbi identify` (both rules) took 1.8 s on 845 samples and 132 s on 60 000
+/// on this project's 2-core machine, so 100 000 samples take about four minutes (a trial of
+/// steady walking is a minute or two: 6000 samples at 100 Hz).
+pub const FIT_SAMPLES: Budget = Budget {
+    unit: "samples to fit",
+    limit: 100_000,
+    why: "a fit of a few minutes",
+};
+
 /// Points of one FFT (window × zero padding): 2²⁶, 1 GiB of complex numbers.
 pub const FFT_POINTS: Budget = Budget {
     unit: "FFT points",

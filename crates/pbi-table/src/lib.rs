@@ -115,7 +115,10 @@ fn read(text: &str, names: Option<&[&str]>) -> Result<Table, TableError> {
     // The csv crate's own line count leaves comment lines out, and a record's position is
     // where the reader started looking for it (before the blank and comment lines it skipped):
     // the line is counted here, from the record's first byte.
+    // Records come in file order: the newlines are counted from the previous record on, not
+    // from the start of the file (which made reading quadratic in the rows).
     let bytes = text.as_bytes();
+    let counted = std::cell::Cell::new((0usize, 1usize));
     let line_of = |byte: u64| {
         let mut at = (byte as usize).min(bytes.len());
         loop {
@@ -130,7 +133,14 @@ fn read(text: &str, names: Option<&[&str]>) -> Result<Table, TableError> {
                 _ => break,
             }
         }
-        bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1
+        let (from, mut line) = counted.get();
+        if at < from {
+            line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        } else {
+            line += bytes[from..at].iter().filter(|&&b| b == b'\n').count();
+        }
+        counted.set((at, line));
+        line
     };
     let mut reader = csv::ReaderBuilder::new()
         .delimiter(delimiter)

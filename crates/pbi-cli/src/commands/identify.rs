@@ -143,6 +143,13 @@ pub fn run(args: Args) -> Result<()> {
             record.display().to_string(),
         )
     };
+    let samples: usize = segments.iter().map(|s| s.accel_m_s2.len()).sum();
+    pbi_param::limits::FIT_SAMPLES.check(
+        record.display().to_string(),
+        format!("a record of {samples} samples"),
+        samples as f64,
+        "cut the record to a stretch of steady walking (a minute or two) and identify from that",
+    )?;
     let mut fits = Vec::new();
     for r in &rules {
         let f = fit(
