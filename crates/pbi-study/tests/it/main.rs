@@ -3,5 +3,6 @@
 //! monomorphisation of the dependencies' generics instead of one per file).
 
 mod from_bytes;
+mod limits;
 mod reference;
 mod study;
