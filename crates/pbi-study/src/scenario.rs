@@ -549,6 +549,17 @@ pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
 pub fn load_bridge(path: &Path) -> Result<Bridge, FileError> {
     let text = FileError::read(path)?;
     let table: toml::Table = parse_toml(path, &text)?;
+    if !["beam", "modal", "matrices"]
+        .iter()
+        .any(|k| table.contains_key(*k))
+    {
+        return Err(FileError::at(
+            path,
+            None,
+            "not a bridge file: it has no `[beam]`, `[modal]` or `[matrices]` table \
+             (docs/reference.md)",
+        ));
+    }
     let dir = path.parent().unwrap_or(Path::new("."));
     let built = if table.contains_key("modal") {
         let spec = parse_toml::<ModalBridgeSpec>(path, &text)?;
