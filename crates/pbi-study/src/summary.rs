@@ -240,6 +240,41 @@ pub fn warnings<'a>(
             w.name()
         ));
     }
+    // Walkers no person is: faster than a sprinter, or pacing outside walking and running
+    // (Bachmann & Ammann 1987: walking 1.6–2.4 Hz, running 2.0–3.5 Hz).
+    if let Some((i, w)) = scenario
+        .walkers
+        .iter()
+        .enumerate()
+        .find(|(_, w)| w.walking_speed_m_per_s > 10.0)
+    {
+        out.push(format!(
+            "`{}` walks at {:.1} m/s, faster than a sprinter (about 10 m/s): check the step \
+             length or the walking speed",
+            scenario
+                .walker_keys
+                .get(i)
+                .map_or("walk".into(), ToString::to_string),
+            w.walking_speed_m_per_s
+        ));
+    }
+    if let Some((i, w)) = scenario
+        .walkers
+        .iter()
+        .enumerate()
+        .find(|(_, w)| !(1.0..=3.5).contains(&w.pace_frequency_hz))
+    {
+        out.push(format!(
+            "`{}` paces at {} Hz, outside what people walk or run at (walking 1.6–2.4 Hz, \
+             running 2.0–3.5 Hz; Bachmann & Ammann 1987): the results are of the model, not of \
+             a person",
+            scenario
+                .walker_keys
+                .get(i)
+                .map_or("walk".into(), ToString::to_string),
+            w.pace_frequency_hz
+        ));
+    }
     let g = scenario.options.output.gravity_m_s2;
     for (model, what, peak) in peaks.into_iter().filter(|p| p.2 > g) {
         out.push(format!(
