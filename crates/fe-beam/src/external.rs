@@ -142,7 +142,9 @@ fn read_numbers(path: &Path) -> Result<Table, BeamError> {
         };
         file_error(path, e.line, message)
     })?;
-    let rows = table.rows.into_iter().map(|r| (r.line, r.values)).collect();
+    let rows = (0..table.len())
+        .map(|i| (table.lines[i], table.row(i)))
+        .collect();
     Ok((table.header, rows))
 }
 

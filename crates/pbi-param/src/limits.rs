@@ -98,6 +98,14 @@ pub const FFT_POINTS: Budget = Budget {
     why: "1 GiB of complex numbers",
 };
 
+/// Cells of a spectrogram (windows × frequency bins), held as `f64`: 2²⁸, 2 GiB (a 1-hour
+/// record at 1024 Hz with the default 4 s windows overlapping by 90 % has 7.4 × 10⁷).
+pub const SPECTROGRAM_CELLS: Budget = Budget {
+    unit: "spectrogram cells (windows × bins)",
+    limit: 1 << 28,
+    why: "2 GiB of power values",
+};
+
 /// Response points of one run (each a further three channels).
 pub const RESPONSE_POINTS: Budget = Budget {
     unit: "response points",

@@ -44,12 +44,14 @@ pub fn read_record_at(
     let at = |line: usize, message: String| FileError::at(path, Some(line), message);
     let table =
         pbi_table::parse_columns(&text, &["time_s", column]).map_err(|e| table_error(path, e))?;
-    let (it, iv) = (0, 1);
-    let t: Vec<f64> = table.rows.iter().map(|r| r.values[it]).collect();
-    let v: Vec<f64> = table.rows.iter().map(|r| r.values[iv]).collect();
-    let rows: Vec<usize> = table.rows.iter().map(|r| r.line).collect();
     // Decimals of the stamp written with the most.
-    let decimals = table.decimals[it];
+    let decimals = table.decimals[0];
+    let rows = table.lines;
+    let mut columns = table.columns.into_iter();
+    let (t, v) = (
+        columns.next().expect("time_s"),
+        columns.next().expect("the value"),
+    );
     if let Some(k) = (1..t.len()).find(|&k| !(t[k] > t[k - 1])) {
         return Err(at(
             rows[k],
@@ -151,14 +153,12 @@ pub fn read_record_at(
 pub fn read_heel_strikes(path: &Path) -> Result<Vec<f64>, FileError> {
     let text = FileError::read(path)?;
     let table = pbi_table::parse_columns(&text, &["time_s"]).map_err(|e| table_error(path, e))?;
-    let it = 0;
-    let mut out: Vec<f64> = Vec::with_capacity(table.rows.len());
-    for row in &table.rows {
-        let t = row.values[it];
+    let mut out: Vec<f64> = Vec::with_capacity(table.len());
+    for (&t, &line) in table.columns[0].iter().zip(&table.lines) {
         if out.last().is_some_and(|&p| t <= p) {
             return Err(FileError::at(
                 path,
-                Some(row.line),
+                Some(line),
                 format!(
                     "heel strikes must increase: {t} s after {} s",
                     out[out.len() - 1]

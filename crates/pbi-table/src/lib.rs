@@ -11,39 +11,47 @@
 //! ```
 //! let t = pbi_table::parse("\u{feff}\"time_s\";\"accel_m_s2\"\r\n0;0.5\r\n0.01;-1e-3\r\n").unwrap();
 //! assert_eq!(t.header, ["time_s", "accel_m_s2"]);
-//! assert_eq!(t.rows[1].line, 3);
-//! assert_eq!(t.rows[1].values, [0.01, -1e-3]);
+//! assert_eq!(t.lines[1], 3);
+//! assert_eq!(t.row(1), [0.01, -1e-3]);
 //! let e = pbi_table::parse("time_s,accel_m_s2\n0,1\n0.01,abc\n").unwrap_err();
 //! assert_eq!(e.to_string(), "line 3, column 2 (`accel_m_s2`): `abc` is not a finite number");
 //! ```
 
 use std::fmt;
 
-/// A table: the header's column names and the rows, each with its line.
+/// A table: the header's column names, then the values column by column, and each row's line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     /// The column names, trimmed, without quotes.
     pub header: Vec<String>,
-    /// The rows, in file order.
-    pub rows: Vec<Row>,
+    /// Each row's line in the file (1-based), in file order.
+    pub lines: Vec<usize>,
+    /// One vector of finite values per column, a value per row.
+    pub columns: Vec<Vec<f64>>,
     /// Per column, the most decimals a value was written with (17 for exponent form): the
     /// resolution of rounded time stamps.
     pub decimals: Vec<usize>,
-}
-
-/// One row of numbers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// Its line in the file (1-based).
-    pub line: usize,
-    /// One finite value per column.
-    pub values: Vec<f64>,
 }
 
 impl Table {
     /// The index of the column named `name`.
     pub fn column(&self, name: &str) -> Option<usize> {
         self.header.iter().position(|h| h == name)
+    }
+
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// Whether there is no row.
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// Row `i`'s values, one per column.
+    pub fn row(&self, i: usize) -> Vec<f64> {
+        self.columns.iter().map(|c| c[i]).collect()
     }
 }
 
@@ -97,21 +105,28 @@ pub fn parse_columns(text: &str, names: &[&str]) -> Result<Table, TableError> {
 }
 
 fn read(text: &str, names: Option<&[&str]>) -> Result<Table, TableError> {
+    read_with(text, names, false)
+}
+
+/// [`read`], by the csv crate even for a text without quotes when `always_csv` (the tests hold
+/// the two paths to the same result).
+fn read_with(text: &str, names: Option<&[&str]>, always_csv: bool) -> Result<Table, TableError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let header_line = text
         .lines()
         .map(str::trim)
         .find(|l| !l.is_empty() && !l.starts_with('#'))
-        .ok_or_else(|| TableError {
-            line: None,
-            column: None,
-            message: "the file is empty: expected a header row naming the columns".into(),
-        })?;
+        .ok_or_else(empty)?;
     let delimiter = [b',', b';', b'\t']
         .into_iter()
         .max_by_key(|d| (header_line.bytes().filter(|b| b == d).count(), *d == b','))
         .expect("three candidates");
-    // The csv crate's own line count leaves comment lines out; an editor's does not.
+    // Without a quote no field can be quoted, and a line is a record split at the delimiter:
+    // read so, three times faster than through the csv crate (a 1-hour record at 1024 Hz,
+    // 3.7 million rows: 0.33 s against 1.0 s).
+    if !always_csv && !text.contains('"') {
+        return read_plain(text, delimiter, names);
+    }
     // The csv crate's own line count leaves comment lines out, and a record's position is
     // where the reader started looking for it (before the blank and comment lines it skipped):
     // the line is counted here, from the record's first byte.
@@ -147,54 +162,40 @@ fn read(text: &str, names: Option<&[&str]>) -> Result<Table, TableError> {
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .flexible(true)
+        .has_headers(false)
         .from_reader(text.as_bytes());
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| TableError {
-            line: e.position().map(|p| line_of(p.byte())),
-            column: None,
-            message: format!("the header cannot be read: {e}"),
-        })?
-        .iter()
-        .map(|h| quoted(h.trim()))
-        .collect();
-    // The columns read, by index into the file's header.
-    let picked: Vec<usize> = match names {
-        None => (0..header.len()).collect(),
-        Some(names) => names
-            .iter()
-            .map(|n| {
-                header
-                    .iter()
-                    .position(|h| h == n)
-                    .ok_or_else(|| TableError {
-                        line: Some(line_of(0)),
-                        column: None,
-                        message: format!(
-                            "the header `{}` lacks `{n}` (expected the columns {})",
-                            quoted(&header.join(",")),
-                            names
-                                .iter()
-                                .map(|n| format!("`{n}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    })
-            })
-            .collect::<Result<_, _>>()?,
-    };
-    let mut rows = Vec::new();
-    let mut decimals = vec![0; picked.len()];
-    for record in reader.records() {
-        let record = record.map_err(|e| TableError {
-            line: e.position().map(|p| line_of(p.byte())),
-            column: None,
-            message: e.to_string(),
-        })?;
-        let line = record.position().map_or(0, |p| line_of(p.byte()));
-        if record.iter().all(str::is_empty) {
-            continue;
+    // One record reused for every row, its fields parsed in place; the header is the first
+    // record that is not blank (as on the plain path).
+    let mut record = csv::ByteRecord::new();
+    let mut next = |record: &mut csv::ByteRecord| -> Result<bool, TableError> {
+        loop {
+            let more = reader.read_byte_record(record).map_err(|e| TableError {
+                line: e.position().map(|p| line_of(p.byte())),
+                column: None,
+                message: e.to_string(),
+            })?;
+            if !more || !record.iter().all(<[u8]>::is_empty) {
+                return Ok(more);
+            }
         }
+    };
+    if !next(&mut record)? {
+        return Err(empty());
+    }
+    let header_line = record.position().map_or(1, |p| line_of(p.byte()));
+    let header: Vec<String> = record
+        .iter()
+        .map(|h| quoted(String::from_utf8_lossy(h).trim()))
+        .collect();
+    let picked = pick(&header, names).map_err(|e| TableError {
+        line: Some(header_line),
+        ..e
+    })?;
+    let mut lines = Vec::new();
+    let mut columns = vec![Vec::new(); picked.len()];
+    let mut decimals = vec![0; picked.len()];
+    while next(&mut record)? {
+        let line = record.position().map_or(0, |p| line_of(p.byte()));
         if record.len() != header.len() {
             return Err(TableError {
                 line: Some(line),
@@ -206,30 +207,122 @@ fn read(text: &str, names: Option<&[&str]>) -> Result<Table, TableError> {
                 ),
             });
         }
-        let values = picked
-            .iter()
-            .map(|&c| {
-                let v = &record[c];
-                v.parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| TableError {
-                        line: Some(line),
-                        column: Some((c + 1, header[c].clone())),
-                        message: format!("`{}` is not a finite number", quoted(v)),
-                    })
-            })
-            .collect::<Result<Vec<f64>, _>>()?;
-        for (d, &c) in decimals.iter_mut().zip(&picked) {
-            *d = (*d).max(written_decimals(&record[c]));
+        for (k, &c) in picked.iter().enumerate() {
+            let v = std::str::from_utf8(&record[c]).unwrap_or("\u{fffd}");
+            let x = v
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| TableError {
+                    line: Some(line),
+                    column: Some((c + 1, header[c].clone())),
+                    message: format!("`{}` is not a finite number", quoted(v)),
+                })?;
+            columns[k].push(x);
+            decimals[k] = decimals[k].max(written_decimals(v));
         }
-        rows.push(Row { line, values });
+        lines.push(line);
     }
     Ok(Table {
         header: picked.iter().map(|&c| header[c].clone()).collect(),
-        rows,
+        lines,
+        columns,
         decimals,
     })
+}
+
+/// The columns `names` (all when `None`) of the index `header`, or the error that names the
+/// missing one.
+fn pick(header: &[String], names: Option<&[&str]>) -> Result<Vec<usize>, TableError> {
+    let Some(names) = names else {
+        return Ok((0..header.len()).collect());
+    };
+    names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .ok_or_else(|| TableError {
+                    line: Some(1),
+                    column: None,
+                    message: format!(
+                        "the header `{}` lacks `{n}` (expected the columns {})",
+                        quoted(&header.join(",")),
+                        names
+                            .iter()
+                            .map(|n| format!("`{n}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })
+        })
+        .collect()
+}
+
+/// A text without quotes, line by line: the same table as the csv crate reads.
+fn read_plain(text: &str, delimiter: u8, names: Option<&[&str]>) -> Result<Table, TableError> {
+    let delimiter = char::from(delimiter);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.starts_with('#') && !l.split(delimiter).all(|f| f.trim().is_empty()));
+    let (header_line, header) = lines.next().ok_or_else(empty)?;
+    let header: Vec<String> = header.split(delimiter).map(|h| quoted(h.trim())).collect();
+    let picked = pick(&header, names).map_err(|e| TableError {
+        line: Some(header_line),
+        ..e
+    })?;
+    let mut out_lines = Vec::new();
+    let mut columns = vec![Vec::new(); picked.len()];
+    let mut decimals = vec![0; picked.len()];
+    let mut fields: Vec<&str> = Vec::with_capacity(header.len());
+    for (line, text) in lines {
+        fields.clear();
+        fields.extend(text.split(delimiter).map(str::trim));
+        if fields.len() != header.len() {
+            return Err(TableError {
+                line: Some(line),
+                column: None,
+                message: format!(
+                    "{} values, but the header names {} columns",
+                    fields.len(),
+                    header.len()
+                ),
+            });
+        }
+        for (k, &c) in picked.iter().enumerate() {
+            let v = fields[c];
+            let x = v
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| TableError {
+                    line: Some(line),
+                    column: Some((c + 1, header[c].clone())),
+                    message: format!("`{}` is not a finite number", quoted(v)),
+                })?;
+            columns[k].push(x);
+            decimals[k] = decimals[k].max(written_decimals(v));
+        }
+        out_lines.push(line);
+    }
+    Ok(Table {
+        header: picked.iter().map(|&c| header[c].clone()).collect(),
+        lines: out_lines,
+        columns,
+        decimals,
+    })
+}
+
+/// The error of a file with no header row.
+fn empty() -> TableError {
+    TableError {
+        line: None,
+        column: None,
+        message: "the file is empty: expected a header row naming the columns".into(),
+    }
 }
 
 /// The decimals a number is written with (17, full precision, for exponent form).
@@ -256,11 +349,11 @@ mod tests {
         ] {
             let t = parse(text).unwrap();
             assert_eq!(t.header, plain.header, "{text:?}");
-            let values: Vec<_> = t.rows.iter().map(|r| r.values.clone()).collect();
+            let values: Vec<_> = (0..t.len()).map(|i| t.row(i)).collect();
             assert_eq!(values, [vec![0.0, 1.5], vec![0.5, -2.0]], "{text:?}");
         }
         let t = parse("# c\ntime_s,a\n\n0,1\n").unwrap();
-        assert_eq!(t.rows[0].line, 4);
+        assert_eq!(t.lines[0], 4);
         let t = parse("t,a\n0.25,1\n0.5,1e-3\n1,2.125\n").unwrap();
         assert_eq!(t.decimals, [2, 17]);
     }
@@ -271,7 +364,7 @@ mod tests {
         assert!(parse(text).is_err(), "an empty cell is not a number");
         let t = parse_columns(text, &["time_s", "accel_m_s2"]).unwrap();
         assert_eq!(t.header, ["time_s", "accel_m_s2"]);
-        assert_eq!(t.rows[1].values, [0.5, 2.0]);
+        assert_eq!(t.row(1), [0.5, 2.0]);
         let e = parse_columns(text, &["time_s", "velocity_m_s"]).unwrap_err();
         assert_eq!(e.line, Some(1));
         assert!(e.message.contains("lacks `velocity_m_s`"), "{}", e.message);
@@ -318,9 +411,23 @@ mod tests {
                 text += end;
             }
             let t = parse(&text).unwrap();
-            prop_assert_eq!(t.header, vec!["x", "y", "z"]);
-            let got: Vec<Vec<f64>> = t.rows.into_iter().map(|r| r.values).collect();
+            prop_assert_eq!(&t.header, &vec!["x", "y", "z"]);
+            let got: Vec<Vec<f64>> = (0..t.len()).map(|i| t.row(i)).collect();
             prop_assert_eq!(got, rows);
+        }
+
+        /// A text without quotes reads the same by the fast path as by the csv crate.
+        #[test]
+        fn the_plain_path_reads_as_the_csv_crate(
+            text in "([0-9a-z .e#;,\t-]{0,12}(\r?\n)){1,12}",
+        ) {
+            let plain = read_with(&text, None, false);
+            let csv = read_with(&text, None, true);
+            match (&plain, &csv) {
+                (Ok(a), Ok(b)) => prop_assert_eq!(a, b),
+                (Err(a), Err(b)) => prop_assert_eq!(a.line, b.line, "{:?} {:?}", a, b),
+                _ => prop_assert!(false, "{:?}\nplain {:?}\ncsv {:?}", text, plain, csv),
+            }
         }
 
         /// No text makes the reader panic; an error always names a line when it has one.

@@ -110,7 +110,7 @@ pub fn run(args: Args) -> Result<()> {
     )?;
     let step = (length - ((overlap * length as f64).round() as usize).min(length - 1)) as f64;
     let windows = ((samples - length) as f64 / step).floor() + 1.0;
-    pbi_param::limits::FFT_POINTS.check(
+    pbi_param::limits::SPECTROGRAM_CELLS.check(
         "--overlap",
         overlap,
         windows * (fft_length / 2 + 1) as f64,
