@@ -39,7 +39,7 @@ pub enum ModelError {
          (a stiffness, mass or mode-shape ordinate many orders of magnitude from the usual)"
     )]
     NotFinite {
-        /// The channel, as the CSV names it.
+        /// The channel (`ResponseAccel`, `BodyAccel(0)`, …).
         channel: String,
         /// The first value that is not finite.
         value: f64,
