@@ -50,3 +50,35 @@ impl BeamError {
         }
     }
 }
+
+/// A Cholesky factorisation that failed, in words: faer's message is its debug form
+/// (`Numeric(NonPositivePivot { index: 2 })`); this names the matrix, the degree of freedom
+/// (from 1) at which it stopped being positive definite, and what that means for `what`.
+pub(crate) fn not_positive_definite(
+    matrix: &str,
+    pivot: Option<usize>,
+    meaning: &str,
+) -> BeamError {
+    BeamError::Numerical(format!(
+        "the {matrix} is not positive definite{}: {meaning}",
+        pivot.map_or(String::new(), |i| format!(
+            " (its factorisation fails at degree of freedom {})",
+            i + 1
+        ))
+    ))
+}
+
+/// The pivot at which a dense Cholesky factorisation failed.
+pub(crate) fn dense_pivot(e: &faer::linalg::cholesky::llt::factor::LltError) -> Option<usize> {
+    match e {
+        faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index } => Some(*index),
+    }
+}
+
+/// The pivot at which a sparse Cholesky factorisation failed.
+pub(crate) fn sparse_pivot(e: &faer::sparse::linalg::LltError) -> Option<usize> {
+    match e {
+        faer::sparse::linalg::LltError::Numeric(e) => dense_pivot(e),
+        faer::sparse::linalg::LltError::Generic(_) => None,
+    }
+}

@@ -44,7 +44,11 @@ impl Modes {
     pub fn solve(K: &Mat<f64>, M: &Mat<f64>) -> Result<Modes, BeamError> {
         let n = K.nrows();
         let llt = M.llt(Side::Lower).map_err(|e| {
-            BeamError::Numerical(format!("mass matrix not positive definite: {e:?}"))
+            crate::error::not_positive_definite(
+                "mass matrix",
+                crate::error::dense_pivot(&e),
+                "every degree of freedom needs mass",
+            )
         })?;
         let L = llt.L();
         let mut X = K.clone();
@@ -52,9 +56,12 @@ impl Modes {
         let mut A = X.transpose().to_owned();
         solve_lower_triangular_in_place(L, A.as_mut(), Par::Seq); // A = L⁻¹ K L⁻ᵀ
         let A = Mat::from_fn(n, n, |i, j| 0.5 * (A[(i, j)] + A[(j, i)]));
-        let evd = A
-            .self_adjoint_eigen(Side::Lower)
-            .map_err(|e| BeamError::Numerical(format!("eigen-decomposition failed: {e:?}")))?;
+        let evd = A.self_adjoint_eigen(Side::Lower).map_err(|e| {
+            BeamError::Numerical(format!(
+                "the eigen-decomposition did not converge ({e:?}): look for entries many \
+                     orders of magnitude apart in the matrices"
+            ))
+        })?;
         let mut shapes = evd.U().to_owned();
         solve_upper_triangular_in_place(L.transpose(), shapes.as_mut(), Par::Seq);
         let s = evd.S().column_vector();

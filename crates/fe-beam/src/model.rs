@@ -141,10 +141,14 @@ impl FullModel {
 
     /// Solves K u = f on the full model.
     pub fn solve_static(&self, load: &[f64]) -> Result<Vec<f64>, BeamError> {
-        let llt = self
-            .stiffness
-            .llt(Side::Lower)
-            .map_err(|e| BeamError::Numerical(format!("stiffness not positive definite: {e:?}")))?;
+        let llt = self.stiffness.llt(Side::Lower).map_err(|e| {
+            crate::error::not_positive_definite(
+                "stiffness matrix",
+                crate::error::dense_pivot(&e),
+                "the beam is not supported against rigid-body motion, or a stiffness is not \
+                     positive",
+            )
+        })?;
         let f = Mat::from_fn(load.len(), 1, |i, _| load[i]);
         let u = llt.solve(&f);
         crate::simd::clear_upper_state();
@@ -370,7 +374,12 @@ impl FullModel {
             ));
         }
         let guyan = Guyan::new(&self.stiffness, &v, &t).map_err(|e| {
-            BeamError::Numerical(format!("rotational stiffness not positive definite: {e:?}"))
+            crate::error::not_positive_definite(
+                "stiffness of the rotations",
+                crate::error::sparse_pivot(&e),
+                "a rotation the supports leave free has no stiffness against it (a hinge at a \
+                 free end?); fix the rotation or give the beam its flexural rigidity there",
+            )
         })?;
         let nodes = self.beam.node_positions_m.len();
         let mut vertical_dof = vec![None; nodes];

@@ -130,10 +130,10 @@ fn draw_history<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    area.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let area = area
         .titled(title, ("sans-serif", 22))
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     let width = area.dim_in_pixel().0;
     let (plot, side) = area.split_horizontally(width.saturating_sub(LEGEND_PX));
     let t_end = series
@@ -162,14 +162,14 @@ where
         .x_label_area_size(45)
         .y_label_area_size(70)
         .build_cartesian_2d(t_start..t_end, -y..y)
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     chart
         .configure_mesh()
         .x_desc("time [s]")
         .y_desc(y_label)
         .label_style(("sans-serif", 15))
         .draw()
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     let mut entries: Vec<(String, RGBColor, bool)> = Vec::new();
     for (i, s) in series.iter().enumerate() {
         let colour = colour_of(&s.label, i);
@@ -182,7 +182,7 @@ where
                     .map(|(k, v)| (s.start_s + k as f64 / s.sample_rate_hz, *v)),
                 colour.stroke_width(1),
             ))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
         entries.push((s.label.clone(), colour, false));
     }
     for &m in marks.times_s {
@@ -193,7 +193,7 @@ where
                 5,
                 BLACK.mix(0.5).stroke_width(1),
             ))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
     }
     if !marks.times_s.is_empty() {
         entries.push((marks.times_label.to_string(), RGBColor(90, 90, 90), true));
@@ -212,7 +212,7 @@ where
                     6,
                     colour.stroke_width(width),
                 ))
-                .map_err(|e| anyhow!("{e:?}"))?;
+                .map_err(|e| anyhow!("{e}"))?;
         }
         // Its name just above the line, at the right, where a ringing-down record is small.
         chart
@@ -221,10 +221,10 @@ where
                 (t_start + 0.78 * (t_end - t_start), limit.value + 0.085 * y),
                 ("sans-serif", 13).into_font().color(&colour),
             )))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
         entries.push((format!("{} (±{})", limit.label, limit.value), colour, true));
     }
-    side_legend(&side, &entries).and_then(|()| area.present().map_err(|e| anyhow!("{e:?}")))
+    side_legend(&side, &entries).and_then(|()| area.present().map_err(|e| anyhow!("{e}")))
 }
 
 /// A legend in its own column: per entry a line (dashed for marks and limits) and its label.
@@ -248,10 +248,10 @@ where
                 vec![(a, y), (b, y)],
                 colour.stroke_width(2),
             ))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
         }
         side.draw(&Text::new(label.clone(), (42, y - 8), font.clone()))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
     }
     Ok(())
 }
@@ -273,7 +273,7 @@ where
         .border_style(BLACK)
         .label_font(("sans-serif", 15))
         .draw()
-        .map_err(|e| anyhow!("{e:?}"))
+        .map_err(|e| anyhow!("{e}"))
 }
 
 /// A spectrogram in `[lo, hi]` Hz (log power, viridis, with its colour bar) with the
@@ -313,7 +313,7 @@ fn draw_spectrogram<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    area.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let width = area.dim_in_pixel().0;
     let (area, bar) = area.split_horizontally(width.saturating_sub(110));
     let dt = if s.times_s.len() > 1 {
@@ -336,14 +336,14 @@ where
         .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d(t0..t1, lo..hi)
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     chart
         .configure_mesh()
         .x_desc("time [s]")
         .y_desc("frequency [Hz]")
         .label_style(("sans-serif", 15))
         .draw()
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     let bins: Vec<usize> = (0..s.frequencies_hz.len())
         .filter(|&k| s.frequencies_hz[k] >= lo && s.frequencies_hz[k] <= hi)
         .collect();
@@ -367,7 +367,7 @@ where
             )
         })
     });
-    chart.draw_series(cells).map_err(|e| anyhow!("{e:?}"))?;
+    chart.draw_series(cells).map_err(|e| anyhow!("{e}"))?;
     chart
         .draw_series(LineSeries::new(
             s.times_s
@@ -377,7 +377,7 @@ where
                 .map(|(t, f)| (*t, *f)),
             WHITE.stroke_width(2),
         ))
-        .map_err(|e| anyhow!("{e:?}"))?
+        .map_err(|e| anyhow!("{e}"))?
         .label("dominant frequency")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], WHITE.stroke_width(2)));
     for (k, (f, label)) in marked_hz.iter().enumerate() {
@@ -389,7 +389,7 @@ where
                 8,
                 colour.stroke_width(2),
             ))
-            .map_err(|e| anyhow!("{e:?}"))?
+            .map_err(|e| anyhow!("{e}"))?
             .label(label.clone())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
@@ -400,9 +400,9 @@ where
         .background_style(BLACK.mix(0.4))
         .label_font(("sans-serif", 15).into_font().color(&WHITE))
         .draw()
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     colour_bar(&bar, 10.0 * (pmax - pmin))?;
-    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    area.present().map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }
 
@@ -421,7 +421,7 @@ where
         .margin_right(10)
         .y_label_area_size(55)
         .build_cartesian_2d(0.0..1.0, -range_db..0.0)
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     chart
         .configure_mesh()
         .disable_x_mesh()
@@ -429,7 +429,7 @@ where
         .y_desc("power [dB re max]")
         .label_style(("sans-serif", 13))
         .draw()
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     let steps = 100;
     chart
         .draw_series((0..steps).map(|k| {
@@ -439,7 +439,7 @@ where
                 ViridisRGB::get_color(a).filled(),
             )
         }))
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }
 
@@ -480,10 +480,10 @@ fn draw_sweep<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    area.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let area = area
         .titled(title, ("sans-serif", 24))
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     let points = || bands.iter().flat_map(|b| b.points.iter());
     let x0 = points().map(|p| p.0).fold(f64::INFINITY, f64::min);
     let x1 = points().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
@@ -511,14 +511,14 @@ where
             .x_label_area_size(45)
             .y_label_area_size(65)
             .build_cartesian_2d(x0 - pad..x1 + pad, 0.0..(1.1 * top).max(1e-12))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
         chart
             .configure_mesh()
             .x_desc("F_p / F_1 [-]")
             .y_desc(y_label)
             .label_style(("sans-serif", 15))
             .draw()
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
         for b in bands.iter().filter(|b| b.panel == *panel) {
             let i = labels.iter().position(|l| *l == b.label).unwrap_or(0);
             let colour = colour_of(&b.label, i);
@@ -527,7 +527,7 @@ where
                     b.points.iter().map(|p| (p.0, p.1)),
                     colour.stroke_width(2),
                 ))
-                .map_err(|e| anyhow!("{e:?}"))?
+                .map_err(|e| anyhow!("{e}"))?
                 .label(b.label.clone())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
@@ -536,11 +536,11 @@ where
                 .draw_series(b.points.iter().filter(|p| p.2 > 0.0).map(|p| {
                     ErrorBar::new_vertical(p.0, p.1 - p.2, p.1, p.1 + p.2, colour.filled(), 6)
                 }))
-                .map_err(|e| anyhow!("{e:?}"))?;
+                .map_err(|e| anyhow!("{e}"))?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     }
-    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    area.present().map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }
 
@@ -569,7 +569,7 @@ fn draw_distribution<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    area.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let top = lines
         .iter()
         .flat_map(|l| l.values.iter().copied())
@@ -581,14 +581,14 @@ where
         .x_label_area_size(45)
         .y_label_area_size(65)
         .build_cartesian_2d(0.0..x1, 0.0..1.02)
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc("share of realisations at or below [-]")
         .label_style(("sans-serif", 15))
         .draw()
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     let grey = RGBColor(170, 170, 170);
     for bound in [0.5, 1.0, 2.5].into_iter().filter(|b| *b < x1) {
         chart
@@ -598,7 +598,7 @@ where
                 4,
                 RGBColor(110, 110, 110).stroke_width(1),
             ))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
     }
     // The Sétra comfort classes between the boundaries, labelled where there is room for the
     // name (the first one drawn says whose classes they are).
@@ -624,7 +624,7 @@ where
                     (from + 0.01 * x1, 1.0),
                     ("sans-serif", 14).into_font().color(&dark),
                 )))
-                .map_err(|e| anyhow!("{e:?}"))?;
+                .map_err(|e| anyhow!("{e}"))?;
         }
     }
     chart
@@ -634,7 +634,7 @@ where
             4,
             grey.stroke_width(1),
         ))
-        .map_err(|e| anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow!("{e}"))?;
     for (i, line) in lines.iter().enumerate() {
         let colour = colour_of(&line.label, i);
         let mut sorted = line.values.clone();
@@ -647,7 +647,7 @@ where
             .flat_map(|(k, &v)| [(v, k as f64 / n), (v, (k + 1) as f64 / n)]);
         chart
             .draw_series(LineSeries::new(steps, colour.stroke_width(2)))
-            .map_err(|e| anyhow!("{e:?}"))?
+            .map_err(|e| anyhow!("{e}"))?
             .label(format!("{} (95th percentile {:.3})", line.label, line.p95))
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
@@ -658,9 +658,9 @@ where
                 5,
                 colour.filled(),
             )))
-            .map_err(|e| anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow!("{e}"))?;
     }
     legend(&mut chart, SeriesLabelPosition::LowerRight)?;
-    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    area.present().map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }
