@@ -283,8 +283,8 @@ fn monte_carlo(
     quiet: bool,
 ) -> Result<()> {
     let bar = crate::progress::bar(mc.realisations * models.len(), quiet);
-    let results = realise(scenario, models, mc, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let results = realise(scenario, models, mc, &|| bar.inc())?;
+    bar.finish();
     let peaks = results.iter().map(|m| {
         (
             m.model.as_str(),
@@ -460,8 +460,8 @@ fn monte_carlo_shard(
 ) -> Result<()> {
     let indices = shard.range(mc.realisations);
     let bar = crate::progress::bar(indices.len() * models.len(), quiet);
-    let parts = realise_part(scenario, models, mc, indices.clone(), &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let parts = realise_part(scenario, models, mc, indices.clone(), &|| bar.inc())?;
+    bar.finish();
     let part = MonteCarloPart {
         scenario: scenario.name.clone(),
         realisations: mc.realisations,

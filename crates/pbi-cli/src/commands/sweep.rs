@@ -219,8 +219,8 @@ pub fn run(args: Args) -> Result<()> {
         .build()
         .map_err(|e| anyhow!("cannot start the thread pool: {e}"))?;
     let bar = crate::progress::bar(jobs.len(), args.quiet);
-    let rows = pool.install(|| pbi_study::sweep::run(&plan, jobs, &|| bar.inc(1)))?;
-    bar.finish_and_clear();
+    let rows = pool.install(|| pbi_study::sweep::run(&plan, jobs, &|| bar.inc()))?;
+    bar.finish();
     match (&args.out, shard) {
         (Some(dir), Some(shard)) => write_shard(
             dir,
