@@ -491,6 +491,18 @@ pub fn read_toml_with_keys<T: serde::de::DeserializeOwned>(
 ) -> Result<T, FileError> {
     let text = FileError::read(path)?;
     let table: toml::Table = parse_toml(path, &text)?;
+    if what == "scenario"
+        && ["beam", "modal", "matrices"]
+            .iter()
+            .any(|k| table.contains_key(*k))
+    {
+        return Err(FileError::at(
+            path,
+            None,
+            "this is a bridge file, not a scenario: name it in a scenario's `[bridge] file = \
+             \"…\"`, or give it to `pbi modes` or `pbi export`",
+        ));
+    }
     if table.is_empty() {
         return Err(FileError::at(
             path,
