@@ -108,8 +108,8 @@ pub fn run(args: Args) -> Result<()> {
         length as f64 * zero_pad as f64,
         &format!("windows of {length} samples × {zero_pad}; 4 to 8 is plenty"),
     )?;
-    let step = (length - ((overlap * length as f64).round() as usize).min(length - 1)) as f64;
-    let windows = ((samples - length) as f64 / step).floor() + 1.0;
+    let overlap_samples = ((overlap * length as f64).round() as usize).min(length - 1);
+    let windows = ((samples - length) as f64 / (length - overlap_samples) as f64).floor() + 1.0;
     pbi_param::limits::SPECTROGRAM_CELLS.check(
         "--overlap",
         overlap,
@@ -121,7 +121,7 @@ pub fn run(args: Args) -> Result<()> {
     )?;
     let seg = pbi_metrics::spectral::Segments {
         length,
-        overlap: ((overlap * length as f64).round() as usize).min(length - 1),
+        overlap: overlap_samples,
         fft_length,
         window: pbi_metrics::spectral::Window::Hann,
     };
