@@ -25,3 +25,15 @@ pub use harmonics::{Harmonic, HarmonicSet};
 pub use moving_force::{MovingForce, MovingForceOptions};
 pub use moving_oscillator::{ForceApplication, MovingOscillator, MovingOscillatorOptions};
 pub use pbi_types::{Bridge, Channel, ModelError, OutputOptions, Response, Simulate, Walker};
+
+/// The integration steps of a record of `samples` at `substeps` a sample, against the budget
+/// ([`pbi_param::limits::STEPS`]); the error names the models' `substeps`.
+pub(crate) fn check_substeps(samples: usize, substeps: usize) -> Result<(), ModelError> {
+    pbi_param::limits::STEPS.check(
+        "substeps",
+        substeps,
+        samples as f64 * substeps as f64,
+        &format!("{samples} samples × {substeps} substeps each; take fewer"),
+    )?;
+    Ok(())
+}

@@ -244,15 +244,7 @@ impl Simulate for MovingForce {
         let end = loads.iter().map(|l| l.t1).fold(0.0, f64::max) + self.output.free_vibration_s;
         let channels = self.output.channels(walkers.len(), false);
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
-        pbi_param::limits::STEPS.check(
-            "substeps",
-            self.options.substeps,
-            samples as f64 * self.options.substeps as f64,
-            &format!(
-                "{samples} samples × {} substeps each; take fewer",
-                self.options.substeps
-            ),
-        )?;
+        crate::check_substeps(samples, self.options.substeps)?;
         let mut positions = vec![Track::default(); walkers.len()];
         let harmonics = &self.options.harmonics;
         let mut psi = vec![0.0; k];

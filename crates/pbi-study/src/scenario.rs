@@ -491,11 +491,7 @@ pub fn read_toml_with_keys<T: serde::de::DeserializeOwned>(
 ) -> Result<T, FileError> {
     let text = FileError::read(path)?;
     let table: toml::Table = parse_toml(path, &text)?;
-    if what == "scenario"
-        && ["beam", "modal", "matrices"]
-            .iter()
-            .any(|k| table.contains_key(*k))
-    {
+    if what == "scenario" && is_bridge_file(&table) {
         return Err(FileError::at(
             path,
             None,
@@ -555,16 +551,21 @@ pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
     )
 }
 
+/// Whether a file's top table is a bridge file's: it has a `[beam]`, `[modal]` or
+/// `[matrices]` table.
+fn is_bridge_file(table: &toml::Table) -> bool {
+    ["beam", "modal", "matrices"]
+        .iter()
+        .any(|k| table.contains_key(*k))
+}
+
 /// Loads a bridge file: an fe-beam bridge (`[beam]`), a modal bridge (`[modal]`) or a matrix
 /// bridge (`[matrices]`), told apart by their tables; relative paths inside are relative to
 /// the file.
 pub fn load_bridge(path: &Path) -> Result<Bridge, FileError> {
     let text = FileError::read(path)?;
     let table: toml::Table = parse_toml(path, &text)?;
-    if !["beam", "modal", "matrices"]
-        .iter()
-        .any(|k| table.contains_key(*k))
-    {
+    if !is_bridge_file(&table) {
         return Err(FileError::at(
             path,
             None,

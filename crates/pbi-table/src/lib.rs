@@ -187,48 +187,94 @@ fn read_with(text: &str, names: Option<&[&str]>, always_csv: bool) -> Result<Tab
         .iter()
         .map(|h| quoted(String::from_utf8_lossy(h).trim()))
         .collect();
-    let picked = pick(&header, names).map_err(|e| TableError {
-        line: Some(header_line),
-        ..e
-    })?;
-    let mut lines = Vec::new();
-    let mut columns = vec![Vec::new(); picked.len()];
-    let mut decimals = vec![0; picked.len()];
+    let mut table = Collect::new(header, header_line, names)?;
     while next(&mut record)? {
         let line = record.position().map_or(0, |p| line_of(p.byte()));
-        if record.len() != header.len() {
+        table.row(line, record.len(), |c| {
+            std::str::from_utf8(&record[c]).unwrap_or("\u{fffd}")
+        })?;
+    }
+    Ok(table.finish())
+}
+
+/// A table being read: its header, the columns kept (by index into the header), and the
+/// values so far. Both paths (the csv crate's and the plain one) fill it row by row.
+struct Collect {
+    header: Vec<String>,
+    picked: Vec<usize>,
+    lines: Vec<usize>,
+    columns: Vec<Vec<f64>>,
+    decimals: Vec<usize>,
+}
+
+impl Collect {
+    /// The table of `header` (on line `header_line`) keeping the columns `names` (all when
+    /// `None`).
+    fn new(
+        header: Vec<String>,
+        header_line: usize,
+        names: Option<&[&str]>,
+    ) -> Result<Collect, TableError> {
+        let picked = pick(&header, names).map_err(|e| TableError {
+            line: Some(header_line),
+            ..e
+        })?;
+        Ok(Collect {
+            columns: vec![Vec::new(); picked.len()],
+            decimals: vec![0; picked.len()],
+            lines: Vec::new(),
+            header,
+            picked,
+        })
+    }
+
+    /// Row `line` of `count` fields, `field(c)` the text of field `c`.
+    fn row<'a>(
+        &mut self,
+        line: usize,
+        count: usize,
+        field: impl Fn(usize) -> &'a str,
+    ) -> Result<(), TableError> {
+        if count != self.header.len() {
             return Err(TableError {
                 line: Some(line),
                 column: None,
                 message: format!(
-                    "{} values, but the header names {} columns",
-                    record.len(),
-                    header.len()
+                    "{count} values, but the header names {} columns",
+                    self.header.len()
                 ),
             });
         }
-        for (k, &c) in picked.iter().enumerate() {
-            let v = std::str::from_utf8(&record[c]).unwrap_or("\u{fffd}");
+        for (k, &c) in self.picked.iter().enumerate() {
+            let v = field(c);
             let x = v
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| TableError {
                     line: Some(line),
-                    column: Some((c + 1, header[c].clone())),
+                    column: Some((c + 1, self.header[c].clone())),
                     message: format!("`{}` is not a finite number", quoted(v)),
                 })?;
-            columns[k].push(x);
-            decimals[k] = decimals[k].max(written_decimals(v));
+            self.columns[k].push(x);
+            self.decimals[k] = self.decimals[k].max(written_decimals(v));
         }
-        lines.push(line);
+        self.lines.push(line);
+        Ok(())
     }
-    Ok(Table {
-        header: picked.iter().map(|&c| header[c].clone()).collect(),
-        lines,
-        columns,
-        decimals,
-    })
+
+    fn finish(self) -> Table {
+        Table {
+            header: self
+                .picked
+                .iter()
+                .map(|&c| self.header[c].clone())
+                .collect(),
+            lines: self.lines,
+            columns: self.columns,
+            decimals: self.decimals,
+        }
+    }
 }
 
 /// The columns `names` (all when `None`) of the index `header`, or the error that names the
@@ -270,50 +316,14 @@ fn read_plain(text: &str, delimiter: u8, names: Option<&[&str]>) -> Result<Table
         .filter(|(_, l)| !l.starts_with('#') && !l.split(delimiter).all(|f| f.trim().is_empty()));
     let (header_line, header) = lines.next().ok_or_else(empty)?;
     let header: Vec<String> = header.split(delimiter).map(|h| quoted(h.trim())).collect();
-    let picked = pick(&header, names).map_err(|e| TableError {
-        line: Some(header_line),
-        ..e
-    })?;
-    let mut out_lines = Vec::new();
-    let mut columns = vec![Vec::new(); picked.len()];
-    let mut decimals = vec![0; picked.len()];
-    let mut fields: Vec<&str> = Vec::with_capacity(header.len());
+    let mut table = Collect::new(header, header_line, names)?;
+    let mut fields: Vec<&str> = Vec::new();
     for (line, text) in lines {
         fields.clear();
         fields.extend(text.split(delimiter).map(str::trim));
-        if fields.len() != header.len() {
-            return Err(TableError {
-                line: Some(line),
-                column: None,
-                message: format!(
-                    "{} values, but the header names {} columns",
-                    fields.len(),
-                    header.len()
-                ),
-            });
-        }
-        for (k, &c) in picked.iter().enumerate() {
-            let v = fields[c];
-            let x = v
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| TableError {
-                    line: Some(line),
-                    column: Some((c + 1, header[c].clone())),
-                    message: format!("`{}` is not a finite number", quoted(v)),
-                })?;
-            columns[k].push(x);
-            decimals[k] = decimals[k].max(written_decimals(v));
-        }
-        out_lines.push(line);
+        table.row(line, fields.len(), |c| fields[c])?;
     }
-    Ok(Table {
-        header: picked.iter().map(|&c| header[c].clone()).collect(),
-        lines: out_lines,
-        columns,
-        decimals,
-    })
+    Ok(table.finish())
 }
 
 /// The error of a file with no header row.
