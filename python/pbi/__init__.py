@@ -19,8 +19,6 @@ Units are SI and written in every name: ``_m``, ``_s``, ``_hz``, ``_kg``, ``_m_s
 from __future__ import annotations
 
 import functools
-import io
-import json
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Set, Tuple, Union
 
@@ -221,14 +219,12 @@ def simulate(
     return _simulate(scenario, walkers, models, signal, streams)
 
 
-def _frame(csv_text: str) -> "pandas.DataFrame":
-    """A CSV pbi wrote as a DataFrame, every number read back to the same float (pandas 3
-    parses round-trip by default and deprecates asking for it; older pandas must be asked);
-    an empty field is a missing value (NaN), nothing else is."""
+def _frame(columns: Mapping[str, Any]) -> "pandas.DataFrame":
+    """Columns pbi made (numpy arrays of numbers, NaN where a value is missing; lists of
+    text and counts) as a DataFrame, in their order."""
     import pandas
 
-    exact = {} if int(pandas.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
-    return pandas.read_csv(io.StringIO(csv_text), keep_default_na=False, na_values=[""], **exact)
+    return pandas.DataFrame(dict(columns))
 
 
 def sweep(
@@ -254,7 +250,7 @@ def sweep(
     ``ratios`` is ``"FROM:TO:COUNT"`` or a sequence. With ``out``, writes the files of
     ``pbi sweep --out`` there; with ``shard=(k, n)`` only part k of n (for :func:`merge`).
     Returns the rows of ``sweep.csv`` as a DataFrame (pandas needed)."""
-    text = _sweep(
+    columns = _sweep(
         sweep_file,
         scenario=scenario,
         ratios=ratios,
@@ -270,7 +266,7 @@ def sweep(
         shard=shard,
         out=out,
     )
-    return _frame(text)
+    return _frame(columns)
 
 
 def monte_carlo(
@@ -287,8 +283,9 @@ def monte_carlo(
     """A Monte Carlo over the scenario's streams, as ``pbi run --realisations N``: one row per
     (model, realisation) as ``monte-carlo.csv``; the report of ``monte-carlo.json`` (each
     model's statistics: mean, standard deviation, 95th percentile, comfort class) in
-    ``frame.attrs["report"]``. With ``shard=(k, n)`` writes part k of n to ``out`` and returns
-    ``None``."""
+    ``frame.attrs["report"]``, and what is legal but suspect (an undamped first mode, a peak
+    above g) in ``frame.attrs["warnings"]``. With ``shard=(k, n)`` writes part k of n to
+    ``out`` and returns ``None``."""
     result = _monte_carlo(
         scenario,
         realisations=realisations,
@@ -301,9 +298,10 @@ def monte_carlo(
     )
     if result is None:
         return None
-    csv_text, report = result
-    frame = _frame(csv_text)
-    frame.attrs["report"] = json.loads(report)
+    columns, report, warnings = result
+    frame = _frame(columns)
+    frame.attrs["report"] = report
+    frame.attrs["warnings"] = warnings
     return frame
 
 
@@ -356,4 +354,4 @@ def check(
     own; ``models=True`` adds each loaded mode's resonant crossing through PBI, MO and MF. The
     report as a dict: ``modes``, ``report`` (``inputs``, ``checks`` per mode and load case with
     their quantities, peak, limit and verdict, ``notes``), ``interaction`` and ``verdict``."""
-    return json.loads(_check(scenario, models=models, **settings))
+    return _check(scenario, models=models, **settings)

@@ -138,7 +138,8 @@ def sweep(
     threads: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     out: Optional[_Path] = None,
-) -> str: ...
+) -> Dict[str, Any]:
+    """The rows of `sweep.csv` as columns (numpy arrays of numbers, lists otherwise)."""
 def monte_carlo(
     scenario: _ScenarioLike = None,
     *,
@@ -149,7 +150,8 @@ def monte_carlo(
     threads: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     out: Optional[_Path] = None,
-) -> Optional[Tuple[str, str]]: ...
+) -> Optional[Tuple[Dict[str, Any], Dict[str, Any], List[str]]]:
+    """The realisations as columns, the report as a dict, the warnings; `None` for a shard."""
 def merge(shards: Sequence[_Path], out: _Path) -> str:
     """Merges the shard folders of one sweep or Monte Carlo into `out`, as `pbi merge`."""
 def identify(
@@ -167,14 +169,14 @@ def compare(
     signal: Optional[str] = None,
     max_lag_s: float = 5.0,
     ire_threshold: float = 0.1,
-) -> Tuple[str, List[str]]: ...
+) -> Tuple[Dict[str, Any], List[str]]: ...
 def check(
     scenario: _ScenarioLike = None,
     *,
     models: bool = False,
     **settings: Any,
-) -> str:
-    """A scenario's bridge to a guideline; the report as JSON."""
+) -> Dict[str, Any]:
+    """A scenario's bridge to a guideline; the report as a dict."""
 def spectrogram(
     signal: Sequence[float],
     sample_rate_hz: float,

@@ -63,13 +63,23 @@ def _gather(client: Any, kind: str, kwargs: Dict[str, Any], shards: int, out: "o
         return pbi.merge(dirs, out)
 
 
+def _read_csv(path: Path) -> "pandas.DataFrame":
+    """A CSV file pbi wrote (the merged study's, in ``out``) as a DataFrame, every number read
+    back to the same float (pandas 3 parses round-trip by default and deprecates asking for it;
+    older pandas must be asked); an empty field is a missing value (NaN), nothing else is."""
+    import pandas
+
+    exact = {} if int(pandas.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    return pandas.read_csv(path, keep_default_na=False, na_values=[""], **exact)
+
+
 def sweep(client: Any, *, shards: int, out: "os.PathLike[str] | str", **kwargs: Any) -> "pandas.DataFrame":
     """:func:`pbi.sweep` in ``shards`` Dask tasks on ``client``'s cluster, merged into ``out``
     (the files of ``pbi sweep --out``). ``kwargs`` are :func:`pbi.sweep`'s (paths in them must
     be valid on the workers; a scenario as a path or dict travels best). Returns the merged
     rows."""
     _gather(client, "sweep", kwargs, shards, out)
-    return pbi._frame((Path(out) / "sweep.csv").read_text())
+    return _read_csv(Path(out) / "sweep.csv")
 
 
 def monte_carlo(client: Any, *, shards: int, out: "os.PathLike[str] | str", **kwargs: Any) -> "pandas.DataFrame":
@@ -79,6 +89,6 @@ def monte_carlo(client: Any, *, shards: int, out: "os.PathLike[str] | str", **kw
     import json
 
     _gather(client, "monte_carlo", kwargs, shards, out)
-    frame = pbi._frame((Path(out) / "monte-carlo.csv").read_text())
+    frame = _read_csv(Path(out) / "monte-carlo.csv")
     frame.attrs["report"] = json.loads((Path(out) / "monte-carlo.json").read_text())
     return frame

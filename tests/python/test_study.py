@@ -34,6 +34,12 @@ def test_a_sweep_writes_the_clis_files_byte_for_byte(tmp_path):
     assert [float(r["peak_accel_m_s2"]) for r in table] == rows["peak_accel_m_s2"].tolist()
     assert rows["frequency_ratio"].dtype == np.float64
     assert rows["nrmse_vs_pbi_percent"].isna().sum() == 2 * 11 * 2  # PBI's own rows
+    # Built from columns, not text: the frame pandas reads from sweep.csv, dtypes and all.
+    import pandas
+
+    exact = {} if int(pandas.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    read = pandas.read_csv(tmp_path / "cli" / "sweep.csv", keep_default_na=False, na_values=[""], **exact)
+    pandas.testing.assert_frame_equal(rows, read, check_exact=True)
 
 
 def test_a_sweep_is_the_same_on_any_number_of_threads():
@@ -64,11 +70,14 @@ def test_a_sweep_file_and_its_overrides(tmp_path):
 
 def test_a_monte_carlo_is_the_clis(tmp_path):
     frame = pbi.monte_carlo(STREAM, realisations=4, seed=3, models="pbi,mf", out=tmp_path / "py")
-    cli("run", str(STREAM), "--realisations", "4", "--seed", "3", "--models", "pbi,mf", "--quiet", "--out", str(tmp_path / "cli"))
+    done = cli("run", str(STREAM), "--realisations", "4", "--seed", "3", "--models", "pbi,mf", "--quiet", "--out", str(tmp_path / "cli"))
     assert files(tmp_path / "py") == files(tmp_path / "cli")
     assert len(frame) == 8
     report = frame.attrs["report"]
     assert report["realisations"] == 4 and [m["model"] for m in report["models"]] == ["pbi", "mf"]
+    assert report == json.loads((tmp_path / "cli" / "monte-carlo.json").read_text())
+    warned = [line.removeprefix("warning: ") for line in done.stderr.splitlines() if line.startswith("warning: ")]
+    assert frame.attrs["warnings"] == warned and any("exceeds g" in w for w in warned)
     peaks = frame[frame["model"] == "pbi"]["peak_accel_m_s2"]
     assert report["models"][0]["statistics"]["peak_accel_m_s2"]["max"] == peaks.max()
     # Shards merge into the same files.
@@ -190,11 +199,13 @@ def test_check_is_the_clis():
     example = ROOT / "docs/examples/check/two-span.toml"
     want = json.loads(cli("check", str(example), "--models", "--json").stdout)
     got = pbi.check(example, models=True)
-    assert got == want
+    # The same report; Python's pairs are tuples where JSON has lists.
+    assert json.loads(json.dumps(got)) == want
+    assert isinstance(got["interaction"][0]["peaks_m_s2"][0], tuple)
     # Keyword settings win over the scenario's [check] table, as flags do.
     tc5 = pbi.check(example, traffic_class="TC5")
     want = json.loads(cli("check", str(example), "--traffic-class", "TC5", "--json").stdout)
-    assert tc5 == want
+    assert json.loads(json.dumps(tc5)) == want
     assert tc5["report"]["checks"][0]["peak_accel_m_s2"] > got["report"]["checks"][0]["peak_accel_m_s2"]
 
 

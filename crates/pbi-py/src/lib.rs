@@ -5,6 +5,7 @@
 //! wraps these classes and functions with docstrings, type stubs and the pandas and Dask
 //! helpers; the heavy work runs here, with the GIL released.
 
+mod data;
 mod errors;
 mod model;
 mod study;

@@ -6,7 +6,7 @@ use crate::errors::{Failure, OrRaise};
 use crate::model::{models_of, scenario_of};
 use numpy::{PyArray1, PyArray2};
 use pbi::study::StudyError;
-use pbi::study::sweep::{Shard, SweepFile, SweepPlan};
+use pbi::study::sweep::Shard;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::ops::ControlFlow;
@@ -87,26 +87,12 @@ fn detached<T: Send>(
     result.or_raise()
 }
 
-/// `shard = (k, n)` as a [`Shard`], refused without `out` (a shard's `what`, its rows or its
-/// realisations, are for merge).
-fn shard_of(
-    shard: Option<(usize, usize)>,
-    out: Option<&std::path::Path>,
-    what: &str,
-) -> PyResult<Option<Shard>> {
-    let shard = shard
+/// `shard = (k, n)` as a [`Shard`].
+fn shard_of(shard: Option<(usize, usize)>) -> PyResult<Option<Shard>> {
+    shard
         .map(|(k, n)| Shard::parse(&format!("{k}/{n}"), "shard"))
         .transpose()
-        .or_raise()?;
-    if shard.is_some() && out.is_none() {
-        return Err(Failure::input(
-            "shard",
-            "given without `out`",
-            &format!("a shard's {what} are for merge: give `out`"),
-        )
-        .into());
-    }
-    Ok(shard)
+        .or_raise()
 }
 
 /// Grid of F_p/F_1: `"FROM:TO:COUNT"` or a sequence of ratios.
@@ -130,19 +116,20 @@ fn ratios_of(object: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     Ok(ratios)
 }
 
-/// A sweep of pace over F_p/F_1: every (subject, pace, repetition) walk through every model.
-/// Returns the rows as `sweep.csv` writes them (CSV text; the package makes a DataFrame).
+/// A sweep of pace over F_p/F_1 (`pbi_study::sweep`, the study the command line runs): every
+/// (subject, pace, repetition) walk through every model. Returns the rows of `sweep.csv` as
+/// columns (the package makes a DataFrame).
 #[pyfunction]
 #[pyo3(signature = (sweep_file=None, *, scenario=None, ratios=None, metronome=None, subjects=None, models=None, repetitions=None, seed=None, signal=None, step_time_cv=None, kick_cv=None, threads=None, shard=None, out=None))]
 #[allow(clippy::too_many_arguments)]
-fn sweep(
-    py: Python<'_>,
+fn sweep<'py>(
+    py: Python<'py>,
     sweep_file: Option<PathBuf>,
-    scenario: Option<&Bound<'_, PyAny>>,
-    ratios: Option<&Bound<'_, PyAny>>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    ratios: Option<&Bound<'py, PyAny>>,
     metronome: Option<bool>,
     subjects: Option<Vec<String>>,
-    models: Option<&Bound<'_, PyAny>>,
+    models: Option<&Bound<'py, PyAny>>,
     repetitions: Option<usize>,
     seed: Option<u64>,
     signal: Option<&str>,
@@ -151,21 +138,13 @@ fn sweep(
     threads: Option<usize>,
     shard: Option<(usize, usize)>,
     out: Option<PathBuf>,
-) -> PyResult<String> {
-    let file = match &sweep_file {
-        Some(p) => SweepFile::load(p).or_raise()?,
-        None => SweepFile::default(),
+) -> PyResult<Bound<'py, PyDict>> {
+    use pbi::study::sweep::{Request, SweepSettings};
+    let mut request = match &sweep_file {
+        Some(p) => Request::of_file(p).or_raise()?,
+        None => Request::default(),
     };
-    let scenario = match (scenario, file.scenario_path()) {
-        (Some(s), _) => scenario_of(Some(s))?,
-        (None, Some(p)) => crate::model::Scenario::load(Some(p))?,
-        (None, None) => crate::model::Scenario::load(None)?,
-    };
-    let signal = signal
-        .map(str::to_string)
-        .or(file.signal.map(|s| s.to_string()));
-    let scenario = scenario.with_signal(signal.as_deref())?;
-    let given = pbi::study::sweep::SweepSettings {
+    request.given = SweepSettings {
         ratios: ratios.map(ratios_of).transpose()?,
         metronome,
         subjects,
@@ -174,100 +153,80 @@ fn sweep(
         seed,
         step_time_cv,
         kick_cv,
+        signal: signal
+            .map(|s| s.parse::<pbi::metrics::Signal>())
+            .transpose()
+            .map_err(|e| {
+                Failure::input(
+                    "signal",
+                    format!("\"{}\"", signal.unwrap_or("")),
+                    &e.to_string(),
+                )
+            })?,
     };
-    let plan = SweepPlan::resolve(scenario, &file, &given)
-        .map_err(|e| e.error)
+    request.shard = shard_of(shard)?;
+    request.out = out;
+    let setting = |e: pbi::study::sweep::SettingError| e.error;
+    pbi::study::sweep::check(&request)
+        .map_err(setting)
         .or_raise()?;
-    let shard = shard_of(shard, out.as_deref(), "rows")?;
-    if let Some(dir) = &out {
-        pbi::study::output::check_target(dir).or_raise()?;
-    }
-    let rows = detached(py, threads, |progress| {
-        let all = plan.jobs();
-        let range = shard.map_or(0..all.len(), |s| s.range(all.len()));
-        let rows = pbi::study::sweep::run(&plan, &all[range], progress)?;
-        match (&out, shard) {
-            (Some(dir), Some(shard)) => {
-                pbi::study::sweep::write_shard(dir, &rows, &plan.shard_info(shard, rows.len()))?
-            }
-            (Some(dir), None) => pbi::study::sweep::write_sweep(dir, &rows)?,
-            _ => {}
-        }
-        Ok(rows)
+    let scenario = match (scenario, request.scenario_path()) {
+        (Some(s), _) => scenario_of(Some(s))?,
+        (None, path) => crate::model::Scenario::load(path)?,
+    };
+    let plan = pbi::study::sweep::plan(scenario.inner, &request)
+        .map_err(setting)
+        .or_raise()?;
+    let report = detached(py, threads, |progress| {
+        pbi::study::sweep::run(&plan, &request, progress)
     })?;
-    Ok(pbi::study::sweep::to_csv(&rows))
+    crate::data::columns(py, pbi::study::sweep::records(&report.rows))
 }
 
-/// A Monte Carlo over the scenario's streams: the realisations as `monte-carlo.csv` writes
-/// them, and the report (`monte-carlo.json`) as JSON text; a shard writes its part to `out`
-/// and returns `None`.
+/// A whole Monte Carlo for Python: the realisations as columns, the report, the warnings.
+type MonteCarloResult<'py> = (Bound<'py, PyDict>, Bound<'py, PyAny>, Vec<String>);
+
+/// A Monte Carlo over the scenario's streams (`pbi_study::monte_carlo`, the study the command
+/// line runs): the realisations of `monte-carlo.csv` as columns, the report of
+/// `monte-carlo.json` as a dict, and the warnings; a shard writes its part to `out` and
+/// returns `None`.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, *, realisations=None, seed=None, models=None, signal=None, threads=None, shard=None, out=None))]
 #[allow(clippy::too_many_arguments)]
-fn monte_carlo(
-    py: Python<'_>,
-    scenario: Option<&Bound<'_, PyAny>>,
+fn monte_carlo<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
     realisations: Option<usize>,
     seed: Option<u64>,
-    models: Option<&Bound<'_, PyAny>>,
+    models: Option<&Bound<'py, PyAny>>,
     signal: Option<&str>,
     threads: Option<usize>,
     shard: Option<(usize, usize)>,
     out: Option<PathBuf>,
-) -> PyResult<Option<(String, String)>> {
-    use pbi::study::monte_carlo::MonteCarloReport;
+) -> PyResult<Option<MonteCarloResult<'py>>> {
+    use pbi::study::monte_carlo::{Report, Request};
     let scenario = scenario_of(scenario)?.with_signal(signal)?;
-    let models = match models {
-        Some(m) => models_of(m)?,
-        None => pbi::MODELS.to_vec(),
+    let request = Request {
+        realisations,
+        seed,
+        models: match models {
+            Some(m) => models_of(m)?,
+            None => pbi::MODELS.to_vec(),
+        },
+        shard: shard_of(shard)?,
+        out,
     };
-    if scenario.streams.is_empty() {
-        return Err(Failure::at(
-            "streams",
-            "the scenario has no stream to draw: add a `streams` table",
-        )
-        .into());
+    let report = detached(py, threads, |progress| {
+        pbi::study::monte_carlo::run(&scenario, &request, progress)
+    })?;
+    match report {
+        Report::Shard { .. } => Ok(None),
+        Report::Whole { report, warnings } => Ok(Some((
+            crate::data::columns(py, pbi::study::monte_carlo::records(&report))?,
+            crate::data::object(py, &report)?,
+            warnings,
+        ))),
     }
-    if realisations == Some(0) {
-        return Err(Failure::input("realisations", 0, "run at least one realisation").into());
-    }
-    let mut mc = scenario.monte_carlo.unwrap_or_default();
-    if realisations.is_none() && scenario.monte_carlo.is_none() {
-        return Err(Failure::at(
-            "realisations",
-            "give the number of realisations (or a `monte_carlo` table in the scenario)",
-        )
-        .into());
-    }
-    mc.realisations = realisations.unwrap_or(mc.realisations);
-    mc.seed = seed.unwrap_or(mc.seed);
-    pbi::param::limits::JOBS
-        .check(
-            "realisations",
-            mc.realisations,
-            mc.realisations as f64,
-            "a few hundred realisations give the 95th percentile to a few per cent",
-        )
-        .or_raise()?;
-    let shard = shard_of(shard, out.as_deref(), "realisations")?;
-    if let Some(dir) = &out {
-        pbi::study::output::check_target(dir).or_raise()?;
-    }
-    detached(py, threads, |progress| {
-        if let Some(shard) = shard {
-            let (part, info) =
-                pbi::study::monte_carlo::realise_shard(&scenario, &models, mc, shard, progress)?;
-            pbi::study::monte_carlo::write_shard(out.as_deref().expect("checked"), &part, &info)?;
-            return Ok(None);
-        }
-        let results = pbi::study::monte_carlo::realise(&scenario, &models, mc, progress)?;
-        let report = MonteCarloReport::new(&scenario, mc, results);
-        if let Some(dir) = &out {
-            pbi::study::monte_carlo::write_report(dir, &report)?;
-        }
-        let json = serde_json::to_string(&report).expect("a report serialises");
-        Ok(Some((pbi::study::monte_carlo::to_csv(&report), json)))
-    })
 }
 
 /// Merges the shard folders of one sweep or Monte Carlo into `out`, as `pbi merge` does;
@@ -488,30 +447,32 @@ fn pedestrian<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> 
     Ok(out)
 }
 
-/// A scenario's bridge checked to a guideline, as `pbi check`: the settings are the keys of a
-/// scenario's `[check]` table (`guideline`, `width_m`, `traffic_class`, …) over the scenario's
-/// own; with `models`, each loaded mode's resonant crossing through PBI, MO and MF. The report
-/// as JSON.
+/// A scenario's bridge checked to a guideline (`pbi_study::check`, the study the command line
+/// runs): the settings are the keys of a scenario's `[check]` table (`guideline`, `width_m`,
+/// `traffic_class`, …) over the scenario's own; with `models`, each loaded mode's resonant
+/// crossing through PBI, MO and MF. The report as a dict.
 #[pyfunction]
 #[pyo3(signature = (scenario=None, *, models=false, **settings))]
-fn check(
-    py: Python<'_>,
-    scenario: Option<&Bound<'_, PyAny>>,
+fn check<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
     models: bool,
-    settings: Option<&Bound<'_, PyDict>>,
-) -> PyResult<String> {
+    settings: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let scenario = scenario_of(scenario)?;
-    let given: pbi::study::check::CheckSettings = match settings {
-        Some(d) if !d.is_empty() => {
-            crate::value::from_dict(d.as_any(), "settings")
-                .or_raise()?
-                .0
-        }
-        _ => Default::default(),
+    let request = pbi::study::check::Request {
+        settings: match settings {
+            Some(d) if !d.is_empty() => {
+                crate::value::from_dict(d.as_any(), "settings")
+                    .or_raise()?
+                    .0
+            }
+            _ => Default::default(),
+        },
+        models,
     };
-    let settings = given.over(&scenario.inner.check);
     let report = py
-        .detach(|| pbi::study::check::check(&scenario.inner, &settings, models))
+        .detach(|| pbi::study::check::run(&scenario.inner, &request))
         .or_raise()?;
-    Ok(serde_json::to_string(&report).expect("a check report serialises"))
+    crate::data::object(py, &report)
 }

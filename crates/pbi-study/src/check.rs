@@ -15,6 +15,10 @@
 //! ratio PBI/MF of those peaks is what interaction does to a walker at resonance, and the
 //! guideline's peak times that ratio is reported beside the guideline's own, as an estimate
 //! and named so: the guidelines' crowd loads are not walkers.
+//!
+//! As a study: a [`Request`] (settings over the scenario's `[check]`, and whether to run the
+//! models) run on a scenario into a [`CheckReport`] ([`run`]); the command line maps its flags
+//! to the request, Python its keywords.
 
 use crate::{Model, RunSummary, Scenario, StudyError};
 use fe_beam::ModeShapeField;
@@ -282,6 +286,26 @@ pub fn guideline_of(settings: &CheckSettings) -> Result<Guideline, StudyError> {
         let names = Guideline::ALL.map(Guideline::name).join(", ");
         ParameterError::new("guideline", "not given", format!("one of {names}")).into()
     })
+}
+
+/// A check: the settings given over the scenario's `[check]` table, and whether the
+/// guideline's resonant cases are run through the models.
+#[derive(schemars::JsonSchema, Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Request {
+    /// Settings over the scenario's `[check]` (the same keys; each given one wins).
+    #[serde(default)]
+    pub settings: CheckSettings,
+    /// Also run each loaded mode's resonant crossing through PBI, MO and MF.
+    #[serde(default)]
+    pub models: bool,
+}
+
+/// The request's check of `scenario`: its settings over the scenario's `[check]`
+/// ([`CheckSettings::over`]), then [`check`].
+pub fn run(scenario: &Scenario, request: &Request) -> Result<CheckReport, StudyError> {
+    let settings = request.settings.clone().over(&scenario.check);
+    check(scenario, &settings, request.models)
 }
 
 /// Checks a scenario to the guideline of `settings` (merged with the scenario's `[check]`

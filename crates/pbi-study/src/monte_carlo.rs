@@ -1,15 +1,191 @@
 //! `pbi run` on a scenario with `[monte_carlo]`: the realisations of its streams in parallel,
 //! per model, and the distribution of what the guides check; in shards that merge into exactly
 //! the files of one run ([`realise_part`], [`merge`]).
+//!
+//! As a study: a [`Request`] (the realisations and seed over the scenario's `[monte_carlo]`,
+//! the models, a shard and an output folder), resolved on a scenario ([`settings`]) and run
+//! into a [`Report`] ([`run`]). The command line and Python map their flags and keywords to
+//! the same request.
 
 use crate::output::{csv_of, json};
 use crate::shard::{ShardInfo, in_order, read_json};
 use crate::{Model, Scenario, StudyError};
 use crowd::{MonteCarlo, Realisation, Statistics};
 use pbi_core::Channel;
+use pbi_param::ParameterError;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// A Monte Carlo: its draws over the scenario's `[monte_carlo]`, the models, and where its
+/// files go.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Request {
+    /// Realisations to draw (over `[monte_carlo] realisations`).
+    pub realisations: Option<usize>,
+    /// Seed of the draws (over `[monte_carlo] seed`).
+    pub seed: Option<u64>,
+    /// The models, in the order run and reported.
+    #[serde(default = "all_models")]
+    pub models: Vec<Model>,
+    /// Only part K of N of the realisations, written to `out` for a merge.
+    pub shard: Option<crate::shard::Shard>,
+    /// The folder the files are written into (created; its files replaced whole).
+    pub out: Option<PathBuf>,
+}
+
+fn all_models() -> Vec<Model> {
+    crate::MODELS.to_vec()
+}
+
+impl Default for Request {
+    fn default() -> Request {
+        Request {
+            realisations: None,
+            seed: None,
+            models: all_models(),
+            shard: None,
+            out: None,
+        }
+    }
+}
+
+/// What a Monte Carlo found: the whole run's report, or a shard's part.
+#[derive(Debug, Clone)]
+pub enum Report {
+    /// The whole run, with the warnings on its inputs and results.
+    Whole {
+        /// The report (`monte-carlo.json`).
+        report: MonteCarloReport,
+        /// What is legal but suspect ([`warnings`](crate::summary::warnings)).
+        warnings: Vec<String>,
+    },
+    /// One shard's realisations and the description a merge checks them by.
+    Shard {
+        /// The realisations.
+        part: MonteCarloPart,
+        /// `shard.json`.
+        info: ShardInfo,
+    },
+}
+
+/// The draws the request asks of `scenario`: its `[monte_carlo]` with the request's
+/// realisations and seed over it, checked (streams to draw, at least one realisation, the
+/// jobs' budget, a shard with `out`); `None` when neither asks for a Monte Carlo (then a
+/// shard is refused: it splits realisations).
+pub fn settings(scenario: &Scenario, request: &Request) -> Result<Option<MonteCarlo>, StudyError> {
+    let asked = request.realisations.is_some() || request.seed.is_some();
+    if asked && scenario.streams.is_empty() {
+        let key = if request.realisations.is_some() {
+            "realisations"
+        } else {
+            "seed"
+        };
+        return Err(StudyError::scenario(
+            None,
+            crate::ScenarioProblem::conflict(
+                key,
+                "the scenario has no stream to draw (add a `[[streams]]` table)",
+            ),
+        ));
+    }
+    if request.realisations.is_none() && request.seed.is_some() && scenario.monte_carlo.is_none() {
+        return Err(ParameterError::new(
+            "seed",
+            request.seed.unwrap_or_default(),
+            "given alone: give the number of realisations too (or a `[monte_carlo]` table)",
+        )
+        .into());
+    }
+    if request.realisations == Some(0) {
+        return Err(ParameterError::new("realisations", 0, "run at least one realisation").into());
+    }
+    let mc = match (scenario.monte_carlo, asked) {
+        (None, false) => None,
+        (given, _) => {
+            let mut mc = given.unwrap_or_default();
+            mc.realisations = request.realisations.unwrap_or(mc.realisations);
+            mc.seed = request.seed.unwrap_or(mc.seed);
+            Some(mc)
+        }
+    };
+    if let Some(n) = request.realisations {
+        pbi_param::limits::JOBS.check(
+            "realisations",
+            n,
+            n as f64,
+            "a few hundred realisations give the 95th percentile to a few per cent",
+        )?;
+    }
+    if let Some(shard) = request.shard {
+        let value = format!("{}/{}", shard.index, shard.count);
+        if mc.is_none() {
+            return Err(ParameterError::new(
+                "shard",
+                value,
+                "splits a Monte Carlo's realisations; this scenario has none (give the                  realisations, or a `[monte_carlo]` table)",
+            )
+            .into());
+        }
+        if request.out.is_none() {
+            return Err(crate::sweep::shard_without_out("realisations"));
+        }
+    }
+    if request.models.is_empty() {
+        return Err(
+            ParameterError::new("models", "none", "name at least one of pbi, mf, mo").into(),
+        );
+    }
+    if let Some(dir) = &request.out {
+        crate::output::check_folder(dir, "out")?;
+    }
+    Ok(mc)
+}
+
+/// Runs the request's Monte Carlo of `scenario` (the shard of it, if one), calling `progress`
+/// after each realisation of each model, and writes `out`: `monte-carlo.csv` and
+/// `monte-carlo.json`, or a shard's part. A scenario without one is refused (keyed
+/// `realisations`).
+pub fn run(
+    scenario: &Scenario,
+    request: &Request,
+    progress: &(dyn Fn() -> ControlFlow<()> + Sync),
+) -> Result<Report, StudyError> {
+    let Some(mc) = settings(scenario, request)? else {
+        return Err(StudyError::scenario(
+            None,
+            crate::ScenarioProblem::Missing {
+                key: "realisations".into(),
+                hint: "give the number of realisations (or a `[monte_carlo]` table in the \
+                       scenario)"
+                    .into(),
+            },
+        ));
+    };
+    let models = &request.models;
+    if let Some(shard) = request.shard {
+        let (part, info) = realise_shard(scenario, models, mc, shard, progress)?;
+        if let Some(dir) = &request.out {
+            write_shard(dir, &part, &info)?;
+        }
+        return Ok(Report::Shard { part, info });
+    }
+    let results = realise(scenario, models, mc, progress)?;
+    let peaks = results.iter().map(|m| {
+        (
+            m.model.as_str(),
+            "the largest peak",
+            m.statistics.peak_accel_m_s2.max,
+        )
+    });
+    let warnings = crate::summary::warnings(scenario, peaks);
+    let report = MonteCarloReport::new(scenario, mc, results);
+    if let Some(dir) = &request.out {
+        write_report(dir, &report)?;
+    }
+    Ok(Report::Whole { report, warnings })
+}
 
 /// One model's realisations and their statistics.
 #[derive(Debug, Clone, Serialize)]
@@ -269,9 +445,9 @@ pub fn merge(dirs: &[&Path]) -> Result<MonteCarloReport, StudyError> {
     })
 }
 
-/// A realisation as a CSV record: the columns of the Monte Carlo CSV, in order.
+/// A row of `monte-carlo.csv`: its columns, in order, through serde ([`records`] makes them).
 #[derive(Serialize)]
-struct CsvRealisation<'a> {
+pub struct Record<'a> {
     model: &'a str,
     realisation: usize,
     walkers: usize,
@@ -283,8 +459,13 @@ struct CsvRealisation<'a> {
 
 /// The realisations as CSV (no timings: the same seed writes the same bytes).
 pub fn to_csv(report: &MonteCarloReport) -> String {
-    csv_of(report.models.iter().flat_map(|m| {
-        m.realisations.iter().map(|r| CsvRealisation {
+    csv_of(records(report))
+}
+
+/// The realisations as the records of `monte-carlo.csv`: per model, in order.
+pub fn records(report: &MonteCarloReport) -> impl Iterator<Item = Record<'_>> {
+    report.models.iter().flat_map(|m| {
+        m.realisations.iter().map(|r| Record {
             model: &m.model,
             realisation: r.index,
             walkers: r.walkers,
@@ -293,5 +474,5 @@ pub fn to_csv(report: &MonteCarloReport) -> String {
             max_rms_1s_m_s2: r.max_rms_1s_m_s2,
             raw_peak_accel_m_s2: r.raw_peak_accel_m_s2,
         })
-    }))
+    })
 }

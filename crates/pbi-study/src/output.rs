@@ -4,6 +4,7 @@
 use crate::StudyError;
 use pbi_core::{Channel, Response};
 use pbi_metrics::Signal;
+use pbi_param::ParameterError;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -375,6 +376,28 @@ pub fn check_target(path: &Path) -> Result<(), StudyError> {
         ));
     }
     Ok(())
+}
+
+/// `Ok` when `dir`, given as `key`, may be a folder the study writes into: a folder, or a name
+/// to create as one, not a file (nor a name that looks like one, `run.png`), and a target
+/// [`check_target`] lets through. Checked before any work, so that no result is dropped after
+/// the computation.
+pub fn check_folder(dir: &Path, key: &str) -> Result<(), StudyError> {
+    let refuse = |allowed: &str| {
+        ParameterError::new(key, format!("`{}`", dir.display()), allowed.to_string()).into()
+    };
+    if !dir.is_dir() {
+        if dir.exists() {
+            return Err(refuse("a file, not a folder"));
+        }
+        if dir.extension().is_some() {
+            return Err(refuse(
+                "names a folder to write into, and this looks like a file name; give a folder \
+                 (it is created)",
+            ));
+        }
+    }
+    check_target(dir)
 }
 
 /// A name for a temporary file in `path`'s folder, hidden and unique to this process,

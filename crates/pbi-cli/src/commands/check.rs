@@ -6,7 +6,7 @@ use pbi_guidelines::Guideline;
 use pbi_guidelines::dg11::Exposure;
 use pbi_guidelines::hivoss::{ComfortLevel, SetraClass, TrafficClass};
 use pbi_guidelines::uk_na::{BridgeClass, Edition, GammaFigure};
-use pbi_study::check::{CheckReport, CheckSettings, check};
+use pbi_study::check::{CheckReport, CheckSettings};
 use std::path::PathBuf;
 
 /// Check a scenario's bridge to a footbridge guideline: per mode and load case the quantities,
@@ -148,9 +148,12 @@ impl Args {
 pub fn run(args: Args) -> Result<()> {
     let plots = super::plot_files(args.plot.as_deref(), "check")?;
     let scenario = pbi_study::load_scenario(args.scenario.as_deref())?;
-    let given = args.settings()?;
-    let settings = given.clone().over(&scenario.check);
-    let report = check(&scenario, &settings, args.models).map_err(|e| match e {
+    let request = pbi_study::check::Request {
+        settings: args.settings()?,
+        models: args.models,
+    };
+    let given = &request.settings;
+    let report = pbi_study::check::run(&scenario, &request).map_err(|e| match e {
         // A key the command line gave is its flag; one from the file is the file's.
         pbi_study::StudyError::Parameter(p) => {
             let key = p.key.to_string();

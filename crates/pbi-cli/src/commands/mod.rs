@@ -150,3 +150,41 @@ pub fn set_signal(
     scenario.signal = signal;
     Ok(())
 }
+
+/// A study's error on a key of its request, named by the flag that gave it (`flags` pairs a
+/// key with its flag: `("realisations", "--realisations")`); any other error as it is.
+pub fn flagged(e: pbi_study::StudyError, flags: &[(&str, &str)]) -> anyhow::Error {
+    use pbi_study::{ScenarioProblem, StudyError};
+    let flag = |key: &pbi_param::KeyPath| {
+        let key = key.to_string();
+        flags.iter().find(|(k, _)| *k == key).map(|(_, f)| *f)
+    };
+    // The other keys a message names (in backticks) by their flags too.
+    let text = |message: &str| {
+        flags.iter().fold(message.to_string(), |m, (k, f)| {
+            m.replace(&format!("`{k}`"), &format!("`{f}`"))
+        })
+    };
+    match &e {
+        StudyError::Parameter(p) => {
+            if let Some(f) = flag(&p.key) {
+                return anyhow::anyhow!("`{f}` = {}: {}", p.value, text(&p.allowed));
+            }
+        }
+        StudyError::Scenario { problem, .. } => match &**problem {
+            ScenarioProblem::Conflict { key, message } => {
+                if let Some(f) = flag(key) {
+                    return anyhow::anyhow!("`{f}`: {}", text(message));
+                }
+            }
+            ScenarioProblem::Missing { key, hint } => {
+                if let Some(f) = flag(key) {
+                    return anyhow::anyhow!("`{f}` is missing: {}", text(hint));
+                }
+            }
+            _ => {}
+        },
+        _ => {}
+    }
+    e.into()
+}

@@ -3,8 +3,6 @@
 use anyhow::{Result, anyhow, bail};
 use crowd::{MonteCarlo, Realisation, Statistics};
 use pbi_cli::plot::Series;
-use pbi_study::monte_carlo::{MonteCarloReport, realise, realise_shard, write_report, write_shard};
-use pbi_study::shard::Shard;
 use pbi_study::{Model, RunReport, RunSummary, Scenario, load_scenario};
 use std::path::{Path, PathBuf};
 
@@ -74,72 +72,36 @@ pub fn run(args: Args) -> Result<()> {
         .as_deref()
         .map(|s| pbi_study::shard::Shard::parse(s, "--shard"))
         .transpose()?;
-    let models = super::models(&models);
     let mut scenario = load_scenario(path.as_deref())?;
     if let Some(signal) = signal {
         super::set_signal(&mut scenario, signal, "`--signal`")?;
     }
-    if let Some(dir) = &out {
-        super::folder_flag(dir, "--out")?;
-    }
     if let Some(dir) = &plot {
         super::folder_flag(dir, "--plot")?;
     }
-    if realisations.is_some() || seed.is_some() {
-        if scenario.streams.is_empty() {
-            bail!(
-                "`--realisations`/`--seed`: the scenario has no stream to draw (add a \
-                 `[[streams]]` table)"
-            );
+    let request = pbi_study::monte_carlo::Request {
+        realisations,
+        seed,
+        models: super::models(&models),
+        shard,
+        out,
+    };
+    let flags = [
+        ("realisations", "--realisations"),
+        ("seed", "--seed"),
+        ("shard", "--shard"),
+        ("out", "--out"),
+        ("models", "--models"),
+    ];
+    let mc = pbi_study::monte_carlo::settings(&scenario, &request)
+        .map_err(|e| super::flagged(e, &flags))?;
+    if let Some(mc) = mc {
+        if request.shard.is_some() && (json || plot.is_some()) {
+            bail!("`--shard` with `--json` or `--plot`: report or plot the merged run instead");
         }
-        if realisations.is_none() && scenario.monte_carlo.is_none() {
-            bail!(
-                "`--seed` alone: give `--realisations N` too (or a `[monte_carlo]` table), the \
-                 number of realisations to draw"
-            );
-        }
-        if realisations == Some(0) {
-            bail!("`--realisations` = 0: run at least one realisation");
-        }
-        if let Some(n) = realisations {
-            pbi_param::limits::JOBS.check(
-                "--realisations",
-                n,
-                n as f64,
-                "a few hundred realisations give the 95th percentile to a few per cent",
-            )?;
-        }
-        let mut mc = scenario.monte_carlo.unwrap_or_default();
-        mc.realisations = realisations.unwrap_or(mc.realisations);
-        mc.seed = seed.unwrap_or(mc.seed);
-        scenario.monte_carlo = Some(mc);
+        return monte_carlo(&scenario, &request, mc, json, plot.as_deref(), quiet);
     }
-    if let Some(mc) = scenario.monte_carlo {
-        if let Some(shard) = shard {
-            let Some(dir) = out.as_deref() else {
-                bail!("`--shard` needs `--out DIR`: a shard's realisations are for `pbi merge`");
-            };
-            if json || plot.is_some() {
-                bail!("`--shard` with `--json` or `--plot`: report or plot the merged run instead");
-            }
-            return monte_carlo_shard(&scenario, &models, mc, shard, dir, quiet);
-        }
-        return monte_carlo(
-            &scenario,
-            &models,
-            mc,
-            json,
-            out.as_deref(),
-            plot.as_deref(),
-            quiet,
-        );
-    }
-    if shard.is_some() {
-        bail!(
-            "`--shard` splits a Monte Carlo's realisations; this scenario has none (give \
-             `--realisations N` or a `[monte_carlo]` table)"
-        );
-    }
+    let (models, out) = (request.models, request.out);
     let walkers = scenario.run_walkers()?;
     // What the summary and the CSV read: the response point's acceleration, velocity and
     // displacement, and the first walker's channels (every walker's would hold 2 × walkers ×
@@ -275,37 +237,45 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Runs, prints (text or JSON), writes `DIR/monte-carlo.csv` and `DIR/monte-carlo.json` to
-/// `out` and the two distributions (SVG and PNG) to `plot`.
+/// Runs the request's Monte Carlo (which writes its files), then prints it (text or JSON) and
+/// plots the two distributions (SVG and PNG) to `plot`; a shard is written and named.
 fn monte_carlo(
     scenario: &Scenario,
-    models: &[Model],
+    request: &pbi_study::monte_carlo::Request,
     mc: MonteCarlo,
     json_out: bool,
-    out: Option<&Path>,
     plot: Option<&Path>,
     quiet: bool,
 ) -> Result<()> {
-    let bar = crate::progress::bar(mc.realisations * models.len(), quiet);
-    let results = realise(scenario, models, mc, &|| bar.inc())?;
+    use pbi_study::monte_carlo::Report;
+    let realisations = request
+        .shard
+        .map_or(0..mc.realisations, |s| s.range(mc.realisations));
+    let bar = crate::progress::bar(realisations.len() * request.models.len(), quiet);
+    let done = pbi_study::monte_carlo::run(scenario, request, &|| bar.inc())?;
     bar.finish();
-    let peaks = results.iter().map(|m| {
-        (
-            m.model.as_str(),
-            "the largest peak",
-            m.statistics.peak_accel_m_s2.max,
-        )
-    });
-    for w in pbi_study::summary::warnings(scenario, peaks) {
+    let (report, warnings) = match done {
+        Report::Shard { info, .. } => {
+            let dir = request.out.as_deref().expect("a shard has a folder");
+            eprintln!(
+                "shard {}/{}: realisations {}..{} of {} written to `{}`",
+                info.shard.index,
+                info.shard.count,
+                realisations.start,
+                realisations.end,
+                mc.realisations,
+                dir.display()
+            );
+            return Ok(());
+        }
+        Report::Whole { report, warnings } => (report, warnings),
+    };
+    for w in warnings {
         eprintln!("warning: {w}");
     }
-    if let Some(dir) = plot {
-        plot_monte_carlo(dir, &scenario.name, mc.realisations, &results)?;
-    }
-    let report = MonteCarloReport::new(scenario, mc, results);
     let results = &report.models;
-    if let Some(dir) = out {
-        write_report(dir, &report)?;
+    if let Some(dir) = plot {
+        plot_monte_carlo(dir, &scenario.name, mc.realisations, results)?;
     }
     if json_out {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -444,32 +414,6 @@ fn plot_run(
             )?;
         }
     }
-    Ok(())
-}
-
-/// Runs part `shard` of the realisations and writes it, with its `shard.json`, into `dir`.
-fn monte_carlo_shard(
-    scenario: &Scenario,
-    models: &[Model],
-    mc: MonteCarlo,
-    shard: Shard,
-    dir: &Path,
-    quiet: bool,
-) -> Result<()> {
-    let indices = shard.range(mc.realisations);
-    let bar = crate::progress::bar(indices.len() * models.len(), quiet);
-    let (part, info) = realise_shard(scenario, models, mc, shard, &|| bar.inc())?;
-    bar.finish();
-    write_shard(dir, &part, &info)?;
-    eprintln!(
-        "shard {}/{}: realisations {}..{} of {} written to `{}`",
-        shard.index,
-        shard.count,
-        indices.start,
-        indices.end,
-        mc.realisations,
-        dir.display()
-    );
     Ok(())
 }
 

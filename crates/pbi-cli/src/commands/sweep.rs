@@ -66,25 +66,15 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    use pbi_study::sweep::{
-        Shard, SweepFile, SweepPlan, SweepSettings, to_csv, write_shard, write_sweep,
-    };
-    let file = match &args.sweep {
-        Some(path) => SweepFile::load(path)?,
-        None => SweepFile::default(),
-    };
-    let scenario_path = args.scenario.clone().or(file.scenario_path());
-    let mut scenario = load_scenario(scenario_path.as_deref())?;
-    match (args.signal, file.signal) {
-        (Some(signal), _) => super::set_signal(&mut scenario, signal, "`--signal`")?,
-        (None, Some(signal)) => super::set_signal(
-            &mut scenario,
-            signal,
-            &format!("{}: `signal`", file_name(&args.sweep)),
-        )?,
-        (None, None) => {}
+    use pbi_study::sweep::{Request, Shard, SweepSettings};
+    if args.threads == Some(0) {
+        bail!("`--threads` = 0: give at least one thread");
     }
-    let given = SweepSettings {
+    let mut request = match &args.sweep {
+        Some(path) => Request::of_file(path)?,
+        None => Request::default(),
+    };
+    request.given = SweepSettings {
         ratios: args
             .ratios
             .as_deref()
@@ -100,65 +90,53 @@ pub fn run(args: Args) -> Result<()> {
         seed: args.seed,
         step_time_cv: args.step_time_cv,
         kick_cv: args.kick_cv,
+        signal: args.signal,
     };
-    if args.threads == Some(0) {
-        bail!("`--threads` = 0: give at least one thread");
-    }
-    let shard = args
+    request.shard = args
         .shard
         .as_deref()
         .map(|s| Shard::parse(s, "--shard"))
         .transpose()?;
-    if shard.is_some() && args.out.is_none() {
-        bail!("`--shard` needs `--out DIR`: a shard's rows are for `pbi merge`");
-    }
-    if let Some(dir) = &args.out {
-        super::folder_flag(dir, "--out")?;
-    }
+    request.out = args.out.clone();
     if let Some(dir) = &args.plot {
+        if request.shard.is_some() {
+            bail!("`--plot` with `--shard`: plot the merged sweep instead");
+        }
         super::folder_flag(dir, "--plot")?;
     }
-    let plan = SweepPlan::resolve(scenario, &file, &given).map_err(|e| setting_error(e, &args))?;
-    let all = plan.jobs();
-    let range = shard.map_or(0..all.len(), |s| s.range(all.len()));
-    let jobs = &all[range];
+    pbi_study::sweep::check(&request).map_err(|e| setting_error(e, &args))?;
+    let scenario_path = args.scenario.clone().or(request.scenario_path());
+    let scenario = load_scenario(scenario_path.as_deref())?;
+    let plan = pbi_study::sweep::plan(scenario, &request).map_err(|e| setting_error(e, &args))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
         .map_err(|e| anyhow!("cannot start the thread pool: {e}"))?;
-    let bar = crate::progress::bar(jobs.len(), args.quiet);
-    let rows = pool.install(|| pbi_study::sweep::run(&plan, jobs, &|| bar.inc()))?;
+    let walks = request
+        .shard
+        .map_or(plan.jobs().len(), |s| s.range(plan.jobs().len()).len());
+    let bar = crate::progress::bar(walks, args.quiet);
+    let report = pool.install(|| pbi_study::sweep::run(&plan, &request, &|| bar.inc()))?;
     bar.finish();
-    match (&args.out, shard) {
-        (Some(dir), Some(shard)) => write_shard(dir, &rows, &plan.shard_info(shard, rows.len()))?,
-        (Some(dir), None) => write_sweep(dir, &rows)?,
-        _ => {}
-    }
     if let Some(dir) = &args.plot {
-        if shard.is_some() {
-            bail!("`--plot` with `--shard`: plot the merged sweep instead");
-        }
-        plot_sweep(dir, &rows)?;
+        plot_sweep(dir, &report.rows)?;
     }
+    let rows = &report.rows;
     match &args.out {
-        None if args.json => println!("{}", serde_json::to_string_pretty(&rows)?),
-        None => print!("{}", to_csv(&rows)),
+        None if args.json => println!("{}", serde_json::to_string_pretty(rows)?),
+        None => print!("{}", pbi_study::sweep::to_csv(rows)),
         Some(dir) => {
-            let files = match shard {
+            let files = match report.shard {
                 Some(_) => "sweep.csv, sweep.json, shard.json",
                 None => "sweep.csv, sweep.json, summary.csv, summary.json",
             };
             eprintln!(
                 "{} walks, {} rows: {files} written to `{}`",
-                jobs.len(),
+                report.walks,
                 rows.len(),
                 dir.display()
             );
-            if let Some(w) = rows.iter().max_by(|a, b| {
-                a.summary
-                    .peak_accel_m_s2
-                    .total_cmp(&b.summary.peak_accel_m_s2)
-            }) {
+            if let Some(w) = report.largest() {
                 eprintln!(
                     "largest peak: {:.4} m/s² ({}), {} model, subject {}, F_p = {:.4} Hz \
                      (F_p/F_1 = {:.4}), repetition {}",
@@ -233,7 +211,7 @@ fn setting_error(e: pbi_study::sweep::SettingError, args: &Args) -> anyhow::Erro
         return anyhow!("in {}: {}", file_name(&args.sweep), e.error);
     }
     let pbi_study::StudyError::Parameter(p) = &e.error else {
-        return e.error.into();
+        return super::flagged(e.error, &[("out", "--out"), ("shard", "--shard")]);
     };
     let flag = match e.setting {
         // Too many walks from the grid (no repetitions asked for), as the user wrote it.
@@ -257,6 +235,12 @@ fn setting_error(e: pbi_study::sweep::SettingError, args: &Args) -> anyhow::Erro
             }
             None => return e.error.into(),
         },
+        Setting::Signal => match args.signal {
+            Some(_) => "--signal",
+            None => return e.error.into(),
+        },
+        Setting::Shard => "--shard",
+        Setting::Out => "--out",
         Setting::Models => return e.error.into(),
     };
     anyhow!("`{flag}` = {}: {}", p.value, p.allowed)

@@ -139,7 +139,7 @@ fn a_progress_callback_that_breaks_stops_a_sweep_and_a_monte_carlo() {
         .num_threads(1)
         .build()
         .unwrap()
-        .install(|| pbi_study::sweep::run(&plan, &jobs, &stop_after_two))
+        .install(|| pbi_study::sweep::run_jobs(&plan, &jobs, &stop_after_two))
         .unwrap_err();
     assert!(matches!(e, StudyError::Interrupted), "{e}");
     assert_eq!(

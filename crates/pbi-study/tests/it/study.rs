@@ -145,7 +145,7 @@ fn sweep_csv_reads_back_to_the_rows() {
     };
     let jobs = plan.jobs();
     let rows =
-        pbi_study::sweep::run(&plan, &jobs, &|| std::ops::ControlFlow::Continue(())).unwrap();
+        pbi_study::sweep::run_jobs(&plan, &jobs, &|| std::ops::ControlFlow::Continue(())).unwrap();
     let csv = pbi_study::sweep::to_csv(&rows);
     let mut lines = csv.lines();
     assert_eq!(

@@ -1,48 +1,17 @@
-//! Sweeps over pace frequency: every (subject, pace, repetition) walk run through every model,
-//! in parallel with rayon. Each walk is independent, its scatter drawn from its own seeded
-//! generator, and the rows are collected in job order, so the output is the same, bit for bit,
-//! whatever the number of threads; a sweep split into shards and merged gives the same bytes.
+//! What a sweep runs: its settings (a sweep file, the caller's over it), resolved and checked
+//! into a [`SweepPlan`] of walks.
 
-use crate::output::{csv_of, json};
-pub use crate::shard::{Shard, ShardInfo};
-use crate::shard::{fingerprint, in_order, read_json};
-use crate::summary::RunSummary;
-use crate::{FileError, StudyError};
-use crate::{Model, Scenario};
+use super::{Shard, ShardInfo};
+use crate::shard::fingerprint;
+use crate::{FileError, Model, Scenario, StudyError};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use crowd::Variability;
-use pbi_core::{Channel, Placement, Simulate, Walker};
-use pbi_metrics::{ComfortClass, Spread};
+use pbi_core::{Placement, Walker};
 use pbi_param::{KeyPath, Num, ParameterError};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
-use std::collections::hash_map::Entry;
-use std::ops::ControlFlow;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-
-/// One row of a sweep: one model on one walk.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct SweepRow {
-    /// Subject name.
-    pub subject: String,
-    /// Pace frequency F_p \[Hz\] (nominal; a repetition's realised mean pace scatters about it).
-    pub pace_frequency_hz: f64,
-    /// F_p / F_1 [-].
-    pub frequency_ratio: f64,
-    /// Repetition index (0 for the nominal walk when there is one repetition).
-    pub repetition: usize,
-    /// The run's summary values (with the model name).
-    #[serde(flatten)]
-    pub summary: RunSummary,
-    /// NRMSE of this model's response-point acceleration against PBI's for the same walk (both
-    /// as the scenario's signal), over their common samples [%] (empty for PBI itself, or when
-    /// PBI was not run).
-    pub nrmse_vs_pbi_percent: Option<f64>,
-}
 
 /// What a sweep runs.
 #[derive(Debug, Clone)]
@@ -159,7 +128,8 @@ pub const DEFAULT_RATIOS: &str = "0.7:1.1:81";
 
 /// What a caller gives over a sweep file (flags, keyword arguments): `None` keeps the file's
 /// value, else the default.
-#[derive(Debug, Clone, Default)]
+#[derive(schemars::JsonSchema, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SweepSettings {
     /// The F_p/F_1 grid.
     pub ratios: Option<Vec<f64>>,
@@ -177,6 +147,10 @@ pub struct SweepSettings {
     pub step_time_cv: Option<f64>,
     /// The scatter's heel-strike velocity coefficient of variation.
     pub kick_cv: Option<f64>,
+    /// The signal every figure reads (over the file's `signal` and the scenario's
+    /// `[output] signal`).
+    #[schemars(with = "Option<String>")]
+    pub signal: Option<pbi_metrics::Signal>,
 }
 
 /// A setting of a sweep.
@@ -194,6 +168,12 @@ pub enum Setting {
     StepTimeCv,
     /// The heel-strike velocity coefficient of variation.
     KickCv,
+    /// The signal (one that cannot be made at the scenario's sample rate).
+    Signal,
+    /// The shard (given without a folder to write it to).
+    Shard,
+    /// The output folder.
+    Out,
 }
 
 /// A setting refused: which, whether the sweep file gave it (else the caller, or the default
@@ -213,9 +193,10 @@ impl SweepPlan {
     /// The plan of a sweep file on `scenario` (loaded, its signal set), the caller's settings
     /// over the file's, the file's over the defaults: the ratios (0.7:1.1:81) times F_1 and
     /// the metronome paces, the subjects (SA, SB, SC), the models (all), one repetition, seed 1,
-    /// the file's scatter with the caller's coefficients; checked, with the walks' budget.
+    /// the file's scatter with the caller's coefficients, the signal (the scenario's when
+    /// neither gives one); checked, with the walks' budget.
     pub fn resolve(
-        scenario: Scenario,
+        mut scenario: Scenario,
         file: &SweepFile,
         given: &SweepSettings,
     ) -> Result<SweepPlan, SettingError> {
@@ -224,6 +205,14 @@ impl SweepPlan {
             from_file,
             error,
         };
+        if let Some(signal) = given.signal.or(file.signal) {
+            let fs = scenario.options.output.sample_rate_hz;
+            signal.check(fs).map_err(|e| {
+                let error = ParameterError::new("signal", signal.to_string(), e.to_string());
+                refuse(Setting::Signal, given.signal.is_none(), error.into())
+            })?;
+            scenario.signal = signal;
+        }
         let ratios = match (&given.ratios, &file.ratios) {
             (Some(r), _) => r.clone(),
             (None, Some(text)) => {
@@ -514,7 +503,7 @@ impl SweepPlan {
 /// step_time_cv = 0.02
 /// heel_strike_velocity_cv = 0.05
 /// ```
-#[derive(schemars::JsonSchema, Debug, Clone, Default, Deserialize)]
+#[derive(schemars::JsonSchema, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepFile {
     /// Scenario file, relative to the sweep file.
@@ -561,329 +550,6 @@ fn splitmix(mut x: u64) -> u64 {
     x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     x ^ (x >> 31)
-}
-
-/// Runs these jobs of the plan on the current rayon pool, calling `progress` after each walk;
-/// when it breaks, the walks not yet begun are skipped and the run ends in
-/// [`StudyError::Interrupted`].
-pub fn run(
-    plan: &SweepPlan,
-    jobs: &[Job],
-    progress: &(dyn Fn() -> ControlFlow<()> + Sync),
-) -> Result<Vec<SweepRow>, StudyError> {
-    let f1 = plan.scenario.bridge.modes.frequencies_hz()[0];
-    let mut options = plan.scenario.options.clone();
-    options.output.channels = Some(vec![Channel::ResponseAccel]);
-    let scenario = Scenario {
-        options,
-        ..plan.scenario.clone()
-    };
-    // Each worker keeps its models from walk to walk: PBI reuses the contact configurations
-    // of the walker's other paces and repetitions (they depend on the footfall positions and
-    // the body, not on the pace), and a cached configuration gives the same numbers as a
-    // rebuilt one, so the rows do not depend on which worker ran which walk.
-    let stop = AtomicBool::new(false);
-    let rows: Vec<Result<Vec<SweepRow>, StudyError>> = jobs
-        .par_iter()
-        .map_init(HashMap::<Model, Box<dyn Simulate>>::new, |models, &job| {
-            if stop.load(Ordering::Relaxed) {
-                return Err(StudyError::Interrupted);
-            }
-            let walkers = plan.walkers(job)?;
-            let (name, pace) = (&plan.subjects[job.subject].0, plan.paces_hz[job.pace]);
-            let mut out = Vec::new();
-            let mut pbi: Option<Vec<f64>> = None;
-            for model in &plan.models {
-                let simulator = match models.entry(*model) {
-                    Entry::Occupied(e) => e.into_mut(),
-                    Entry::Vacant(e) => e.insert(scenario.model(*model)?),
-                };
-                let r = simulator.simulate(&walkers).map_err(|e| StudyError::Walk {
-                    scenario: scenario.source.clone(),
-                    subject: name.clone(),
-                    pace_frequency_hz: pace,
-                    model: *model,
-                    error: Box::new(scenario.file_key(*model, e)),
-                })?;
-                // The signal every figure and the NRMSE against PBI are of (checked when the
-                // scenario was read, so the filter can be made).
-                let a = crate::summary::as_signal(&r, scenario.signal)?.into_owned();
-                let nrmse = match (&pbi, *model) {
-                    (Some(p), m) if m != Model::Pbi => {
-                        let n = p.len().min(a.len());
-                        pbi_metrics::error::nrmse_percent(&p[..n], &a[..n])
-                    }
-                    _ => None,
-                };
-                out.push(SweepRow {
-                    subject: name.clone(),
-                    pace_frequency_hz: pace,
-                    frequency_ratio: pace / f1,
-                    repetition: job.repetition,
-                    summary: RunSummary::of_filtered(model, &r, scenario.signal, &a)?,
-                    nrmse_vs_pbi_percent: nrmse,
-                });
-                if *model == Model::Pbi {
-                    pbi = Some(a);
-                }
-            }
-            if progress().is_break() {
-                stop.store(true, Ordering::Relaxed);
-            }
-            Ok(out)
-        })
-        .collect();
-    let mut all = Vec::new();
-    for r in rows {
-        all.extend(r?);
-    }
-    Ok(all)
-}
-
-/// A sweep row as a CSV record: the columns of `sweep.csv`, in order.
-#[derive(Serialize)]
-struct CsvRow<'a> {
-    subject: &'a str,
-    model: &'a str,
-    pace_frequency_hz: f64,
-    frequency_ratio: f64,
-    repetition: usize,
-    signal: pbi_metrics::Signal,
-    peak_accel_m_s2: f64,
-    raw_peak_accel_m_s2: f64,
-    rms_accel_m_s2: f64,
-    rms_crossing_accel_m_s2: f64,
-    max_rms_1s_m_s2: f64,
-    vdv_m_s1_75: f64,
-    comfort_class: ComfortClass,
-    nrmse_vs_pbi_percent: Option<f64>,
-}
-
-/// The rows as CSV (fixed column order, no timings: the same sweep writes the same bytes).
-pub fn to_csv(rows: &[SweepRow]) -> String {
-    csv_of(rows.iter().map(|r| CsvRow {
-        subject: &r.subject,
-        model: &r.summary.model,
-        pace_frequency_hz: r.pace_frequency_hz,
-        frequency_ratio: r.frequency_ratio,
-        repetition: r.repetition,
-        signal: r.summary.signal,
-        peak_accel_m_s2: r.summary.peak_accel_m_s2,
-        raw_peak_accel_m_s2: r.summary.raw_peak_accel_m_s2,
-        rms_accel_m_s2: r.summary.rms_accel_m_s2,
-        rms_crossing_accel_m_s2: r.summary.rms_crossing_accel_m_s2,
-        max_rms_1s_m_s2: r.summary.max_rms_1s_m_s2,
-        vdv_m_s1_75: r.summary.vdv_m_s1_75,
-        comfort_class: r.summary.comfort_class,
-        nrmse_vs_pbi_percent: r.nrmse_vs_pbi_percent,
-    }))
-}
-
-/// A spread as the sweep's JSON has it: mean and sample standard deviation (`std`).
-struct MeanAndStd<'a>(&'a Spread);
-
-impl Serialize for MeanAndStd<'_> {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        let mut s = serializer.serialize_struct("Spread", 2)?;
-        s.serialize_field("mean", &self.0.mean)?;
-        s.serialize_field("std", &self.0.sd)?;
-        s.end()
-    }
-}
-
-fn mean_and_std<S: serde::Serializer>(spread: &Spread, serializer: S) -> Result<S::Ok, S::Error> {
-    MeanAndStd(spread).serialize(serializer)
-}
-
-fn maybe_mean_and_std<S: serde::Serializer>(
-    spread: &Option<Spread>,
-    serializer: S,
-) -> Result<S::Ok, S::Error> {
-    spread.as_ref().map(MeanAndStd).serialize(serializer)
-}
-
-/// The repetitions of one (subject, model, pace) summarised: mean and sample standard deviation
-/// (NaN, written as null and as an empty CSV field, for a single repetition).
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct SummaryRow {
-    /// Subject name.
-    pub subject: String,
-    /// Model.
-    pub model: String,
-    /// Pace frequency F_p \[Hz\].
-    pub pace_frequency_hz: f64,
-    /// F_p / F_1 [-].
-    pub frequency_ratio: f64,
-    /// Number of repetitions.
-    pub repetitions: usize,
-    /// The signal the figures are of (`[output] signal`).
-    pub signal: pbi_metrics::Signal,
-    /// Peak acceleration [m/s²].
-    #[serde(serialize_with = "mean_and_std")]
-    pub peak_accel_m_s2: Spread,
-    /// RMS acceleration [m/s²].
-    #[serde(serialize_with = "mean_and_std")]
-    pub rms_accel_m_s2: Spread,
-    /// RMS while crossing [m/s²].
-    #[serde(serialize_with = "mean_and_std")]
-    pub rms_crossing_accel_m_s2: Spread,
-    /// Largest 1 s running RMS [m/s²].
-    #[serde(serialize_with = "mean_and_std")]
-    pub max_rms_1s_m_s2: Spread,
-    /// Comfort class of the mean peak.
-    pub comfort_class: ComfortClass,
-    /// NRMSE against PBI [%] (none for PBI).
-    #[serde(serialize_with = "maybe_mean_and_std")]
-    pub nrmse_vs_pbi_percent: Option<Spread>,
-}
-
-/// Summaries per (subject, model, pace), in the order of first appearance in `rows`.
-pub fn summarise(rows: &[SweepRow]) -> Vec<SummaryRow> {
-    let mut groups: Vec<(usize, Vec<&SweepRow>)> = Vec::new();
-    let key = |r: &SweepRow| {
-        (
-            r.subject.clone(),
-            r.summary.model.clone(),
-            r.pace_frequency_hz.to_bits(),
-        )
-    };
-    let mut index = std::collections::HashMap::new();
-    for r in rows {
-        let i = *index.entry(key(r)).or_insert_with(|| {
-            groups.push((groups.len(), Vec::new()));
-            groups.len() - 1
-        });
-        groups[i].1.push(r);
-    }
-    groups
-        .into_iter()
-        .map(|(_, g)| {
-            // One repetition has no sample standard deviation: NaN (null in JSON, empty in
-            // CSV), not a 0 that reads as a measured absence of scatter.
-            let undefined_sd = |mut s: Spread| {
-                if g.len() < 2 {
-                    s.sd = f64::NAN;
-                }
-                s
-            };
-            let spread = |f: &dyn Fn(&SweepRow) -> f64| {
-                undefined_sd(
-                    Spread::of(&g.iter().map(|r| f(r)).collect::<Vec<_>>()).unwrap_or(Spread::NAN),
-                )
-            };
-            let nrmse: Vec<f64> = g.iter().filter_map(|r| r.nrmse_vs_pbi_percent).collect();
-            let peak = spread(&|r| r.summary.peak_accel_m_s2);
-            SummaryRow {
-                subject: g[0].subject.clone(),
-                model: g[0].summary.model.clone(),
-                pace_frequency_hz: g[0].pace_frequency_hz,
-                frequency_ratio: g[0].frequency_ratio,
-                repetitions: g.len(),
-                signal: g[0].summary.signal,
-                rms_accel_m_s2: spread(&|r| r.summary.rms_accel_m_s2),
-                rms_crossing_accel_m_s2: spread(&|r| r.summary.rms_crossing_accel_m_s2),
-                max_rms_1s_m_s2: spread(&|r| r.summary.max_rms_1s_m_s2),
-                comfort_class: ComfortClass::of_vertical(peak.mean),
-                peak_accel_m_s2: peak,
-                nrmse_vs_pbi_percent: (nrmse.len() == g.len())
-                    .then(|| undefined_sd(Spread::of(&nrmse).unwrap_or(Spread::NAN))),
-            }
-        })
-        .collect()
-}
-
-/// A summary row as a CSV record: the columns of `summary.csv`, in order.
-#[derive(Serialize)]
-struct CsvSummary<'a> {
-    subject: &'a str,
-    model: &'a str,
-    pace_frequency_hz: f64,
-    frequency_ratio: f64,
-    repetitions: usize,
-    signal: pbi_metrics::Signal,
-    peak_mean_m_s2: f64,
-    peak_std_m_s2: Option<f64>,
-    rms_mean_m_s2: f64,
-    rms_std_m_s2: Option<f64>,
-    rms_crossing_mean_m_s2: f64,
-    rms_crossing_std_m_s2: Option<f64>,
-    max_rms_1s_mean_m_s2: f64,
-    max_rms_1s_std_m_s2: Option<f64>,
-    comfort_class: ComfortClass,
-    nrmse_vs_pbi_mean_percent: Option<f64>,
-    nrmse_vs_pbi_std_percent: Option<f64>,
-}
-
-/// `v` when it is a number (an empty CSV field otherwise).
-fn finite(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
-}
-
-/// The summaries as CSV (standard deviations empty for a single repetition).
-pub fn summary_csv(rows: &[SummaryRow]) -> String {
-    csv_of(rows.iter().map(|r| CsvSummary {
-        subject: &r.subject,
-        model: &r.model,
-        pace_frequency_hz: r.pace_frequency_hz,
-        frequency_ratio: r.frequency_ratio,
-        repetitions: r.repetitions,
-        signal: r.signal,
-        peak_mean_m_s2: r.peak_accel_m_s2.mean,
-        peak_std_m_s2: finite(r.peak_accel_m_s2.sd),
-        rms_mean_m_s2: r.rms_accel_m_s2.mean,
-        rms_std_m_s2: finite(r.rms_accel_m_s2.sd),
-        rms_crossing_mean_m_s2: r.rms_crossing_accel_m_s2.mean,
-        rms_crossing_std_m_s2: finite(r.rms_crossing_accel_m_s2.sd),
-        max_rms_1s_mean_m_s2: r.max_rms_1s_m_s2.mean,
-        max_rms_1s_std_m_s2: finite(r.max_rms_1s_m_s2.sd),
-        comfort_class: r.comfort_class,
-        nrmse_vs_pbi_mean_percent: r.nrmse_vs_pbi_percent.map(|n| n.mean),
-        nrmse_vs_pbi_std_percent: r.nrmse_vs_pbi_percent.and_then(|n| finite(n.sd)),
-    }))
-}
-
-/// Writes a whole sweep's files into `dir`: `sweep.csv`, `sweep.json` (the rows),
-/// `summary.csv` and `summary.json` (mean ± standard deviation per subject, model and pace),
-/// then the [`MANIFEST`](crate::output::MANIFEST) that completes them.
-pub fn write_sweep(dir: &Path, rows: &[SweepRow]) -> Result<(), StudyError> {
-    let summary = summarise(rows);
-    crate::output::write_folder(
-        dir,
-        &[
-            ("sweep.csv", to_csv(rows)),
-            ("sweep.json", json(rows)),
-            ("summary.csv", summary_csv(&summary)),
-            ("summary.json", json(&summary)),
-        ],
-    )
-}
-
-/// Writes one shard's rows (`sweep.csv`, `sweep.json`), `shard.json` and the manifest into
-/// `dir`.
-pub fn write_shard(dir: &Path, rows: &[SweepRow], info: &ShardInfo) -> Result<(), StudyError> {
-    crate::output::write_folder(
-        dir,
-        &[
-            ("sweep.csv", to_csv(rows)),
-            ("sweep.json", json(rows)),
-            ("shard.json", json(info)),
-        ],
-    )
-}
-
-/// Reads shard directories and joins their rows in shard order, checking that they are the N
-/// shards of one plan, each once.
-pub fn merge(dirs: &[&Path]) -> Result<Vec<SweepRow>, StudyError> {
-    let mut parts = Vec::new();
-    for &dir in dirs {
-        crate::output::verify_folder(dir)?;
-        let info: ShardInfo = read_json(&dir.join("shard.json"), "a shard description")?;
-        let rows: Vec<SweepRow> = read_json(&dir.join("sweep.json"), "a sweep's rows")?;
-        crate::shard::check_rows(dir, &info, rows.len())?;
-        parts.push((info, rows, dir));
-    }
-    Ok(in_order(parts, "sweep")?.into_iter().flatten().collect())
 }
 
 /// Parses `FROM:TO:COUNT` into COUNT evenly spaced values.
