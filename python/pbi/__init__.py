@@ -54,6 +54,7 @@ __all__ = [
     "identify",
     "compare",
     "check",
+    "tmd",
     "spectrogram",
     "comfort_class",
     "errors",
@@ -85,6 +86,7 @@ _monte_carlo = _checked(_pbi.monte_carlo)
 _pedestrian = _checked(_pbi.pedestrian)
 _simulate = _checked(_pbi.simulate)
 _sweep = _checked(_pbi.sweep)
+_tmd = _checked(_pbi.tmd)
 comfort_class = _checked(_pbi.comfort_class)
 merge = _checked(_pbi.merge)
 spectrogram = _checked(_pbi.spectrogram)
@@ -355,3 +357,30 @@ def check(
     report as a dict: ``modes``, ``report`` (``inputs``, ``checks`` per mode and load case with
     their quantities, peak, limit and verdict, ``notes``), ``interaction`` and ``verdict``."""
     return _check(scenario, models=models, **settings)
+
+
+def tmd(
+    scenario: Union[Scenario, Mapping[str, Any], "PathLike", None] = None,
+    *,
+    mass_ratio: float = 0.02,
+    mode: int = 1,
+    position_m: Optional[float] = None,
+    iterations: int = 40,
+    paces_hz: Optional[Sequence[float]] = None,
+    own_pace: bool = False,
+) -> Dict[str, Any]:
+    """A tuned mass damper for the scenario, as ``pbi tmd``: Den Hartog's tuning for
+    ``mass_ratio`` (μ = m_d / M*) on ``mode``, then the frequency and damping of least PBI peak
+    for the scenario's walkers at ``paces_hz`` (default: the mode's frequency and ±5 %; with
+    ``own_pace``, the walkers as the scenario gives them), at most ``iterations`` Nelder–Mead
+    steps. The design as a dict: ``den_hartog`` and ``optimum`` (each its ``damper``,
+    ``frequency_ratio``, ``peak_accel_m_s2``), ``peak_without_m_s2``, ``position_m``, …"""
+    return _tmd(
+        scenario,
+        mass_ratio=mass_ratio,
+        mode=mode,
+        position_m=position_m,
+        iterations=iterations,
+        paces_hz=paces_hz,
+        own_pace=own_pace,
+    )

@@ -62,6 +62,10 @@ class Bridge:
     def modes(self, n: Optional[int] = None) -> Dict[str, npt.NDArray[Any]]:
         """The first n modes: arrays `mode`, `frequency_hz`, `damping_ratio`, `modal_mass_kg`
         (unit displacement at midspan; NaN at a node there), `modal_mass_unit_max_kg`."""
+    def export(self, out: _Path, modes: Optional[int] = None) -> List[str]:
+        """Writes the bridge as `pbi export` does into the folder `out`: `modal.toml`,
+        `shapes.csv` and, for an fe-beam bridge, `matrices.toml`, `M.mtx`, `K.mtx`,
+        `line.csv`; returns the files' names."""
     def mode_shapes(self, positions_m: Sequence[float], n: Optional[int] = None) -> npt.NDArray[np.float64]:
         """Mass-normalised mode shapes [1/√kg] at the positions: positions × modes."""
     def coupled_modes(
@@ -177,6 +181,17 @@ def check(
     **settings: Any,
 ) -> Dict[str, Any]:
     """A scenario's bridge to a guideline; the report as a dict."""
+def tmd(
+    scenario: _ScenarioLike = None,
+    *,
+    mass_ratio: float = 0.02,
+    mode: int = 1,
+    position_m: Optional[float] = None,
+    iterations: int = 40,
+    paces_hz: Optional[Sequence[float]] = None,
+    own_pace: bool = False,
+) -> Dict[str, Any]:
+    """A tuned mass damper for a scenario, as `pbi tmd`; the design as a dict."""
 def spectrogram(
     signal: Sequence[float],
     sample_rate_hz: float,

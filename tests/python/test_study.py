@@ -226,3 +226,39 @@ def test_check_refuses_by_key():
     with pytest.raises(pbi.InputError) as e:
         pbi.check(guideline="uk-na", width_m=2.0, bridge_class="C", edition=2019)
     assert "edition" in str(e.value) and "2008 and 2020" in str(e.value)
+
+
+def test_tmd_is_the_clis():
+    want = json.loads(cli("tmd", "--mass-ratio", "0.03", "--iterations", "8", "--json").stdout)
+    got = pbi.tmd(mass_ratio=0.03, iterations=8)
+    assert json.loads(json.dumps(got)) == want
+    paces = json.loads(cli("tmd", "--paces", "1.8:2.0:3", "--iterations", "4", "--json").stdout)
+    assert json.loads(json.dumps(pbi.tmd(paces_hz=[1.8, 1.9, 2.0], iterations=4))) == paces
+    # The request's keys are the keywords.
+    with pytest.raises(pbi.InputError) as e:
+        pbi.tmd(paces_hz=[])
+    assert e.value.key == "paces_hz"
+    with pytest.raises(pbi.InputError) as e:
+        pbi.tmd(mode=99)
+    assert e.value.key == "mode"
+
+
+def test_export_writes_the_clis_files(tmp_path):
+    cli("export", "--out", str(tmp_path / "cli"), "--modes", "3")
+    names = pbi.Bridge.paper_beam().export(tmp_path / "py", modes=3)
+    assert names == ["modal.toml", "shapes.csv", "matrices.toml", "M.mtx", "K.mtx", "line.csv"]
+    assert files(tmp_path / "py") == files(tmp_path / "cli")
+    with pytest.raises(pbi.InputError) as e:
+        pbi.Bridge.paper_beam().export(tmp_path / "p2", modes=0)
+    assert e.value.key == "modes"
+
+
+def test_merge_is_the_clis(tmp_path):
+    for k in (1, 2):
+        pbi.sweep(**SWEEP, models="pbi", shard=(k, 2), out=tmp_path / f"s{k}")
+    cli("merge", str(tmp_path / "s1"), str(tmp_path / "s2"), "--out", str(tmp_path / "cli"))
+    assert pbi.merge([tmp_path / "s2", tmp_path / "s1"], tmp_path / "py") == "sweep"
+    assert files(tmp_path / "py") == files(tmp_path / "cli")
+    with pytest.raises(pbi.InputError) as e:
+        pbi.merge([tmp_path / "s1", tmp_path / "s2"], tmp_path / "s1")
+    assert e.value.key == "out"

@@ -131,6 +131,12 @@ impl From<StudyError> for Failure {
                 };
                 return Failure::from(f);
             }
+            StudyError::Bridge(_) => {
+                let StudyError::Bridge(error) = e else {
+                    unreachable!()
+                };
+                return Failure::from(*error);
+            }
             StudyError::Interrupted => "KeyboardInterrupt",
             StudyError::Shards(_) => "ShardError",
             StudyError::Write { .. } => "OutputError",
@@ -193,6 +199,24 @@ impl From<Failure> for PyErr {
             raise().unwrap_or_else(|e| e)
         })
     }
+}
+
+/// A study's error with the keys of its request renamed to the keywords that gave them
+/// (`renames` pairs a request's key with the keyword: `("modes", "n")`; a key below it,
+/// `standing.positions_m[3]`, keeps its rest).
+pub fn keyword(e: StudyError, renames: &[(&str, &str)]) -> Failure {
+    if let Some(p) = e.parameter() {
+        let key = p.key.to_string();
+        for (from, to) in renames {
+            if let Some(rest) = key.strip_prefix(from)
+                && (rest.is_empty() || rest.starts_with(['.', '[']))
+            {
+                let renamed = ParameterError::new(format!("{to}{rest}"), &p.value, &p.allowed);
+                return Failure::from(renamed);
+            }
+        }
+    }
+    Failure::from(e)
 }
 
 /// `?` on any pbi error inside a function returning `PyResult`.

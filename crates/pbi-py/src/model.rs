@@ -229,45 +229,54 @@ impl Bridge {
     }
 
     /// The first `n` modes (all when `None`): a dict of arrays `mode`, `frequency_hz`,
-    /// `damping_ratio`.
+    /// `damping_ratio`, `modal_mass_kg` (for a unit displacement at midspan, NaN at a node of
+    /// the mode there) and `modal_mass_unit_max_kg` (`pbi_study::modes`, the study
+    /// `pbi modes` runs).
     #[pyo3(signature = (n=None))]
     fn modes<'py>(&self, py: Python<'py>, n: Option<usize>) -> PyResult<Bound<'py, PyDict>> {
-        let f = self.inner.modes.frequencies_hz();
-        let n = n.unwrap_or(f.len());
-        if n == 0 || n > f.len() {
-            return Err(Failure::input(
-                "n",
-                n,
-                &format!("must lie in 1..={} (the modes the bridge keeps)", f.len()),
-            )
-            .into());
-        }
+        let request = pbi::study::modes::Request {
+            modes: Some(n.unwrap_or(self.inner.modes.len())),
+            ..Default::default()
+        };
+        let report = pbi::study::modes::run(&self.inner, &request)
+            .map_err(|e| crate::errors::keyword(e, &[("modes", "n")]))?;
+        let count = report.frequencies_hz.len();
+        let nan = |m: &[Option<f64>]| m.iter().map(|m| m.unwrap_or(f64::NAN)).collect();
         let out = PyDict::new(py);
         out.set_item(
             "mode",
-            PyArray1::from_vec(py, (1..=n as i64).collect::<Vec<i64>>()),
+            PyArray1::from_vec(py, (1..=count as i64).collect::<Vec<i64>>()),
         )?;
-        out.set_item("frequency_hz", PyArray1::from_vec(py, f[..n].to_vec()))?;
-        let zeta: Vec<f64> = (0..n).map(|j| self.inner.damping_ratio(j)).collect();
-        out.set_item("damping_ratio", PyArray1::from_vec(py, zeta))?;
-        // As `pbi modes --json`: for a unit displacement at midspan (NaN at a node of the
-        // mode there) and for a largest ordinate of 1.
-        let b = &self.inner;
-        let mass = |normalisation: pbi::fe_beam::Normalisation| -> PyResult<Vec<f64>> {
-            (0..n)
-                .map(|j| {
-                    b.modes
-                        .modal_mass_kg(&b.line, j, normalisation)
-                        .map(|m| m.unwrap_or(f64::NAN))
-                        .map_err(|e| PyErr::from(Failure::from(e)))
-                })
-                .collect()
-        };
-        let at_midspan = mass(pbi::fe_beam::Normalisation::UnitAt(b.midspan_m()))?;
-        let unit_max = mass(pbi::fe_beam::Normalisation::UnitMaximum)?;
-        out.set_item("modal_mass_kg", PyArray1::from_vec(py, at_midspan))?;
-        out.set_item("modal_mass_unit_max_kg", PyArray1::from_vec(py, unit_max))?;
+        out.set_item(
+            "frequency_hz",
+            PyArray1::from_vec(py, report.frequencies_hz),
+        )?;
+        out.set_item(
+            "damping_ratio",
+            PyArray1::from_vec(py, report.damping_ratios),
+        )?;
+        out.set_item(
+            "modal_mass_kg",
+            PyArray1::<f64>::from_vec(py, nan(&report.modal_masses_kg)),
+        )?;
+        out.set_item(
+            "modal_mass_unit_max_kg",
+            PyArray1::<f64>::from_vec(py, nan(&report.modal_masses_unit_max_kg)),
+        )?;
         Ok(out)
+    }
+
+    /// Writes the bridge in the forms other programs exchange into the folder `out`
+    /// (`pbi_study::export`, the study `pbi export` runs): `modal.toml` with `shapes.csv` of
+    /// the first `modes` modes (all when `None`), and for an fe-beam bridge `matrices.toml`
+    /// with `M.mtx`, `K.mtx`, `line.csv`. Returns the names of the files written.
+    #[pyo3(signature = (out, modes=None))]
+    fn export(&self, py: Python<'_>, out: PathBuf, modes: Option<usize>) -> PyResult<Vec<String>> {
+        let request = pbi::study::export::Request { modes, out };
+        let report = py
+            .detach(|| pbi::study::export::run(&self.inner, &request))
+            .or_raise()?;
+        Ok(report.files)
     }
 
     /// The mass-normalised mode shapes \[1/√kg\] of the first `n` modes (all when `None`) at
@@ -329,40 +338,26 @@ impl Bridge {
         pedestrian: &Bound<'py, PyAny>,
         positions_m: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let body = pedestrian_of(pedestrian)?;
-        let b = &self.inner;
-        let gait = pbi::Gait {
-            pace_frequency_hz: 1.9,
-            step_length_m: 0.7,
+        let standing = pbi::study::modes::Standing {
+            name: pedestrian
+                .extract::<String>()
+                .unwrap_or_else(|_| "pedestrian".into()),
+            pedestrian: pedestrian_of(pedestrian)?,
+            positions_m: positions_m
+                .filter(|p| !p.is_none())
+                .map(|p| crate::value::floats(p, "positions_m"))
+                .transpose()
+                .or_raise()?,
         };
-        let walker = pbi::Walker::crossing(
-            b,
-            body,
-            gait,
-            &pbi::Placement::Nodes,
-            0.0,
-            pbi::HeelStrikeRule::Set,
-        )
-        .or_raise()?;
-        let xs = match positions_m.filter(|p| !p.is_none()) {
-            Some(p) => crate::value::floats(p, "positions_m").or_raise()?,
-            None => walker.footfalls.iter().map(|f| f.position_m).collect(),
+        let request = pbi::study::modes::Request {
+            modes: Some(1),
+            standing: Some(standing),
+            ..Default::default()
         };
-        let length = b.line.deck_length_m();
-        if let Some(i) = xs.iter().position(|x| !(0.0..=length).contains(x)) {
-            return Err(Failure::input(
-                &format!("positions_m[{i}]"),
-                xs[i],
-                &format!("must lie on the deck, [0, {length}] m"),
-            )
-            .into());
-        }
-        let frozen = py
-            .detach(|| {
-                let solver = pbi::Solver::new(b, pbi::SolverOptions::default())?;
-                pbi::core::frozen::frozen_modes(&solver, &walker, &xs)
-            })
-            .or_raise()?;
+        let report = py
+            .detach(|| pbi::study::modes::run(&self.inner, &request))
+            .map_err(|e| crate::errors::keyword(e, &[("standing.positions_m", "positions_m")]))?;
+        let frozen = report.coupled.expect("asked for").positions;
         let (mut x, mut mode, mut f, mut fn_, mut z) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for at in &frozen {

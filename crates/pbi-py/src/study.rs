@@ -10,7 +10,7 @@ use pbi::study::sweep::Shard;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::RecvTimeoutError;
 use std::time::Duration;
@@ -25,6 +25,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(comfort_class, m)?)?;
     m.add_function(wrap_pyfunction!(pedestrian, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(tmd, m)?)?;
     Ok(())
 }
 
@@ -229,22 +230,17 @@ fn monte_carlo<'py>(
     }
 }
 
-/// Merges the shard folders of one sweep or Monte Carlo into `out`, as `pbi merge` does;
-/// returns which it was (`"sweep"` or `"monte_carlo"`).
+/// Merges the shard folders of one sweep or Monte Carlo into `out` (`pbi_study::shard`, the
+/// study `pbi merge` runs); returns which it was (`"sweep"` or `"monte_carlo"`).
 #[pyfunction]
 fn merge(py: Python<'_>, shards: Vec<PathBuf>, out: PathBuf) -> PyResult<&'static str> {
-    use pbi::study::shard::{Merged, merge, refuse_shard_as_output};
-    let dirs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
-    py.detach(|| -> Result<&'static str, StudyError> {
-        refuse_shard_as_output(&dirs, &out, "out")?;
-        let merged = merge(&dirs)?;
-        merged.write(&out)?;
-        Ok(match merged {
-            Merged::Sweep(_) => "sweep",
-            Merged::MonteCarlo(_) => "monte_carlo",
-        })
+    use pbi::study::shard::{Merged, Request};
+    let request = Request { shards, out };
+    let merged = py.detach(|| pbi::study::shard::run(&request)).or_raise()?;
+    Ok(match merged {
+        Merged::Sweep(_) => "sweep",
+        Merged::MonteCarlo(_) => "monte_carlo",
     })
-    .or_raise()
 }
 
 /// c_p, k_p and ẇ(t₀) of a walker from its rigid-floor body acceleration: one dict per rule
@@ -371,7 +367,8 @@ fn compare<'py>(
     Ok((columns, report.notes))
 }
 
-/// The spectrogram of a record and its dominant-frequency track in a band.
+/// The spectrogram of a record and its dominant-frequency track in a band
+/// (`pbi_study::spectral`, the study the command line runs; its checks and keys).
 #[pyfunction]
 #[pyo3(signature = (signal, sample_rate_hz, band_hz=(1.0, 4.0), window_s=4.0, overlap=0.9, zero_pad=4))]
 fn spectrogram<'py>(
@@ -383,33 +380,35 @@ fn spectrogram<'py>(
     overlap: f64,
     zero_pad: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let fs = pbi::param::positive("sample_rate_hz", sample_rate_hz).or_raise()?;
-    let signal = crate::value::floats(signal, "signal").or_raise()?;
-    let keys = pbi::study::spectral::Keys {
-        window_s: "window_s",
-        overlap: "overlap",
-        zero_pad: "zero_pad",
-        band: "band_hz",
+    let request = pbi::study::spectral::Request {
+        signal: crate::value::floats(signal, "signal").or_raise()?,
+        sample_rate_hz,
+        start_s: 0.0,
+        band_hz,
+        window_s,
+        overlap,
+        zero_pad,
     };
-    let band = pbi::study::spectral::band(band_hz.0, band_hz.1, fs, keys).or_raise()?;
-    let segments =
-        pbi::study::spectral::segments(signal.len(), fs, window_s, overlap, zero_pad, keys)
-            .or_raise()?;
-    let (s, track) = py
-        .detach(|| pbi::study::spectral::spectrogram(&signal, fs, &segments, band))
-        .map_err(Failure::other)
+    let report = py
+        .detach(|| pbi::study::spectral::run(&request))
         .or_raise()?;
     let out = PyDict::new(py);
-    let power = PyArray2::from_vec2(py, &s.power)
+    let power = PyArray2::from_vec2(py, &report.power)
         .map_err(|e| Failure::other(e.to_string()))
         .or_raise()?;
-    out.set_item("times_s", PyArray1::from_vec(py, s.times_s))?;
-    out.set_item("frequencies_hz", PyArray1::from_vec(py, s.frequencies_hz))?;
+    out.set_item("times_s", PyArray1::from_vec(py, report.times_s))?;
+    out.set_item(
+        "frequencies_hz",
+        PyArray1::from_vec(py, report.frequencies_hz),
+    )?;
     out.set_item("power", power)?;
-    out.set_item("dominant_frequency_hz", PyArray1::from_vec(py, track))?;
-    out.set_item("window_samples", segments.length)?;
-    out.set_item("overlap_samples", segments.overlap)?;
-    out.set_item("fft_length", segments.fft_length)?;
+    out.set_item(
+        "dominant_frequency_hz",
+        PyArray1::from_vec(py, report.dominant_frequency_hz),
+    )?;
+    out.set_item("window_samples", report.window_samples)?;
+    out.set_item("overlap_samples", report.overlap_samples)?;
+    out.set_item("fft_length", report.fft_length)?;
     Ok(out)
 }
 
@@ -474,5 +473,58 @@ fn check<'py>(
     let report = py
         .detach(|| pbi::study::check::run(&scenario.inner, &request))
         .or_raise()?;
+    crate::data::object(py, &report)
+}
+
+/// A tuned mass damper for the scenario (`pbi_study::tmd`, the study `pbi tmd` runs): Den
+/// Hartog's tuning for `mass_ratio`, then the frequency and damping of least PBI peak for the
+/// scenario's walkers at `paces_hz` (default: the mode's frequency and ±5 %; with
+/// `own_pace`, the walkers as the scenario gives them). The design as a dict.
+#[pyfunction]
+#[pyo3(signature = (scenario=None, *, mass_ratio=0.02, mode=1, position_m=None, iterations=40, paces_hz=None, own_pace=false))]
+#[allow(clippy::too_many_arguments)]
+fn tmd<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    mass_ratio: f64,
+    mode: usize,
+    position_m: Option<f64>,
+    iterations: usize,
+    paces_hz: Option<&Bound<'py, PyAny>>,
+    own_pace: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    use pbi::study::tmd::{LoadCases, Request};
+    let scenario = scenario_of(scenario)?;
+    let load_cases = match (paces_hz, own_pace) {
+        (Some(_), true) => {
+            return Err(Failure::input(
+                "own_pace",
+                "True",
+                "give `paces_hz` or `own_pace`, not both",
+            )
+            .into());
+        }
+        (Some(p), false) => LoadCases::Paces(crate::value::floats(p, "paces_hz").or_raise()?),
+        (None, true) => LoadCases::AsGiven,
+        (None, false) => LoadCases::Resonant,
+    };
+    let request = Request {
+        mode,
+        mass_ratio,
+        position_m,
+        max_iterations: iterations,
+        load_cases,
+    };
+    let report = py
+        .detach(|| pbi::study::tmd::run(&scenario.inner, &request))
+        .map_err(|e| {
+            crate::errors::keyword(
+                e,
+                &[
+                    ("load_cases.paces", "paces_hz"),
+                    ("max_iterations", "iterations"),
+                ],
+            )
+        })?;
     crate::data::object(py, &report)
 }

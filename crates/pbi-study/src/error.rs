@@ -147,6 +147,9 @@ pub enum StudyError {
     /// A value given to a study (a grid, a shard, a list of models) is wrong.
     #[error(transparent)]
     Parameter(#[from] ParameterError),
+    /// A bridge's model failed outside a scenario: its modes, its update, a walker on it.
+    #[error(transparent)]
+    Bridge(Box<ModelError>),
     /// A model could not be built on the scenario, or failed on its walkers.
     #[error("{scenario}, model {model}: {error}")]
     Model {
@@ -211,6 +214,24 @@ pub enum StudyError {
     },
 }
 
+impl From<ModelError> for StudyError {
+    fn from(e: ModelError) -> StudyError {
+        StudyError::Bridge(Box::new(e))
+    }
+}
+
+impl From<fe_beam::BeamError> for StudyError {
+    fn from(e: fe_beam::BeamError) -> StudyError {
+        ModelError::from(e).into()
+    }
+}
+
+impl From<biodyn::PedestrianError> for StudyError {
+    fn from(e: biodyn::PedestrianError) -> StudyError {
+        ModelError::from(e).into()
+    }
+}
+
 impl StudyError {
     /// The error of a scenario file `file` (`None` for a scenario built in code).
     pub fn scenario(file: Option<&Path>, problem: impl Into<ScenarioProblem>) -> StudyError {
@@ -230,6 +251,7 @@ impl StudyError {
                 ScenarioProblem::Model(e) => e.parameter(),
                 _ => None,
             },
+            StudyError::Bridge(error) => error.parameter(),
             StudyError::Model { error, .. }
             | StudyError::Walkers { error, .. }
             | StudyError::Walk { error, .. } => error.parameter(),

@@ -136,6 +136,27 @@ pub(crate) fn in_order<T>(
     Ok(parts.into_iter().map(|p| p.1).collect())
 }
 
+/// A merge: the shard folders of one study, and the folder for the files of one whole run.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Request {
+    /// The shards' output folders, in any order.
+    pub shards: Vec<std::path::PathBuf>,
+    /// The folder the merged files are written into (not one of the shards).
+    pub out: std::path::PathBuf,
+}
+
+/// Merges the request's shards and writes the files of one whole run into its `out`
+/// ([`merge`], then [`Merged::write`]), `out` checked first.
+pub fn run(request: &Request) -> Result<Merged, StudyError> {
+    let dirs: Vec<&Path> = request.shards.iter().map(|p| p.as_path()).collect();
+    crate::output::check_folder(&request.out, "out")?;
+    refuse_shard_as_output(&dirs, &request.out, "out")?;
+    let merged = merge(&dirs)?;
+    merged.write(&request.out)?;
+    Ok(merged)
+}
+
 /// The merge of a study's shard folders: a sweep's rows or a Monte Carlo's report.
 #[derive(Debug, Clone)]
 pub enum Merged {

@@ -14,12 +14,13 @@ use argmin::solver::neldermead::NelderMead;
 use fe_beam::{Attachment, AttachmentKind, Bridge, DenHartog};
 use pbi_param::{KeyPath, ParameterError};
 use pbi_types::ModelError;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
 /// What to design.
-#[derive(Debug, Clone)]
-pub struct TmdRequest {
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Request {
     /// The mode to control, 1-based, of the bridge as the scenario gives it (with its
     /// occupants and any dampers already there).
     pub mode: usize,
@@ -30,11 +31,13 @@ pub struct TmdRequest {
     /// Most Nelder–Mead iterations of the numerical optimum (each one to three evaluations).
     pub max_iterations: usize,
     /// The walks the damper must serve; the worst peak over them is minimised.
+    #[serde(default)]
     pub load_cases: LoadCases,
 }
 
 /// The walks a damper is designed for.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(schemars::JsonSchema, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum LoadCases {
     /// The scenario's walkers at the mode's frequency and ±5 % (their footfalls kept, times
     /// rescaled): the resonant walks Den Hartog's tuning is made for.
@@ -62,7 +65,7 @@ pub struct Tuned {
 
 /// The design.
 #[derive(Debug, Clone, Serialize)]
-pub struct TmdDesign {
+pub struct Report {
     /// The mode controlled (1-based).
     pub mode: usize,
     /// Its frequency without the damper \[Hz\].
@@ -111,7 +114,7 @@ fn worst(
 }
 
 /// Designs the damper (see the module).
-pub fn design(scenario: &Scenario, request: TmdRequest) -> Result<TmdDesign, StudyError> {
+pub fn run(scenario: &Scenario, request: &Request) -> Result<Report, StudyError> {
     let bridge = &scenario.bridge;
     let modes = bridge.modes.len();
     if request.mode == 0 || request.mode > modes {
@@ -190,6 +193,14 @@ pub fn design(scenario: &Scenario, request: TmdRequest) -> Result<TmdDesign, Stu
     let paces_hz = match &request.load_cases {
         LoadCases::Resonant => vec![0.95 * f, f, 1.05 * f],
         LoadCases::AsGiven => Vec::new(),
+        LoadCases::Paces(p) if p.is_empty() => {
+            return Err(ParameterError::new(
+                "load_cases.paces",
+                "[]",
+                "give at least one pace frequency (or the scenario's own walkers: `as_given`)",
+            )
+            .into());
+        }
         LoadCases::Paces(p) => p.clone(),
     };
     let mut cases = Vec::new();
@@ -203,7 +214,7 @@ pub fn design(scenario: &Scenario, request: TmdRequest) -> Result<TmdDesign, Stu
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| match e {
                 ModelError::Parameter(p) => StudyError::Parameter(ParameterError::new(
-                    KeyPath::from("paces_hz").index(i),
+                    KeyPath::from("load_cases.paces").index(i),
                     pace,
                     p.allowed,
                 )),
@@ -279,7 +290,7 @@ pub fn design(scenario: &Scenario, request: TmdRequest) -> Result<TmdDesign, Stu
     if optimum.peak_accel_m_s2 > den_hartog.peak_accel_m_s2 {
         optimum = den_hartog;
     }
-    Ok(TmdDesign {
+    Ok(Report {
         mode: request.mode,
         mode_frequency_hz: f,
         position_m,

@@ -21,15 +21,17 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let dirs: Vec<&Path> = args.shards.iter().map(|p| p.as_path()).collect();
-    super::folder_flag(&args.out, "--out")?;
-    use pbi_study::shard::{Merged, merge, refuse_shard_as_output};
-    refuse_shard_as_output(&dirs, &args.out, "--out")?;
+    use pbi_study::shard::{Merged, Request, refuse_shard_as_output};
     if let Some(plot) = &args.plot {
+        let dirs: Vec<&Path> = args.shards.iter().map(|p| p.as_path()).collect();
         refuse_shard_as_output(&dirs, plot, "--plot")?;
     }
-    let merged = merge(&dirs)?;
-    merged.write(&args.out)?;
+    let request = Request {
+        shards: args.shards.clone(),
+        out: args.out.clone(),
+    };
+    let merged = pbi_study::shard::run(&request)
+        .map_err(|e| super::flagged(e, &[("out", "--out"), ("shards", "SHARDS")]))?;
     match &merged {
         Merged::MonteCarlo(report) => {
             if let Some(dir) = &args.plot {

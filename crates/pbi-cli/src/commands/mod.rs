@@ -152,12 +152,19 @@ pub fn set_signal(
 }
 
 /// A study's error on a key of its request, named by the flag that gave it (`flags` pairs a
-/// key with its flag: `("realisations", "--realisations")`); any other error as it is.
+/// key with its flag: `("realisations", "--realisations")`; a key below it, `paces[2]`, is
+/// the flag's too); any other error as it is.
 pub fn flagged(e: pbi_study::StudyError, flags: &[(&str, &str)]) -> anyhow::Error {
     use pbi_study::{ScenarioProblem, StudyError};
     let flag = |key: &pbi_param::KeyPath| {
         let key = key.to_string();
-        flags.iter().find(|(k, _)| *k == key).map(|(_, f)| *f)
+        flags
+            .iter()
+            .find(|(k, _)| {
+                key.strip_prefix(k)
+                    .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+            })
+            .map(|(_, f)| *f)
     };
     // The other keys a message names (in backticks) by their flags too.
     let text = |message: &str| {

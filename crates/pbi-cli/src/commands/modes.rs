@@ -1,11 +1,8 @@
 //! `pbi modes`: frequencies, damping, modal masses, updating, coupled modes.
 
-use anyhow::{Result, anyhow, bail};
-use fe_beam::{Bridge, Normalisation, Origin, UpdateParameter};
-use pbi_core::frozen::FrozenModes;
-use pbi_core::frozen::frozen_modes;
-use pbi_core::{Placement, Solver, SolverOptions, Walker};
-use serde::Serialize;
+use anyhow::Result;
+use fe_beam::{Bridge, Origin};
+use pbi_study::modes::{OriginReport, Report};
 use std::path::PathBuf;
 
 /// Frequencies, damping ratios and modal masses of the bridge model (an fe-beam, modal or
@@ -39,142 +36,54 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let Args {
-        bridge: path,
-        scenario,
-        occupants,
-        modes: count,
-        update,
-        pedestrian,
-        json,
-    } = args;
-    let pedestrian = pedestrian.map(|p| p.name().to_string());
-    let bridge = match &scenario {
+    let request = pbi_study::modes::Request {
+        modes: args.modes,
+        occupants: args.occupants,
+        update: args.update,
+        standing: args
+            .pedestrian
+            .map(|p| pbi_study::modes::Standing::preset(p.name()))
+            .transpose()?,
+    };
+    let bridge = match &args.scenario {
         Some(s) => pbi_study::load_scenario(Some(s))?.bridge,
-        None => super::bridge_or_paper_beam(path.as_deref())?,
+        None => super::bridge_or_paper_beam(args.bridge.as_deref())?,
     };
-    let bridge = match occupants {
-        Some(count) => {
-            let crowd =
-                pbi_study::attachments::OccupantsRaw::evenly(count, bridge.line.deck_length_m());
-            let attached = pbi_study::attachments::attachments(
-                &[],
-                std::slice::from_ref(&crowd),
-                bridge.line.deck_length_m(),
-            )
-            .map_err(|e| anyhow!("`--occupants` = {count}: {}", e.allowed))?;
-            bridge.with_attachments(&attached)?
+    let flags = [
+        ("modes", "--modes"),
+        ("occupants", "--occupants"),
+        ("update", "--update"),
+    ];
+    // A key of the request is named by its flag; anything else is of the bridge's file.
+    let file = args.bridge.as_ref().or(args.scenario.as_ref());
+    let refused = |e: pbi_study::StudyError| {
+        let by_flag = e
+            .parameter()
+            .is_some_and(|p| flags.iter().any(|(k, _)| p.key.to_string() == *k));
+        match file {
+            Some(path) if !by_flag => anyhow::anyhow!("in `{}`: {e}", path.display()),
+            _ => super::flagged(e, &flags),
         }
-        None => bridge,
     };
-    if update && !bridge.attachments.is_empty() {
-        bail!(
-            "`--update` fits the bare bridge to measured frequencies: leave out the dampers and \
-             occupants (`--occupants`, or a scenario's `[[dampers]]` and `[[occupants]]`)"
-        );
-    }
-    let damped = (!bridge.attachments.is_empty()).then(|| bridge.damped_modes());
-    let count = match count {
-        Some(0) => bail!("`--modes` = 0: ask for at least one mode"),
-        Some(n) if n > bridge.modes.len() => bail!(
-            "`--modes` = {n}: the bridge has {} modes",
-            bridge.modes.len()
-        ),
-        Some(n) => n,
-        None => bridge.modes.len().min(5),
-    };
-    let mid = bridge.midspan_m();
-    let freqs = bridge.modes.frequencies_hz();
-    let ratios: Vec<f64> = (0..count).map(|j| bridge.damping_ratio(j)).collect();
-    let mut masses = Vec::new();
-    let mut masses_max = Vec::new();
-    for j in 0..count {
-        masses.push(
-            bridge
-                .modes
-                .modal_mass_kg(&bridge.line, j, Normalisation::UnitAt(mid))?,
-        );
-        masses_max.push(
-            bridge
-                .modes
-                .modal_mass_kg(&bridge.line, j, Normalisation::UnitMaximum)?,
-        );
-    }
-    let report = if update {
-        let parameters = [
-            UpdateParameter::FlexuralRigidityFactor,
-            UpdateParameter::SupportVerticalStiffness,
-        ];
-        let Some(spec) = bridge.beam_spec() else {
-            bail!(
-                "`--update` fits the parameters of an fe-beam bridge file; `{}` gives its modes \
-                 or matrices directly: update them in the program they come from",
-                path.as_ref()
-                    .map_or(String::new(), |p| p.display().to_string())
-            );
-        };
-        Some(fe_beam::update(spec, &parameters).map_err(|e| {
-            anyhow!(
-                "updating {}: {e}",
-                path.as_ref()
-                    .map_or("the paper beam".into(), |p| format!("`{}`", p.display()))
-            )
-        })?)
-    } else {
-        None
-    };
-    let coupled = match &pedestrian {
-        Some(name) => {
-            let ped = biodyn::Pedestrian::preset(name)?;
-            let gait = biodyn::Gait {
-                pace_frequency_hz: 1.9,
-                step_length_m: 0.7,
-            };
-            let walker = Walker::crossing(
-                &bridge,
-                ped,
-                gait,
-                &Placement::Nodes,
-                0.0,
-                biodyn::HeelStrikeRule::Set,
-            )?;
-            let solver = Solver::new(&bridge, SolverOptions::default())?;
-            let xs: Vec<f64> = walker.footfalls.iter().map(|f| f.position_m).collect();
-            Some(frozen_modes(&solver, &walker, &xs)?)
-        }
-        None => None,
-    };
-    if json {
-        let out = Report {
-            bridge: &bridge.name,
-            dofs: bridge.dofs(),
-            origin: origin_report(&bridge),
-            node_positions_m: line_positions_m(&bridge),
-            frequencies_hz: &freqs[..count],
-            damping_ratios: &ratios[..count],
-            modal_masses_kg: &masses,
-            modal_masses_unit_max_kg: &masses_max,
-            modal_mass_normalisation: format!(
-                "unit displacement at x = {mid} m (null: a node of the mode there)"
-            ),
-            update: report.as_ref(),
-            coupled: coupled.as_ref().map(|positions| Coupled {
-                pedestrian: pedestrian.as_deref().unwrap_or_default(),
-                positions,
-            }),
-            attachments: (!bridge.attachments.is_empty()).then_some(&bridge.attachments),
-            damped_modes: damped.as_deref().map(|d| &d[..count.min(d.len())]),
-        };
-        println!("{}", serde_json::to_string_pretty(&out)?);
+    let built = pbi_study::modes::bridge_of(&bridge, &request).map_err(refused)?;
+    let report = pbi_study::modes::report(&built, &request).map_err(refused)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
-    println!("{}", bridge.name);
-    println!("{}", origin_line(&bridge));
-    let full = match &bridge.origin {
-        Origin::Matrices {
-            full_frequencies_hz,
+    print(&built, &report);
+    Ok(())
+}
+
+/// The report as text.
+fn print(bridge: &Bridge, report: &Report) {
+    println!("{}", report.bridge);
+    println!("{}", origin_line(bridge));
+    let full = match &report.origin {
+        OriginReport::Matrices {
+            uncondensed_frequencies_hz,
             ..
-        } => Some(full_frequencies_hz),
+        } => Some(uncondensed_frequencies_hz),
         _ => None,
     };
     print!(
@@ -189,28 +98,28 @@ pub fn run(args: Args) -> Result<()> {
             ""
         }
     );
-    for j in 0..count {
-        let m = masses[j].map_or("—".to_string(), |m| format!("{m:.1}"));
+    for j in 0..report.frequencies_hz.len() {
+        let m = report.modal_masses_kg[j].map_or("—".to_string(), |m| format!("{m:.1}"));
         print!(
             "{:>4} {:>12.4} {:>10.3} {:>22} {:>18.1}",
             j + 1,
-            freqs[j],
-            100.0 * ratios[j],
+            report.frequencies_hz[j],
+            100.0 * report.damping_ratios[j],
             m,
-            masses_max[j].unwrap_or(f64::NAN)
+            report.modal_masses_unit_max_kg[j].unwrap_or(f64::NAN)
         );
         match full.and_then(|f| f.get(j)) {
             Some(f) => println!("  {f:>18.4}"),
             None => println!(),
         }
     }
-    if let Some(d) = &damped {
+    if let Some(d) = &report.damped_modes {
         println!(
             "\nwith {} on the deck, the damped modes (their dashpots couple the modes above):",
             fe_beam::attach::census(&bridge.attachments)
         );
         println!("{:>4} {:>12} {:>10}", "mode", "f [Hz]", "ζ [%]");
-        for (j, m) in d.iter().take(count).enumerate() {
+        for (j, m) in d.iter().enumerate() {
             println!(
                 "{:>4} {:>12.4} {:>10.3}",
                 j + 1,
@@ -219,43 +128,19 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
-    if let Some(r) = report {
-        println!(
-            "\nupdating to the measured frequencies ({}):",
-            r.termination
-        );
-        for p in &r.parameters {
-            println!(
-                "  {:<36} {:>12} → {}",
-                p.name,
-                engineering(p.initial),
-                engineering(p.fitted)
-            );
-        }
-        for (i, ((m, f), e)) in r
-            .measured_frequencies_hz
-            .iter()
-            .zip(&r.model_frequencies_hz)
-            .zip(&r.relative_residuals)
-            .enumerate()
-        {
-            println!(
-                "  mode {}: measured {m:.3} Hz, model {f:.3} Hz, residual {:+.3} %",
-                i + 1,
-                100.0 * e
-            );
-        }
+    if let Some(r) = &report.update {
+        print_update(r);
     }
-    if let Some(c) = coupled {
+    if let Some(c) = &report.coupled {
         println!(
             "\ncoupled modes with {} standing (lowest two):",
-            pedestrian.unwrap_or_default()
+            c.pedestrian
         );
         println!(
             "{:>10} {:>14} {:>8} {:>14} {:>8}",
             "x [m]", "f₁ [Hz]", "ζ₁ [%]", "f₂ [Hz]", "ζ₂ [%]"
         );
-        for p in c {
+        for p in &c.positions {
             let m = &p.modes;
             println!(
                 "{:>10.3} {:>14.4} {:>8.3} {:>14.4} {:>8.3}",
@@ -267,7 +152,35 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
-    Ok(())
+}
+
+/// The model updating as text.
+fn print_update(r: &fe_beam::UpdateReport) {
+    println!(
+        "\nupdating to the measured frequencies ({}):",
+        r.termination
+    );
+    for p in &r.parameters {
+        println!(
+            "  {:<36} {:>12} → {}",
+            p.name,
+            engineering(p.initial),
+            engineering(p.fitted)
+        );
+    }
+    for (i, ((m, f), e)) in r
+        .measured_frequencies_hz
+        .iter()
+        .zip(&r.model_frequencies_hz)
+        .zip(&r.relative_residuals)
+        .enumerate()
+    {
+        println!(
+            "  mode {}: measured {m:.3} Hz, model {f:.3} Hz, residual {:+.3} %",
+            i + 1,
+            100.0 * e
+        );
+    }
 }
 
 /// What a bridge is made of, in one line.
@@ -293,7 +206,7 @@ fn origin_line(bridge: &Bridge) -> String {
         Origin::Modal { modes_in_file } => format!(
             "modal bridge: {} modes kept of {modes_in_file} in the file, {} stations over {} m",
             bridge.modes.len(),
-            station_count(bridge),
+            pbi_study::modes::line_positions_m(bridge).len(),
             bridge.line.deck_length_m()
         ),
         Origin::Matrices { dofs_in_files, .. } => format!(
@@ -302,101 +215,6 @@ fn origin_line(bridge: &Bridge) -> String {
             bridge.line.deck_length_m()
         ),
     }
-}
-
-/// The beam's nodes or the stations \[m\].
-fn line_positions_m(bridge: &Bridge) -> Vec<f64> {
-    match &bridge.line {
-        fe_beam::WalkingLine::Stations(s) => s.positions_m().to_vec(),
-        fe_beam::WalkingLine::Beam(b) => b.beam.node_positions_m.clone(),
-    }
-}
-
-fn station_count(bridge: &Bridge) -> usize {
-    line_positions_m(bridge).len()
-}
-
-fn origin_report(bridge: &Bridge) -> OriginReport<'_> {
-    match &bridge.origin {
-        Origin::Beam {
-            spec,
-            flexural_rigidity_factor,
-        } => OriginReport::Beam {
-            spans_m: &spec.beam.spans_m,
-            flexural_rigidity_factor: *flexural_rigidity_factor,
-        },
-        Origin::Modal { modes_in_file } => OriginReport::Modal {
-            modes_in_file: *modes_in_file,
-            stations: station_count(bridge),
-        },
-        Origin::Matrices {
-            dofs_in_files,
-            full_frequencies_hz,
-        } => OriginReport::Matrices {
-            dofs_in_files: *dofs_in_files,
-            uncondensed_frequencies_hz: full_frequencies_hz,
-        },
-    }
-}
-
-/// What `pbi modes --json` prints.
-#[derive(Serialize)]
-struct Report<'a> {
-    /// The bridge's name.
-    bridge: &'a str,
-    /// Its condensed degrees of freedom.
-    dofs: usize,
-    /// Where its model came from.
-    origin: OriginReport<'a>,
-    /// Positions of the walking line's nodes or stations \[m\].
-    node_positions_m: Vec<f64>,
-    /// Natural frequencies \[Hz\].
-    frequencies_hz: &'a [f64],
-    /// Damping ratios [-].
-    damping_ratios: &'a [f64],
-    /// Modal masses for a unit displacement at the normalisation point \[kg\].
-    modal_masses_kg: &'a [Option<f64>],
-    /// Modal masses for a unit largest displacement along the line \[kg\].
-    modal_masses_unit_max_kg: &'a [Option<f64>],
-    /// How `modal_masses_kg` is normalised.
-    modal_mass_normalisation: String,
-    /// The model updating, with `--update`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    update: Option<&'a fe_beam::UpdateReport>,
-    /// The coupled modes, with `--pedestrian`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    coupled: Option<Coupled<'a>>,
-    /// The dampers and occupants on the deck, when there are any.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    attachments: Option<&'a Vec<fe_beam::Attachment>>,
-    /// The damped (complex) modes, when there are dampers or occupants.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    damped_modes: Option<&'a [fe_beam::DampedMode]>,
-}
-
-/// Coupled modes with a pedestrian standing at each footfall position.
-#[derive(Serialize)]
-struct Coupled<'a> {
-    pedestrian: &'a str,
-    positions: &'a [FrozenModes],
-}
-
-/// Where a bridge model came from.
-#[derive(Serialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
-enum OriginReport<'a> {
-    Beam {
-        spans_m: &'a [f64],
-        flexural_rigidity_factor: f64,
-    },
-    Modal {
-        modes_in_file: usize,
-        stations: usize,
-    },
-    Matrices {
-        dofs_in_files: usize,
-        uncondensed_frequencies_hz: &'a [f64],
-    },
 }
 
 /// A value to 7 significant digits, in plain notation from 0.001 to 10⁷ and as `1.436817e7`

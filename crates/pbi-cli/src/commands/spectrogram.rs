@@ -72,43 +72,57 @@ pub fn run(args: Args) -> Result<()> {
     }
     lines.extend(reference_hz.iter().map(|f| (*f, format!("{f} Hz"))));
     let rec = pbi_study::measured::read_record(path, "accel_m_s2", 16)?;
-    let fs = rec.sample_rate_hz;
-    let keys = pbi_study::spectral::Keys {
-        window_s: "--window-s",
-        overlap: "--overlap",
-        zero_pad: "--zero-pad",
-        band: "--band",
+    let request = pbi_study::spectral::Request {
+        signal: rec.values,
+        sample_rate_hz: rec.sample_rate_hz,
+        start_s: rec.start_s,
+        band_hz: (lo, hi),
+        window_s,
+        overlap,
+        zero_pad,
     };
-    let (lo, hi) = pbi_study::spectral::band(lo, hi, fs, keys)?;
-    let seg =
-        pbi_study::spectral::segments(rec.values.len(), fs, window_s, overlap, zero_pad, keys)?;
-    let (s, track) = pbi_study::spectral::spectrogram(&rec.values, fs, &seg, (lo, hi))
-        .map_err(|e| anyhow!("`{}`: {e}", path.display()))?;
-    let times: Vec<f64> = s.times_s.iter().map(|t| t + rec.start_s).collect();
+    let flags = [
+        ("band_hz", "--band"),
+        ("window_s", "--window-s"),
+        ("overlap", "--overlap"),
+        ("zero_pad", "--zero-pad"),
+    ];
+    let report = pbi_study::spectral::run(&request).map_err(|e| match e.parameter() {
+        // The record itself: the file's.
+        Some(p) if p.key.to_string() == "signal" => anyhow!("`{}`: {}", path.display(), p.allowed),
+        _ => super::flagged(e, &flags),
+    })?;
+    let (fs, times, track) = (
+        report.sample_rate_hz,
+        &report.times_s,
+        &report.dominant_frequency_hz,
+    );
     for file in super::plot_files(plot.as_deref(), "spectrogram")? {
-        let shifted = pbi_metrics::spectral::Spectrogram {
+        let s = pbi_metrics::spectral::Spectrogram {
             times_s: times.clone(),
-            ..s.clone()
+            frequencies_hz: report.frequencies_hz.clone(),
+            power: report.power.clone(),
         };
         pbi_cli::plot::spectrogram(
             &file,
             &format!("spectrogram of {}", path.display()),
-            &shifted,
+            &s,
             (lo, hi),
-            &track,
+            track,
             &lines,
         )?;
     }
     if json {
-        let out = Report {
+        #[derive(Serialize)]
+        struct Printed<'a> {
+            /// The record.
+            signal: String,
+            #[serde(flatten)]
+            report: &'a pbi_study::spectral::Report,
+        }
+        let out = Printed {
             signal: path.display().to_string(),
-            sample_rate_hz: fs,
-            window_samples: seg.length,
-            overlap_samples: seg.overlap,
-            fft_length: seg.fft_length,
-            band_hz: [lo, hi],
-            times_s: &times,
-            dominant_frequency_hz: &track,
+            report: &report,
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -118,10 +132,10 @@ pub fn run(args: Args) -> Result<()> {
         path.display(),
         times.len(),
         window_s,
-        fs / seg.fft_length as f64
+        fs / report.fft_length as f64
     );
     println!("{:>10} {:>14}", "t [s]", "dominant [Hz]");
-    for (t, f) in times.iter().zip(&track) {
+    for (t, f) in times.iter().zip(track) {
         match f.is_finite() {
             true => println!("{t:>10.2} {f:>14.4}"),
             false => println!("{t:>10.2} {:>14}", "—"),
@@ -134,25 +148,4 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// What `pbi spectrogram --json` prints.
-#[derive(Serialize)]
-struct Report<'a> {
-    /// The record.
-    signal: String,
-    /// Its sample rate \[Hz\].
-    sample_rate_hz: f64,
-    /// Samples per window.
-    window_samples: usize,
-    /// Samples shared by consecutive windows.
-    overlap_samples: usize,
-    /// FFT length (the window zero-padded).
-    fft_length: usize,
-    /// The band searched for the dominant frequency \[Hz\].
-    band_hz: [f64; 2],
-    /// Window centres \[s\].
-    times_s: &'a [f64],
-    /// Dominant frequency of each window \[Hz\].
-    dominant_frequency_hz: &'a [f64],
 }

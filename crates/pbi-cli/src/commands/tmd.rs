@@ -1,7 +1,7 @@
 //! `pbi tmd`: a tuned mass damper for a scenario, by Den Hartog and by the least PBI peak.
 
 use anyhow::Result;
-use pbi_study::tmd::{LoadCases, TmdDesign, TmdRequest, Tuned, design};
+use pbi_study::tmd::{LoadCases, Report, Request, Tuned};
 use std::path::PathBuf;
 
 /// Design a tuned mass damper for a scenario: Den Hartog's tuning for the mass ratio, then the
@@ -42,28 +42,21 @@ pub fn run(args: Args) -> Result<()> {
         (None, true) => LoadCases::AsGiven,
         (None, false) => LoadCases::Resonant,
     };
-    let d = design(
-        &scenario,
-        TmdRequest {
-            mode: args.mode,
-            mass_ratio: args.mass_ratio,
-            position_m: args.position_m,
-            max_iterations: args.iterations,
-            load_cases,
-        },
-    )
-    .map_err(|e| match e {
-        // The request's keys are this command's flags.
-        pbi_study::StudyError::Parameter(p) => {
-            let key = p.key.to_string();
-            let flag = match key.split('[').next().unwrap_or_default() {
-                "paces_hz" => "paces".to_string(),
-                other => other.replace('_', "-"),
-            };
-            anyhow::anyhow!("`--{flag}` = {}: {}", p.value, p.allowed)
-        }
-        other => other.into(),
-    })?;
+    let request = Request {
+        mode: args.mode,
+        mass_ratio: args.mass_ratio,
+        position_m: args.position_m,
+        max_iterations: args.iterations,
+        load_cases,
+    };
+    let flags = [
+        ("mode", "--mode"),
+        ("mass_ratio", "--mass-ratio"),
+        ("position_m", "--position-m"),
+        ("max_iterations", "--iterations"),
+        ("load_cases.paces", "--paces"),
+    ];
+    let d = pbi_study::tmd::run(&scenario, &request).map_err(|e| super::flagged(e, &flags))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&d)?);
         return Ok(());
@@ -72,7 +65,7 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-fn print(name: &str, d: &TmdDesign) {
+fn print(name: &str, d: &Report) {
     println!("{name}");
     println!(
         "mode {} at {:.4} Hz; damper at x = {:.3} m, where the modal mass is {:.1} kg; μ = {} → \

@@ -2,7 +2,7 @@
 
 use fe_beam::AttachmentKind;
 use pbi_study::ScenarioFile;
-use pbi_study::tmd::{LoadCases, TmdRequest, design};
+use pbi_study::tmd::{LoadCases, Request};
 
 fn scenario(text: &str) -> Result<pbi_study::Scenario, pbi_study::StudyError> {
     toml::from_str::<ScenarioFile>(text).unwrap().build(None)
@@ -59,9 +59,9 @@ fn the_least_peak_damper_agrees_with_den_hartog_for_resonant_walking() {
     // Den Hartog's tuning is made for. The numerical optimum may do only better than it, and
     // ends near it (measured: f_d/f 0.986 against 0.980, ζ_d 0.064 against 0.084).
     let s = ScenarioFile::default().build(None).unwrap();
-    let d = design(
+    let d = pbi_study::tmd::run(
         &s,
-        TmdRequest {
+        &Request {
             mode: 1,
             mass_ratio: 0.02,
             position_m: None,
@@ -83,9 +83,9 @@ fn the_least_peak_damper_agrees_with_den_hartog_for_resonant_walking() {
     assert!(d.optimum.peak_accel_m_s2 <= d.den_hartog.peak_accel_m_s2);
     assert!((d.optimum.frequency_ratio / d.den_hartog.frequency_ratio - 1.0).abs() < 0.03);
     // A damper at a node of the mode is refused.
-    let e = design(
+    let e = pbi_study::tmd::run(
         &s,
-        TmdRequest {
+        &Request {
             mode: 2,
             mass_ratio: 0.02,
             position_m: Some(7.32),
