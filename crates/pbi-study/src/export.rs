@@ -38,7 +38,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
             return Err(ParameterError::new(
                 "modes",
                 k,
-                format!("must lie in 1..={kept} (the modes the bridge keeps)"),
+                format!("must lie in 1..={kept}: the bridge keeps {kept} modes"),
             )
             .into());
         }

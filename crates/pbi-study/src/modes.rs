@@ -174,8 +174,8 @@ pub fn report(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> 
                 "modes",
                 n,
                 format!(
-                    "must lie in 1..={} (the modes the bridge keeps)",
-                    bridge.modes.len()
+                    "must lie in 1..={kept}: the bridge keeps {kept} modes",
+                    kept = bridge.modes.len()
                 ),
             )
             .into());

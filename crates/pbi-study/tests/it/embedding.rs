@@ -86,30 +86,47 @@ fn a_model_against_its_own_record_has_no_lag_and_no_error() {
 }
 
 #[test]
-fn the_spectrograms_windows_are_checked_with_the_callers_keys() {
-    use pbi_study::spectral::{Keys, band, segments};
-    let keys = Keys {
-        window_s: "window_s",
-        overlap: "overlap",
-        zero_pad: "zero_pad",
-        band: "band_hz",
+fn the_spectrograms_request_is_checked_by_its_keys() {
+    use pbi_study::spectral::{Request, run};
+    let signal: Vec<f64> = (0..1000).map(|i| (0.2 * i as f64).sin()).collect();
+    let request = Request {
+        signal,
+        sample_rate_hz: 100.0,
+        start_s: 0.0,
+        band_hz: (1.0, 4.0),
+        window_s: 4.0,
+        overlap: 0.5,
+        zero_pad: 4,
     };
-    let s = segments(1000, 100.0, 4.0, 0.5, 4, keys).unwrap();
-    assert_eq!((s.length, s.overlap, s.fft_length), (400, 200, 1600));
-    for (w, o, z, key) in [
-        (20.0, 0.5, 4, "window_s"),
-        (0.0, 0.5, 4, "window_s"),
-        (0.01, 0.5, 4, "window_s"),
-        (4.0, 1.0, 4, "overlap"),
-        (4.0, 0.5, 0, "zero_pad"),
-        (4.0, 0.5, 1 << 30, "zero_pad"),
-    ] {
-        let e = segments(1000, 100.0, w, o, z, keys).unwrap_err();
-        assert_eq!(e.key.to_string(), key, "{e}");
-    }
-    assert_eq!(band(1.0, 4.0, 100.0, keys).unwrap(), (1.0, 4.0));
-    assert!(band(4.0, 1.0, 100.0, keys).is_err());
-    assert!(band(1.0, 60.0, 100.0, keys).is_err());
+    let s = run(&request).unwrap();
+    assert_eq!(
+        (s.window_samples, s.overlap_samples, s.fft_length),
+        (400, 200, 1600)
+    );
+    // 0.2 rad per sample at 100 Hz: 3.183 Hz, within a bin (100/1600 Hz) in every window.
+    let f = 0.2 * 100.0 / std::f64::consts::TAU;
+    assert!(
+        s.dominant_frequency_hz
+            .iter()
+            .all(|d| (d - f).abs() < 0.0625)
+    );
+    let refused = |change: &dyn Fn(&mut Request)| {
+        let mut r = request.clone();
+        change(&mut r);
+        let e = run(&r).unwrap_err();
+        e.parameter().expect("a parameter error").key.to_string()
+    };
+    assert_eq!(refused(&|r| r.window_s = 20.0), "window_s");
+    assert_eq!(refused(&|r| r.window_s = 0.0), "window_s");
+    assert_eq!(refused(&|r| r.window_s = 0.01), "window_s");
+    assert_eq!(refused(&|r| r.overlap = 1.0), "overlap");
+    assert_eq!(refused(&|r| r.zero_pad = 0), "zero_pad");
+    assert_eq!(refused(&|r| r.zero_pad = 1 << 30), "zero_pad");
+    assert_eq!(refused(&|r| r.band_hz = (4.0, 1.0)), "band_hz");
+    assert_eq!(refused(&|r| r.band_hz = (1.0, 60.0)), "band_hz");
+    assert_eq!(refused(&|r| r.sample_rate_hz = -1.0), "sample_rate_hz");
+    assert_eq!(refused(&|r| r.signal[7] = f64::NAN), "signal[7]");
+    assert_eq!(refused(&|r| r.signal.fill(0.5)), "signal");
 }
 
 #[test]
