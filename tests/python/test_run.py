@@ -97,6 +97,17 @@ def test_channels_are_float64_arrays_with_units_in_their_names():
     # not a copy per access, and not owned by numpy.
     assert r["accel_m_s2"] is r["accel_m_s2"]
     assert not r["accel_m_s2"].flags.owndata
+    # Read-only: what every caller is handed cannot be edited under the run (nor turned
+    # writable again: numpy does not own the memory), and the summary is a new dict each time.
+    with pytest.raises(ValueError):
+        r["accel_m_s2"][0] = 0.0
+    with pytest.raises(ValueError):
+        r["accel_m_s2"].setflags(write=True)
+    summary = run.summary()
+    summary["models"][0]["peak_accel_m_s2"] = -1.0
+    assert run.summary()["models"][0]["peak_accel_m_s2"] > 0
+    frame = r.to_pandas()
+    frame.iloc[0, 0] = 1.0  # a DataFrame is the caller's own copy
     # The raw peak of the array is the summary's.
     peak = run.summary()["models"][0]["raw_peak_accel_m_s2"]
     assert np.max(np.abs(r["accel_m_s2"])) == peak

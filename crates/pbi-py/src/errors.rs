@@ -7,6 +7,30 @@ use pbi::{ModelError, ParameterError};
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 
+/// The classes of `pbi.errors` (defined there once, with the builtin each also is:
+/// `InputError` a `ValueError`, `FileError` an `OSError`, …), imported by type.
+mod classes {
+    pyo3::import_exception!(pbi.errors, PbiError);
+    pyo3::import_exception!(pbi.errors, InputError);
+    pyo3::import_exception!(pbi.errors, FileError);
+    pyo3::import_exception!(pbi.errors, ModelError);
+    pyo3::import_exception!(pbi.errors, ShardError);
+    pyo3::import_exception!(pbi.errors, OutputError);
+}
+
+/// Which exception an error raises.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    #[default]
+    Pbi,
+    Input,
+    File,
+    Model,
+    Shard,
+    Output,
+    Interrupt,
+}
+
 /// An error on its way to Python: the class (in `pbi.errors`), the message and the details
 /// (boxed: it travels in every `Result` of the bindings).
 #[derive(Debug)]
@@ -14,7 +38,7 @@ pub struct Failure(Box<Details>);
 
 #[derive(Debug, Default)]
 struct Details {
-    class: &'static str,
+    class: Class,
     message: String,
     key: Option<String>,
     value: Option<String>,
@@ -31,7 +55,7 @@ impl Failure {
 
     /// A wrong key or table the caller gave (`InputError`): `key` and what is wrong with it.
     pub fn at(key: &str, message: &str) -> Failure {
-        let mut f = Failure::new("InputError", format!("`{key}`: {message}"));
+        let mut f = Failure::new(Class::Input, format!("`{key}`: {message}"));
         f.0.key = Some(key.to_string());
         f.0.allowed = Some(message.to_string());
         f
@@ -39,10 +63,10 @@ impl Failure {
 
     /// An error of the bindings' own (`PbiError`).
     pub fn other(message: impl std::fmt::Display) -> Failure {
-        Failure::new("PbiError", message)
+        Failure::new(Class::Pbi, message)
     }
 
-    fn new(class: &'static str, message: impl std::fmt::Display) -> Failure {
+    fn new(class: Class, message: impl std::fmt::Display) -> Failure {
         Failure(Box::new(Details {
             class,
             message: message.to_string(),
@@ -66,19 +90,19 @@ impl Failure {
 
 impl From<ParameterError> for Failure {
     fn from(p: ParameterError) -> Failure {
-        Failure::new("InputError", &p).with_parameter(&p)
+        Failure::new(Class::Input, &p).with_parameter(&p)
     }
 }
 
 impl From<FileError> for Failure {
     fn from(e: FileError) -> Failure {
         let (class, file, line) = match &e {
-            FileError::Read { path, .. } => ("FileError", path, None),
-            FileError::Syntax { path, .. } => ("FileError", path, None),
+            FileError::Read { path, .. } => (Class::File, path, None),
+            FileError::Syntax { path, .. } => (Class::File, path, None),
             FileError::Bridge { path, .. } | FileError::Pedestrian { path, .. } => {
-                ("InputError", path, None)
+                (Class::Input, path, None)
             }
-            FileError::Content { path, line, .. } => ("InputError", path, *line),
+            FileError::Content { path, line, .. } => (Class::Input, path, *line),
         };
         let mut f = Failure::new(class, &e).in_file(file, line);
         if let FileError::Bridge {
@@ -96,16 +120,16 @@ impl From<ModelError> for Failure {
     fn from(e: ModelError) -> Failure {
         use pbi::BeamError;
         if let Some(p) = e.parameter() {
-            return Failure::new("InputError", &e).with_parameter(p);
+            return Failure::new(Class::Input, &e).with_parameter(p);
         }
         match &e {
             // What the caller gave is wrong: a mechanism, a point off the deck, a table.
             ModelError::Beam(BeamError::File { path, line, .. }) => {
-                Failure::new("InputError", &e).in_file(std::path::Path::new(path), *line)
+                Failure::new(Class::Input, &e).in_file(std::path::Path::new(path), *line)
             }
             ModelError::Beam(BeamError::Mechanism { .. } | BeamError::OffDeck { .. })
-            | ModelError::Pedestrian(_) => Failure::new("InputError", &e),
-            _ => Failure::new("ModelError", &e),
+            | ModelError::Pedestrian(_) => Failure::new(Class::Input, &e),
+            _ => Failure::new(Class::Model, &e),
         }
     }
 }
@@ -137,18 +161,18 @@ impl From<StudyError> for Failure {
                 };
                 return Failure::from(*error);
             }
-            StudyError::Interrupted => "KeyboardInterrupt",
-            StudyError::Shards(_) => "ShardError",
-            StudyError::Write { .. } => "OutputError",
-            StudyError::NotFinite { .. } => "ModelError",
+            StudyError::Interrupted => Class::Interrupt,
+            StudyError::Shards(_) => Class::Shard,
+            StudyError::Write { .. } => Class::Output,
+            StudyError::NotFinite { .. } => Class::Model,
             StudyError::Model { error, .. }
             | StudyError::Walk { error, .. }
             | StudyError::Walkers { error, .. }
                 if error.parameter().is_none() =>
             {
-                "ModelError"
+                Class::Model
             }
-            _ => "InputError",
+            _ => Class::Input,
         };
         let mut f = Failure::new(class, &e);
         if let Some(p) = e.parameter() {
@@ -182,21 +206,29 @@ impl From<StudyError> for Failure {
 impl From<Failure> for PyErr {
     fn from(f: Failure) -> PyErr {
         let f = *f.0;
-        if f.class == "KeyboardInterrupt" {
-            return PyKeyboardInterrupt::new_err(f.message);
-        }
+        let message = f.message.clone();
+        let error = match f.class {
+            Class::Interrupt => return PyKeyboardInterrupt::new_err(message),
+            Class::Pbi => classes::PbiError::new_err(message),
+            Class::Input => classes::InputError::new_err(message),
+            Class::File => classes::FileError::new_err(message),
+            Class::Model => classes::ModelError::new_err(message),
+            Class::Shard => classes::ShardError::new_err(message),
+            Class::Output => classes::OutputError::new_err(message),
+        };
         Python::attach(|py| {
-            let raise = || -> PyResult<PyErr> {
-                let class = py.import("pbi.errors")?.getattr(f.class)?;
-                let error = class.call1((f.message.clone(),))?;
-                error.setattr("key", f.key.clone())?;
-                error.setattr("value", f.value.clone())?;
-                error.setattr("allowed", f.allowed.clone())?;
-                error.setattr("file", f.file.clone())?;
-                error.setattr("line", f.line)?;
-                Ok(PyErr::from_value(error))
+            let value = error.value(py);
+            let set = || -> PyResult<()> {
+                value.setattr("key", f.key)?;
+                value.setattr("value", f.value)?;
+                value.setattr("allowed", f.allowed)?;
+                value.setattr("file", f.file)?;
+                value.setattr("line", f.line)
             };
-            raise().unwrap_or_else(|e| e)
+            match set() {
+                Ok(()) => error,
+                Err(e) => e,
+            }
         })
     }
 }

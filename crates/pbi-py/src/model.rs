@@ -3,10 +3,11 @@
 use crate::errors::{Failure, OrRaise};
 use crate::value::from_dict;
 use numpy::PyArray1;
-use pbi::study::{Model, RunReport, RunSummary, ScenarioFile};
+use pbi::study::{Model, ScenarioFile};
 use pbi::{Channel, Response as RustResponse};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 /// A bridge: an FE beam, a modal bridge or a matrix bridge, checked and assembled.
@@ -727,19 +728,29 @@ fn channel_name(channel: Channel, response: &RustResponse) -> String {
     }
 }
 
+/// `values` as a numpy array that cannot be written (its memory is the response's, handed out
+/// to every caller: `run["pbi"]["accel_m_s2"][0] = 0` raises instead of changing the run).
+fn read_only(py: Python<'_>, values: Vec<f64>) -> PyResult<Py<PyArray1<f64>>> {
+    let array = PyArray1::from_vec(py, values);
+    let flags = PyDict::new(py);
+    flags.set_item("write", false)?;
+    array.call_method("setflags", (), Some(&flags))?;
+    Ok(array.unbind())
+}
+
 impl Response {
-    /// The response's channels as arrays (moved, not copied), `time_s` first and the
-    /// acceleration as the scenario's signal after the raw one.
+    /// The response's channels as read-only arrays (moved, not copied), `time_s` first and
+    /// the acceleration as the scenario's signal after the raw one.
     fn new(
         py: Python<'_>,
         model: Model,
         mut response: RustResponse,
         signal: pbi::metrics::Signal,
         filtered: Vec<f64>,
-    ) -> Response {
+    ) -> PyResult<Response> {
         let fs = response.sample_rate_hz;
         let time: Vec<f64> = (0..response.samples).map(|i| response.time_s(i)).collect();
-        let mut channels = vec![("time_s".to_string(), PyArray1::from_vec(py, time).unbind())];
+        let mut channels = vec![("time_s".to_string(), read_only(py, time)?)];
         let names: Vec<String> = response
             .channels
             .iter()
@@ -748,17 +759,14 @@ impl Response {
         let data = std::mem::take(&mut response.data);
         let mut filtered = (signal != pbi::metrics::Signal::Raw).then_some(filtered);
         for ((name, values), channel) in names.into_iter().zip(data).zip(&response.channels) {
-            channels.push((name, PyArray1::from_vec(py, values).unbind()));
+            channels.push((name, read_only(py, values)?));
             if *channel == Channel::ResponseAccel
                 && let Some(f) = filtered.take()
             {
-                channels.push((
-                    format!("accel_{}_m_s2", signal.slug()),
-                    PyArray1::from_vec(py, f).unbind(),
-                ));
+                channels.push((format!("accel_{}_m_s2", signal.slug()), read_only(py, f)?));
             }
         }
-        Response {
+        Ok(Response {
             model: model.name().to_string(),
             sample_rate_hz: fs,
             response_position_m: response.response_position_m,
@@ -766,7 +774,7 @@ impl Response {
             channels,
             tracks: std::mem::take(&mut response.contact_tracks),
             samples: response.samples,
-        }
+        })
     }
 }
 
@@ -854,17 +862,17 @@ pub struct Run {
     #[pyo3(get)]
     models: Vec<String>,
     responses: Vec<Py<Response>>,
-    /// The report as JSON (`pbi run --json`).
-    report: String,
+    /// The report (`pbi run --json`).
+    report: pbi::study::RunReport,
 }
 
 #[pymethods]
 impl Run {
     /// What `pbi run --json` prints: the scenario, the bridge, the first walker's gait and each
     /// model's summary (peak, RMS, VDV, comfort class, EN 1990 check), as a dict.
+    /// A new dict at each call: editing it changes neither the run nor the next summary.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?
-            .call_method1("loads", (self.report.as_str(),))
+        crate::data::object(py, &self.report)
     }
 
     fn __getitem__<'py>(&self, py: Python<'py>, model: &str) -> PyResult<Bound<'py, Response>> {
@@ -961,42 +969,30 @@ pub fn simulate(
             .into());
         }
     };
-    let mut scenario = chosen.with_signal(signal)?;
-    let outcome = py.detach(|| -> Result<_, Halt> {
-        let walkers = scenario.run_walkers()?;
-        scenario.options.output.channels = Some(channels(&scenario, walkers.len()));
-        let scenario = &scenario;
-        let mut out = Vec::new();
-        for &model in &models {
-            let response = scenario.simulate(model, &walkers)?;
-            let filtered = pbi::study::summary::as_signal(&response, scenario.signal)?.into_owned();
-            let summary = RunSummary::of_filtered(model, &response, scenario.signal, &filtered)?;
-            out.push((model, response, filtered, summary));
-            // Ctrl-C between models (one model's run is not interrupted).
-            Python::attach(|py| py.check_signals()).map_err(Halt::Signal)?;
-        }
-        let position = out.first().map_or(f64::NAN, |o| o.1.response_position_m);
-        let report = RunReport::of(
-            scenario,
-            &walkers,
-            position,
-            out.iter().map(|o| o.3.clone()).collect(),
-        );
-        Ok((out, report))
-    });
-    let (out, report) = match outcome {
-        Ok(done) => done,
-        Err(Halt::Study(e)) => return Err(Failure::from(e).into()),
-        Err(Halt::Signal(e)) => return Err(e),
+    let scenario = chosen.with_signal(signal)?;
+    let request = pbi::study::run::Request {
+        models: models.clone(),
+        ..Default::default()
     };
-    let report = serde_json::to_string(&report)
-        .map_err(Failure::other)
-        .or_raise()?;
+    // Ctrl-C between models (one model's run is not interrupted): its exception kept.
+    let signal = std::sync::Mutex::new(None);
+    let progress = || match Python::attach(|py| py.check_signals()) {
+        Ok(()) => ControlFlow::Continue(()),
+        Err(e) => {
+            *signal.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+            ControlFlow::Break(())
+        }
+    };
+    let done = py.detach(|| pbi::study::run::run(&scenario, &request, &progress));
+    if let Some(e) = signal.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e);
+    }
+    let pbi::study::run::Report { runs, report } = done.or_raise()?;
     let mut responses = Vec::new();
-    for (model, response, filtered, _) in out {
+    for run in runs {
         responses.push(Py::new(
             py,
-            Response::new(py, model, response, scenario.signal, filtered),
+            Response::new(py, run.model, run.response, scenario.signal, run.filtered)?,
         )?);
     }
     Ok(Run {
@@ -1004,49 +1000,6 @@ pub fn simulate(
         responses,
         report,
     })
-}
-
-/// Why a run stopped: a study's error, or Ctrl-C (the exception Python's signal check raised).
-enum Halt {
-    Study(pbi::StudyError),
-    Signal(PyErr),
-}
-
-impl From<pbi::StudyError> for Halt {
-    fn from(e: pbi::StudyError) -> Halt {
-        Halt::Study(e)
-    }
-}
-
-/// Walkers up to this many have their contact force and body acceleration recorded; in a
-/// larger crowd only the first walker's (as `pbi run`), since every walker's would hold
-/// 2 × walkers × samples values.
-const WALKER_CHANNELS: usize = 8;
-
-/// What a run records: the response point's acceleration, velocity and displacement, every
-/// further response point's, and the walkers' contact forces and body accelerations.
-fn channels(scenario: &pbi::Scenario, walkers: usize) -> Vec<Channel> {
-    let mut out = vec![
-        Channel::ResponseAccel,
-        Channel::ResponseVelocity,
-        Channel::ResponseDisplacement,
-    ];
-    for i in 0..scenario.options.output.response_positions_m.len() {
-        out.extend([
-            Channel::PointAccel(i),
-            Channel::PointVelocity(i),
-            Channel::PointDisplacement(i),
-        ]);
-    }
-    let shown = if walkers <= WALKER_CHANNELS {
-        walkers
-    } else {
-        1
-    };
-    for i in 0..shown {
-        out.extend([Channel::ContactForce(i), Channel::BodyAccel(i)]);
-    }
-    out
 }
 
 /// Walkers or streams given in Python (dicts with the keys of a `[[walkers]]` or

@@ -42,6 +42,7 @@ pub mod modes;
 pub mod monte_carlo;
 pub mod output;
 pub mod reference;
+pub mod run;
 pub mod scenario;
 pub mod shard;
 pub mod spectral;

@@ -3,7 +3,7 @@
 use anyhow::{Result, anyhow, bail};
 use crowd::{MonteCarlo, Realisation, Statistics};
 use pbi_cli::plot::Series;
-use pbi_study::{Model, RunReport, RunSummary, Scenario, load_scenario};
+use pbi_study::{Scenario, load_scenario};
 use std::path::{Path, PathBuf};
 
 /// Simulate a crossing; with no scenario, the paper's beam, subject SA, F_p = 1.9 Hz. A
@@ -101,61 +101,22 @@ pub fn run(args: Args) -> Result<()> {
         }
         return monte_carlo(&scenario, &request, mc, json, plot.as_deref(), quiet);
     }
-    let (models, out) = (request.models, request.out);
-    let walkers = scenario.run_walkers()?;
-    // What the summary and the CSV read: the response point's acceleration, velocity and
-    // displacement, and the first walker's channels (every walker's would hold 2 × walkers ×
-    // samples values in a crowd), and every further response point's three quantities.
-    use pbi_core::Channel;
-    let mut channels = vec![
-        Channel::ResponseAccel,
-        Channel::ResponseVelocity,
-        Channel::ResponseDisplacement,
-        Channel::ContactForce(0),
-        Channel::BodyAccel(0),
-    ];
-    for i in 0..scenario.options.output.response_positions_m.len() {
-        channels.extend([
-            Channel::PointAccel(i),
-            Channel::PointVelocity(i),
-            Channel::PointDisplacement(i),
-        ]);
-    }
-    scenario.options.output.channels = Some(channels);
-    let mut summaries = Vec::new();
-    let mut responses = Vec::new();
-    for model in models {
-        let response = scenario.simulate(model, &walkers)?;
-        // The acceleration as the signal, made once for the summary, the CSV and the figure.
-        let filtered = pbi_study::summary::as_signal(&response, scenario.signal)?.into_owned();
-        summaries.push(RunSummary::of_filtered(
-            model,
-            &response,
-            scenario.signal,
-            &filtered,
-        )?);
-        responses.push((model, response, filtered));
-    }
-    // Files only once every model has run: a model that fails leaves no other's file behind.
-    if let Some(dir) = &out {
-        let names: Vec<String> = responses.iter().map(|(m, ..)| format!("{m}.csv")).collect();
-        let files: Vec<(&str, String)> = names
-            .iter()
-            .zip(&responses)
-            .map(|(name, (_, response, filtered))| {
-                (
-                    name.as_str(),
-                    pbi_study::output::time_history_csv(response, scenario.signal, filtered),
-                )
-            })
-            .collect();
-        pbi_study::output::write_folder(dir, &files)?;
-    }
+    // The CSV holds the first walker's force and body acceleration (every walker's would
+    // hold 2 × walkers × samples values in a crowd).
+    let run_request = pbi_study::run::Request {
+        models: request.models,
+        recorded_walkers: Some(1),
+        out: request.out,
+    };
+    let done = pbi_study::run::run(&scenario, &run_request, &|| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .map_err(|e| super::flagged(e, &flags))?;
     if let Some(dir) = &plot {
-        plot_run(dir, &scenario, &responses)?;
+        plot_run(dir, &scenario, &done.runs)?;
     }
-    let position = responses[0].1.response_position_m;
-    let report = RunReport::of(&scenario, &walkers, position, summaries);
+    let report = done.report;
+    let walkers = report.walkers;
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
@@ -178,11 +139,8 @@ pub fn run(args: Args) -> Result<()> {
         "figures and verdicts of the {} acceleration (raw peak in brackets)",
         report.signal
     );
-    if walkers.len() > 1 {
-        println!(
-            "{} walkers (groups and streams); the gait below is the first one's",
-            walkers.len()
-        );
+    if walkers > 1 {
+        println!("{walkers} walkers (groups and streams); the gait below is the first one's");
     }
     println!(
         "F_p = {:.3} Hz (F_p/F_1 = {:.3}), footfalls {} apart, speed {:.3} m/s",
@@ -333,15 +291,11 @@ fn monte_carlo(
 
 /// The response-point time histories of a run: `DIR/run.*` of the signal the verdicts read,
 /// and, when that is not the raw acceleration, `DIR/run-raw.*` of the raw one (SVG and PNG).
-fn plot_run(
-    dir: &Path,
-    scenario: &Scenario,
-    responses: &[(Model, pbi_core::Response, Vec<f64>)],
-) -> Result<()> {
+fn plot_run(dir: &Path, scenario: &Scenario, runs: &[pbi_study::run::ModelRun]) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
     // The first entry and the last exit (of the one walker, or of the whole crowd).
-    let (entry, exit) = responses[0].1.on_deck_span_s();
-    let position = responses[0].1.response_position_m;
+    let (entry, exit) = runs[0].response.on_deck_span_s();
+    let position = runs[0].response.response_position_m;
     let signal = scenario.signal;
     let mut figures = vec![(
         "run",
@@ -363,15 +317,15 @@ fn plot_run(
         ));
     }
     for (name, signal, title) in figures {
-        let series: Vec<Series> = responses
+        let series: Vec<Series> = runs
             .iter()
-            .map(|(m, r, filtered)| Series {
-                label: m.name().to_uppercase(),
+            .map(|r| Series {
+                label: r.model.name().to_uppercase(),
                 values: match signal {
-                    pbi_metrics::Signal::Raw => pbi_study::summary::response_accel(r),
-                    _ => filtered,
+                    pbi_metrics::Signal::Raw => pbi_study::summary::response_accel(&r.response),
+                    _ => &r.filtered,
                 },
-                sample_rate_hz: r.sample_rate_hz,
+                sample_rate_hz: r.response.sample_rate_hz,
                 start_s: 0.0,
             })
             .collect();
