@@ -16,7 +16,8 @@ use serde::{Deserialize, Serialize};
 pub const MIN_SAMPLES: usize = 64;
 
 /// What to compare: the measured record and how.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Request {
     /// The measured vertical deck acceleration [m/s²] where the scenario reads its response.
     pub measured_accel_m_s2: Vec<f64>,

@@ -17,7 +17,9 @@ pub const SETTLE_STEPS: usize = 2;
 pub const MIN_HEEL_STRIKES: usize = SETTLE_STEPS + 2;
 
 /// Which heel-strike rules to fit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    schemars::JsonSchema, Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Rules {
     /// ẇ is set to ẇ(t₀) at each heel strike.
@@ -57,7 +59,8 @@ impl Rules {
 }
 
 /// One record of steady walking on a rigid floor.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Record {
     /// Vertical acceleration of the body centre of mass [m/s²], up positive, gravity removed,
     /// from the record's first sample.
@@ -67,7 +70,8 @@ pub struct Record {
 }
 
 /// What to identify.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Request {
     /// The records, fitted together (an IMU trial's two straight stretches, or one record).
     pub records: Vec<Record>,

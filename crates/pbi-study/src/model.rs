@@ -29,6 +29,11 @@ pub enum Model {
 /// Every model, in the order reports list them.
 pub const MODELS: [Model; 3] = [Model::Pbi, Model::Mf, Model::Mo];
 
+/// [`MODELS`] as a list (a request's default).
+pub(crate) fn all_models() -> Vec<Model> {
+    MODELS.to_vec()
+}
+
 impl Model {
     /// Short name: `pbi`, `mf`, `mo`.
     pub fn name(self) -> &'static str {

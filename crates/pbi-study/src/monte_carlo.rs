@@ -27,7 +27,7 @@ pub struct Request {
     /// Seed of the draws (over `[monte_carlo] seed`).
     pub seed: Option<u64>,
     /// The models, in the order run and reported.
-    #[serde(default = "all_models")]
+    #[serde(default = "crate::model::all_models")]
     pub models: Vec<Model>,
     /// Only part K of N of the realisations, written to `out` for a merge.
     pub shard: Option<crate::shard::Shard>,
@@ -35,16 +35,12 @@ pub struct Request {
     pub out: Option<PathBuf>,
 }
 
-fn all_models() -> Vec<Model> {
-    crate::MODELS.to_vec()
-}
-
 impl Default for Request {
     fn default() -> Request {
         Request {
             realisations: None,
             seed: None,
-            models: all_models(),
+            models: crate::MODELS.to_vec(),
             shard: None,
             out: None,
         }

@@ -38,20 +38,62 @@ pub fn file_kinds() -> Vec<FileKind> {
     ]
 }
 
+/// Every study's request: what the command line maps its flags to and Python its keywords
+/// (the same request gives the same report), as a program gives it in JSON.
+pub fn request_kinds() -> Vec<FileKind> {
+    vec![
+        kind::<crate::run::Request>("run", "`run`: a crossing through the models"),
+        kind::<crate::sweep::Request>("sweep", "`sweep`: pace over F_p/F_1"),
+        kind::<crate::monte_carlo::Request>("monte-carlo", "`monte_carlo`: the streams drawn"),
+        kind::<crate::shard::Request>("merge", "`merge`: shards into one run"),
+        kind::<crate::check::Request>("check", "`check`: a guideline"),
+        kind::<crate::compare::Request>("compare", "`compare`: a measured record"),
+        kind::<crate::identify::Request>("identify", "`identify`: a walker from its record"),
+        kind::<crate::modes::Request>("modes", "`modes`: the bridge's modes"),
+        kind::<crate::tmd::Request>("tmd", "`tmd`: a tuned mass damper"),
+        kind::<crate::spectral::Request>("spectrogram", "`spectrogram`: STFT and its track"),
+        kind::<crate::export::Request>("export", "`export`: a bridge for other programs"),
+    ]
+}
+
 /// The Markdown reference of these kinds: per kind, a table of every key (dotted path as the
 /// file writes it, `[]` for an array of tables), its type, and its documentation.
 pub fn markdown(kinds: &[FileKind]) -> String {
-    let mut out = String::from(
+    page(
         "# Reference of the input files\n\nGenerated from the serde types that read the files \
          (`pbi_study::reference`; do not edit: `PBI_WRITE_REFERENCE=1 cargo test -p pbi-study \
          --test it reference` rewrites it). Every key is optional unless its type says \
          *required*. The JSON Schemas beside this page check and complete a file in an editor: \
          put `#:schema ./path/to/docs/reference/scenario.schema.json` on its first line.\n",
-    );
+        "reference",
+        kinds,
+    )
+}
+
+/// The Markdown reference of the studies' requests ([`request_kinds`]), their schemas in
+/// `reference/requests/`.
+pub fn requests_markdown(kinds: &[FileKind]) -> String {
+    page(
+        "# Reference of the studies' requests\n\nEvery study of pbi is a request run into a \
+         report (`pbi_study::<study>::{Request, run, Report}`): the command line maps its flags \
+         to the request, Python its keywords, and a program may build it, or read it from JSON \
+         with these schemas. A request's errors name its keys as written here (the command line \
+         names them by its flags, Python by its keywords). Generated from the request types \
+         (`pbi_study::reference`; do not edit: `PBI_WRITE_REFERENCE=1 cargo test -p pbi-study \
+         --test it reference` rewrites it). Every key is optional unless its type says \
+         *required*.\n",
+        "reference/requests",
+        kinds,
+    )
+}
+
+/// A page: `intro`, then per kind its schema's link (in `folder`) and a table of its keys.
+fn page(intro: &str, folder: &str, kinds: &[FileKind]) -> String {
+    let mut out = String::from(intro);
     for k in kinds {
         let root = k.schema.as_value();
         out.push_str(&format!(
-            "\n## {}\n\nSchema: [{}.schema.json](reference/{}.schema.json)\n\n| key | type | meaning |\n|---|---|---|\n",
+            "\n## {}\n\nSchema: [{}.schema.json]({folder}/{}.schema.json)\n\n| key | type | meaning |\n|---|---|---|\n",
             k.title, k.name, k.name
         ));
         let mut rows = Vec::new();

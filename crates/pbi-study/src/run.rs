@@ -21,6 +21,7 @@ pub const RECORDED_WALKERS: usize = 8;
 #[serde(deny_unknown_fields)]
 pub struct Request {
     /// The models, in the order run and reported.
+    #[serde(default = "crate::model::all_models")]
     pub models: Vec<Model>,
     /// The walkers (the first N) whose contact force and body acceleration are recorded
     /// (default: every walker up to 8, else the first).

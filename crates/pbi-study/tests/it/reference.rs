@@ -1,7 +1,7 @@
 //! The generated reference of the input files is current, and names every key the shipped
 //! examples use.
 
-use pbi_study::reference::{file_kinds, markdown};
+use pbi_study::reference::{file_kinds, markdown, request_kinds, requests_markdown};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -24,6 +24,18 @@ fn reference_is_current() {
         })
         .collect();
     files.push((root().join("docs/reference.md"), markdown(&kinds)));
+    let requests = request_kinds();
+    let folder = dir.join("requests");
+    files.extend(requests.iter().map(|k| {
+        (
+            folder.join(format!("{}.schema.json", k.name)),
+            serde_json::to_string_pretty(&k.schema).unwrap() + "\n",
+        )
+    }));
+    files.push((
+        root().join("docs/requests.md"),
+        requests_markdown(&requests),
+    ));
     let write = std::env::var_os("PBI_WRITE_REFERENCE").is_some();
     for (path, text) in files {
         if write {
