@@ -5,9 +5,11 @@
 //! wraps these classes and functions with docstrings, type stubs and the pandas and Dask
 //! helpers; the heavy work runs here, with the GIL released.
 
+mod bridge;
 mod data;
 mod errors;
-mod model;
+mod run;
+mod scenario;
 mod study;
 mod value;
 
@@ -17,14 +19,14 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _pbi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add_class::<model::Bridge>()?;
-    m.add_class::<model::Scenario>()?;
-    m.add_class::<model::Response>()?;
-    m.add_class::<model::Run>()?;
-    m.add_function(wrap_pyfunction!(model::default_scenario, m)?)?;
-    m.add_function(wrap_pyfunction!(model::simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(model::_bridge, m)?)?;
-    m.add_function(wrap_pyfunction!(model::_scenario, m)?)?;
+    m.add_class::<bridge::Bridge>()?;
+    m.add_class::<scenario::Scenario>()?;
+    m.add_class::<run::Response>()?;
+    m.add_class::<run::Run>()?;
+    m.add_function(wrap_pyfunction!(scenario::default_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(bridge::_bridge, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::_scenario, m)?)?;
     study::register(m)?;
     Ok(())
 }

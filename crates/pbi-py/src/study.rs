@@ -3,7 +3,8 @@
 //! Ctrl-C stops them between walks.
 
 use crate::errors::{Failure, OrRaise};
-use crate::model::{models_of, scenario_of};
+use crate::run::models_of;
+use crate::scenario::scenario_of;
 use numpy::{PyArray1, PyArray2};
 use pbi::study::StudyError;
 use pbi::study::sweep::Shard;
@@ -173,7 +174,7 @@ fn sweep<'py>(
         .or_raise()?;
     let scenario = match (scenario, request.scenario_path()) {
         (Some(s), _) => scenario_of(Some(s))?,
-        (None, path) => crate::model::Scenario::load(path)?,
+        (None, path) => crate::scenario::Scenario::load(path)?,
     };
     let plan = pbi::study::sweep::plan(scenario.inner, &request)
         .map_err(setting)
