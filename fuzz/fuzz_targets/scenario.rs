@@ -1,2 +1,2 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| pbi_study::from_bytes::scenario(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| pbi_testing::from_bytes::scenario(data));

@@ -1,2 +1,2 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| pbi_study::from_bytes::sweep_file(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| pbi_testing::from_bytes::sweep_file(data));

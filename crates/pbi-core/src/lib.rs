@@ -36,7 +36,6 @@
 pub mod exact;
 pub mod frozen;
 pub mod propagate;
-pub mod reference;
 pub mod secular;
 pub mod simd;
 pub mod solve;

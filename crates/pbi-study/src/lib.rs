@@ -33,7 +33,6 @@ pub mod check;
 pub mod compare;
 mod error;
 pub mod export;
-pub mod from_bytes;
 pub mod identify;
 pub mod imu;
 pub mod measured;

@@ -7,7 +7,7 @@ use pbi_baselines::{
     ForceApplication, Harmonic, HarmonicSet, MovingForce, MovingForceOptions, MovingOscillator,
     MovingOscillatorOptions,
 };
-use pbi_core::reference::dopri5;
+use pbi_testing::dopri5;
 use pbi_core::{Channel, OutputOptions, Simulate, SolverOptions, Walker};
 use std::f64::consts::PI;
 

@@ -1,9 +1,9 @@
 //! The fuzz targets' findings and seeds replayed on stable: every file of
 //! `fuzz/regressions/TARGET/` and `fuzz/seeds/TARGET/` through the target's function
-//! (`pbi_study::from_bytes`), which must not panic. A crash that fuzzing finds is fixed and its
+//! (`pbi_testing::from_bytes`), which must not panic. A crash that fuzzing finds is fixed and its
 //! input kept here.
 
-use pbi_study::from_bytes::{TARGETS, inputs};
+use pbi_testing::from_bytes::{TARGETS, inputs};
 use std::path::Path;
 
 #[test]

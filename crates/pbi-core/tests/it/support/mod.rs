@@ -80,7 +80,7 @@ impl Equations {
 }
 
 #[allow(unused_imports)]
-pub use pbi_core::reference::dopri5;
+pub use pbi_testing::dopri5;
 
 /// Sorted eigenvalues (conjugates added back) for comparison.
 pub fn spectrum(modal: &Modal) -> Vec<Complex<f64>> {

@@ -7,7 +7,7 @@
 //!
 //! The names are the fuzz targets': [`TARGETS`].
 
-use crate::Model;
+use pbi_study::Model;
 use std::path::{Path, PathBuf};
 
 /// A reader driven from bytes.
@@ -72,7 +72,7 @@ fn file(name: &str, bytes: &[u8]) -> PathBuf {
 /// A scenario file, read, checked and built into its walkers and every model.
 pub fn scenario(bytes: &[u8]) {
     let path = file("fuzzed.toml", bytes);
-    let Ok(s) = crate::load_scenario(Some(&path)) else {
+    let Ok(s) = pbi_study::load_scenario(Some(&path)) else {
         return;
     };
     if s.run_walkers().is_ok() {
@@ -84,28 +84,28 @@ pub fn scenario(bytes: &[u8]) {
 
 /// A bridge file of any kind (its companions: `shapes.csv`, `M.mtx`, `K.mtx`, `line.csv`).
 pub fn bridge(bytes: &[u8]) {
-    let _ = crate::load_bridge(&file("fuzzed.toml", bytes));
+    let _ = pbi_study::load_bridge(&file("fuzzed.toml", bytes));
 }
 
 /// A sweep file, read and its grid parsed.
 pub fn sweep_file(bytes: &[u8]) {
-    if let Ok(f) = crate::sweep::SweepFile::load(&file("fuzzed.toml", bytes))
+    if let Ok(f) = pbi_study::sweep::SweepFile::load(&file("fuzzed.toml", bytes))
         && let Some(ratios) = &f.ratios
     {
-        let _ = crate::sweep::parse_grid(ratios, "ratios");
+        let _ = pbi_study::sweep::parse_grid(ratios, "ratios");
     }
 }
 
 /// A measured record (`time_s,accel_m_s2`), with and without a given rate.
 pub fn measured_csv(bytes: &[u8]) {
     let path = file("fuzzed.csv", bytes);
-    let _ = crate::measured::read_record(&path, "accel_m_s2", 2);
-    let _ = crate::measured::read_record_at(&path, "accel_m_s2", 2, Some(100.0));
+    let _ = pbi_study::measured::read_record(&path, "accel_m_s2", 2);
+    let _ = pbi_study::measured::read_record_at(&path, "accel_m_s2", 2, Some(100.0));
 }
 
 /// A heel-strike file (`time_s`).
 pub fn heel_strikes(bytes: &[u8]) {
-    let _ = crate::measured::read_heel_strikes(&file("fuzzed.csv", bytes));
+    let _ = pbi_study::measured::read_heel_strikes(&file("fuzzed.csv", bytes));
 }
 
 /// An IMU trial: the bytes up to the first NUL are `N-M.json`, the rest `N-M_lb.txt`.
@@ -113,10 +113,10 @@ pub fn imu_trial(bytes: &[u8]) {
     let cut = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
     let json = file("1-1.json", &bytes[..cut]);
     file("1-1_lb.txt", bytes.get(cut + 1..).unwrap_or(&[]));
-    if let Ok(trial) = crate::imu::read_trial(&json) {
+    if let Ok(trial) = pbi_study::imu::read_trial(&json) {
         let fs = trial.sample_rate_hz;
         if fs.is_finite() && fs > 0.0 {
-            let _ = crate::imu::detect_heel_strikes(&trial.vertical_m_s2, fs, 0.3);
+            let _ = pbi_study::imu::detect_heel_strikes(&trial.vertical_m_s2, fs, 0.3);
         }
     }
 }
@@ -125,13 +125,13 @@ pub fn imu_trial(bytes: &[u8]) {
 pub fn matrix_market(bytes: &[u8]) {
     let path = file("fuzzed.mtx", bytes);
     let _ = fe_beam::external::read_matrix_market(&path);
-    let _ = crate::load_bridge(&folder().join("matrices.toml"));
+    let _ = pbi_study::load_bridge(&folder().join("matrices.toml"));
 }
 
 /// A modal bridge's shapes file (`modal.toml` names it).
 pub fn modal_csv(bytes: &[u8]) {
     file("fuzzed.csv", bytes);
-    let _ = crate::load_bridge(&folder().join("modal.toml"));
+    let _ = pbi_study::load_bridge(&folder().join("modal.toml"));
 }
 
 /// The files in `dir` (a regression folder), sorted; none when it does not exist.

@@ -1,5 +1,5 @@
-//! An adaptive reference integrator, independent of the solvers, for verification: the tests
-//! of pbi-core and baselines check their integrators against it.
+//! Dormand–Prince 5(4): an adaptive reference integrator, independent of the solvers, for
+//! verification: the tests of pbi-core and the baselines check their integrators against it.
 
 use nalgebra::DVector;
 
