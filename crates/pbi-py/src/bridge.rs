@@ -11,14 +11,14 @@ use std::path::PathBuf;
 /// A bridge: an FE beam, a modal bridge or a matrix bridge, checked and assembled.
 #[pyclass(module = "pbi", frozen)]
 pub struct Bridge {
-    pub(crate) inner: pbi::Bridge,
+    pub(crate) inner: pbi::fe_beam::Bridge,
     /// Where it came from, to send it to another process (`None`: built from arrays).
     origin: Option<Origin>,
 }
 
 impl Bridge {
     /// A bridge built in Rust (it travels to another process only as what it is made of).
-    pub(crate) fn built(inner: pbi::Bridge) -> Bridge {
+    pub(crate) fn built(inner: pbi::fe_beam::Bridge) -> Bridge {
         Bridge {
             inner,
             origin: None,
@@ -46,7 +46,7 @@ impl Bridge {
     /// file: `name`, `beam`, `damping`, `tuning`, `measured`).
     #[staticmethod]
     fn from_dict(spec: &Bound<'_, PyAny>) -> PyResult<Bridge> {
-        let (parsed, _): (pbi::BridgeSpec, _) = from_dict(spec, "bridge").or_raise()?;
+        let (parsed, _): (pbi::fe_beam::BridgeSpec, _) = from_dict(spec, "bridge").or_raise()?;
         Bridge::of_spec(parsed)
     }
 
@@ -140,7 +140,7 @@ impl Bridge {
     /// The paper's beam (W30x132, 14.64 m, tuned to 2.15 Hz, the measured damping).
     #[staticmethod]
     fn paper_beam() -> PyResult<Bridge> {
-        Bridge::of_spec(pbi::BridgeSpec::paper_beam())
+        Bridge::of_spec(pbi::fe_beam::BridgeSpec::paper_beam())
     }
 
     /// A modal bridge from arrays (what `[modal]` and its shapes CSV hold): `shapes[s][j]` is
@@ -202,7 +202,7 @@ impl Bridge {
         let mut file = toml::Table::new();
         file.insert("name".into(), name);
         file.insert("modal".into(), toml::Value::Table(section));
-        let spec: pbi::ModalBridgeSpec =
+        let spec: pbi::fe_beam::ModalBridgeSpec =
             crate::value::deserialize(file.into(), "bridge").or_raise()?;
         let inner = spec
             .build_from_shapes("shapes", &stations_m, &shapes)
@@ -319,7 +319,7 @@ impl Bridge {
                 .line
                 .interpolation_row(x)
                 .map_err(|e| {
-                    Failure::from(pbi::ModelError::from(e).within(format!("positions_m[{i}]")))
+                    Failure::from(pbi::types::ModelError::from(e).within(format!("positions_m[{i}]")))
                 })
                 .or_raise()?;
             rows.push(
@@ -425,7 +425,7 @@ impl Bridge {
 impl Bridge {
     /// The bridge of an FE beam bridge file's contents, kept as TOML to send it to another
     /// process.
-    fn of_spec(spec: pbi::BridgeSpec) -> PyResult<Bridge> {
+    fn of_spec(spec: pbi::fe_beam::BridgeSpec) -> PyResult<Bridge> {
         let text = toml::to_string(&spec)
             .map_err(|e| Failure::other(format!("a bridge as TOML: {e}")))
             .or_raise()?;
@@ -446,9 +446,9 @@ impl Bridge {
 
 /// A pedestrian given in Python: a Table 1 preset's name or an object with the four
 /// parameters (`pbi.Pedestrian`, or a dict of them).
-fn pedestrian_of(object: &Bound<'_, PyAny>) -> PyResult<pbi::Pedestrian> {
+fn pedestrian_of(object: &Bound<'_, PyAny>) -> PyResult<pbi::biodyn::Pedestrian> {
     let body = if let Ok(name) = object.extract::<String>() {
-        pbi::Pedestrian::preset(&name).or_raise()?
+        pbi::biodyn::Pedestrian::preset(&name).or_raise()?
     } else {
         let get = |key: &str| -> PyResult<f64> {
             let value = match object.cast::<PyDict>() {
@@ -463,7 +463,7 @@ fn pedestrian_of(object: &Bound<'_, PyAny>) -> PyResult<pbi::Pedestrian> {
                 ))
             })
         };
-        pbi::Pedestrian {
+        pbi::biodyn::Pedestrian {
             mass_kg: get("mass_kg")?,
             damping_n_s_per_m: get("damping_n_s_per_m")?,
             stiffness_n_per_m: get("stiffness_n_per_m")?,

@@ -3,7 +3,8 @@
 //! path as the scenario writes it, the value, what is allowed, the file and line.
 
 use pbi::study::{FileError, ScenarioProblem, StudyError};
-use pbi::{ModelError, ParameterError};
+use pbi::param::ParameterError;
+use pbi::types::ModelError;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 
@@ -106,7 +107,7 @@ impl From<FileError> for Failure {
         };
         let mut f = Failure::new(class, &e).in_file(file, line);
         if let FileError::Bridge {
-            error: pbi::BeamError::Parameter(p),
+            error: pbi::fe_beam::BeamError::Parameter(p),
             ..
         } = &e
         {
@@ -118,7 +119,7 @@ impl From<FileError> for Failure {
 
 impl From<ModelError> for Failure {
     fn from(e: ModelError) -> Failure {
-        use pbi::BeamError;
+        use pbi::fe_beam::BeamError;
         if let Some(p) = e.parameter() {
             return Failure::new(Class::Input, &e).with_parameter(p);
         }
@@ -134,14 +135,14 @@ impl From<ModelError> for Failure {
     }
 }
 
-impl From<pbi::BeamError> for Failure {
-    fn from(e: pbi::BeamError) -> Failure {
+impl From<pbi::fe_beam::BeamError> for Failure {
+    fn from(e: pbi::fe_beam::BeamError) -> Failure {
         Failure::from(ModelError::from(e))
     }
 }
 
-impl From<pbi::PedestrianError> for Failure {
-    fn from(e: pbi::PedestrianError) -> Failure {
+impl From<pbi::biodyn::PedestrianError> for Failure {
+    fn from(e: pbi::biodyn::PedestrianError) -> Failure {
         Failure::from(ModelError::from(e))
     }
 }

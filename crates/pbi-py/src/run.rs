@@ -6,7 +6,7 @@ use crate::errors::{Failure, OrRaise};
 use crate::scenario::{Scenario, scenario_of};
 use numpy::PyArray1;
 use pbi::study::Model;
-use pbi::{Channel, Response as RustResponse};
+use pbi::types::{Channel, Response as RustResponse};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::ops::ControlFlow;
@@ -27,7 +27,7 @@ pub struct Response {
     #[pyo3(get)]
     on_deck_s: Vec<(f64, f64)>,
     channels: Vec<(String, Py<PyArray1<f64>>)>,
-    tracks: Vec<pbi::Track>,
+    tracks: Vec<pbi::types::Track>,
     samples: usize,
 }
 
@@ -245,7 +245,7 @@ pub(crate) fn models_of(object: &Bound<'_, PyAny>) -> PyResult<Vec<Model>> {
             ))
         })?,
     };
-    pbi::parse_models(&names, "models").or_raise()
+    pbi::study::parse_models(&names, "models").or_raise()
 }
 
 /// Runs a scenario (or walkers on a bridge) through the models.

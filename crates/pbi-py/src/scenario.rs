@@ -11,7 +11,7 @@ use std::path::PathBuf;
 /// A checked scenario: bridge, walkers or streams, output, solver and baseline options.
 #[pyclass(module = "pbi", frozen)]
 pub struct Scenario {
-    pub(crate) inner: pbi::Scenario,
+    pub(crate) inner: pbi::study::Scenario,
     /// How to build it again in another process.
     spec: Spec,
 }
@@ -28,7 +28,7 @@ pub(crate) enum Spec {
 
 impl Scenario {
     pub(crate) fn load(path: Option<PathBuf>) -> PyResult<Scenario> {
-        let inner = pbi::load_scenario(path.as_deref()).or_raise()?;
+        let inner = pbi::study::load_scenario(path.as_deref()).or_raise()?;
         Ok(Scenario {
             inner,
             spec: path.map_or(Spec::Default, Spec::File),
@@ -47,7 +47,7 @@ impl Scenario {
 
     /// The scenario, with another signal for its summaries when given (checked at its sample
     /// rate).
-    pub(crate) fn with_signal(self, signal: Option<&str>) -> PyResult<pbi::Scenario> {
+    pub(crate) fn with_signal(self, signal: Option<&str>) -> PyResult<pbi::study::Scenario> {
         let mut s = self.inner;
         if let Some(text) = signal {
             let parsed: pbi::metrics::Signal = text
@@ -85,7 +85,7 @@ impl Scenario {
     #[staticmethod]
     fn from_file(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Scenario> {
         let path = crate::value::path(path, "path").or_raise()?;
-        py.detach(|| pbi::load_scenario(Some(&path)))
+        py.detach(|| pbi::study::load_scenario(Some(&path)))
             .or_raise()
             .map(|inner| Scenario {
                 inner,

@@ -213,7 +213,7 @@ fn monte_carlo<'py>(
         seed,
         models: match models {
             Some(m) => models_of(m)?,
-            None => pbi::MODELS.to_vec(),
+            None => pbi::study::MODELS.to_vec(),
         },
         shard: shard_of(shard)?,
         out,
@@ -318,7 +318,7 @@ fn compare<'py>(
         sample_rate_hz,
         models: match models {
             Some(m) => models_of(m)?,
-            None => pbi::MODELS.to_vec(),
+            None => pbi::study::MODELS.to_vec(),
         },
         max_lag_s,
         ire_threshold,
@@ -424,11 +424,11 @@ fn comfort_class(peak_accel_m_s2: f64) -> PyResult<&'static str> {
         )
         .into());
     }
-    Ok(pbi::ComfortClass::of_vertical(peak_accel_m_s2).label())
+    Ok(pbi::metrics::ComfortClass::of_vertical(peak_accel_m_s2).label())
 }
 
 /// A pedestrian's four parameters, under the keys of a pedestrian file, into `d`.
-fn pedestrian_items(d: &Bound<'_, PyDict>, p: &pbi::Pedestrian) -> PyResult<()> {
+fn pedestrian_items(d: &Bound<'_, PyDict>, p: &pbi::biodyn::Pedestrian) -> PyResult<()> {
     d.set_item("mass_kg", p.mass_kg)?;
     d.set_item("damping_n_s_per_m", p.damping_n_s_per_m)?;
     d.set_item("stiffness_n_per_m", p.stiffness_n_per_m)?;
@@ -441,7 +441,7 @@ fn pedestrian_items(d: &Bound<'_, PyDict>, p: &pbi::Pedestrian) -> PyResult<()> 
 /// A Table 1 preset's parameters (`SA`, `SB`, `SC`) as a dict.
 #[pyfunction]
 fn pedestrian<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
-    let p = pbi::Pedestrian::preset(name).or_raise()?;
+    let p = pbi::biodyn::Pedestrian::preset(name).or_raise()?;
     let out = PyDict::new(py);
     pedestrian_items(&out, &p)?;
     Ok(out)

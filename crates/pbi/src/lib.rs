@@ -5,13 +5,18 @@
 //! *Experimental verification of a substructure-based model to describe pedestrian-bridge
 //! interaction*), the moving-force and moving-oscillator models beside it, and the studies
 //! engineers run with them. This crate re-exports the whole public API, so that a program
-//! depends on it alone; each part is also a crate of its own ([`fe_beam`], [`biodyn`],
-//! [`types`], [`core`], [`baselines`], [`metrics`], [`guidelines`], [`crowd`], [`study`]).
+//! depends on it alone, one module per part, each also a crate of its own: [`fe_beam`] (the
+//! bridge), [`biodyn`] (the walker's body), [`types`] (what every model shares: walkers,
+//! responses, `Simulate`), [`core`] (the PBI solver), [`baselines`] (moving force and
+//! oscillator), [`metrics`], [`guidelines`], [`crowd`], [`study`] (scenario files and every
+//! study as a request run into a report) and [`param`] (the parameter error). Each type has one
+//! path here, under its part.
 //!
 //! A scenario file, then a scenario built in code, through the three models:
 //!
 //! ```
-//! use pbi::{ScenarioFile, WalkRaw, load_scenario, RunSummary, MODELS};
+//! use pbi::study::scenario::WalkRaw;
+//! use pbi::study::{MODELS, RunSummary, ScenarioFile, load_scenario};
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/crowd/group.toml");
 //! let from_file = load_scenario(Some(path.as_ref()))?;
 //! let walk = WalkRaw { pace_frequency_hz: Some(2.0), ..Default::default() };
@@ -24,14 +29,16 @@
 //!             s.comfort_class.label());
 //!     }
 //! }
-//! # Ok::<(), pbi::StudyError>(())
+//! # Ok::<(), pbi::study::StudyError>(())
 //! ```
 //!
 //! One crossing from the parts, without a scenario:
 //!
 //! ```
-//! use pbi::{BridgeSpec, Channel, Gait, HeelStrikeRule, Pedestrian, Placement, Simulate,
-//!     Solver, SolverOptions, Walker};
+//! use pbi::biodyn::{Gait, HeelStrikeRule, Pedestrian};
+//! use pbi::core::{Solver, SolverOptions};
+//! use pbi::fe_beam::BridgeSpec;
+//! use pbi::types::{Channel, Placement, Simulate, Walker};
 //! let bridge = BridgeSpec::paper_beam().build()?;
 //! let gait = Gait { pace_frequency_hz: 1.9, step_length_m: 0.7 };
 //! let walker = Walker::crossing(&bridge, Pedestrian::SA, gait, &Placement::Nodes, 0.0,
@@ -39,7 +46,7 @@
 //! let response = Solver::new(&bridge, SolverOptions::default())?.simulate(&[walker])?;
 //! let peak = pbi::metrics::peak(response.channel(Channel::ResponseAccel).unwrap());
 //! assert!(peak > 0.5 && peak < 2.0);
-//! # Ok::<(), pbi::ModelError>(())
+//! # Ok::<(), pbi::types::ModelError>(())
 //! ```
 
 pub use biodyn;
@@ -52,22 +59,3 @@ pub use pbi_metrics as metrics;
 pub use pbi_param as param;
 pub use pbi_study as study;
 pub use pbi_types as types;
-
-pub use biodyn::{Gait, HeelStrikeRule, Pedestrian, PedestrianError};
-pub use crowd::{MonteCarlo, Population, Stream, Variability};
-pub use fe_beam::{BeamError, Bridge, BridgeSpec, MatrixBridgeSpec, ModalBridgeSpec};
-pub use pbi_baselines::{
-    MovingForce, MovingForceOptions, MovingOscillator, MovingOscillatorOptions,
-};
-pub use pbi_core::{Integrator, Solver, SolverOptions};
-pub use pbi_metrics::ComfortClass;
-pub use pbi_param::{KeyPath, ParameterError};
-pub use pbi_study::scenario::{PedestrianRaw, WalkRaw, WalkerRaw};
-pub use pbi_study::{
-    FileError, MODELS, Model, RunSummary, Scenario, ScenarioFile, ScenarioProblem, StudyError,
-    load_bridge, load_scenario, parse_models,
-};
-pub use pbi_types::{
-    Channel, Direction, Footfall, ModelError, OutputOptions, Placement, Response, Simulate, Track,
-    Walker,
-};

@@ -5,7 +5,7 @@
 //! cargo run --release --manifest-path examples/embed/Cargo.toml -- docs/examples/two-span/scenario.toml
 //! ```
 
-use pbi::{MODELS, RunSummary, load_scenario};
+use pbi::study::{MODELS, RunSummary, load_scenario};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
