@@ -7,8 +7,8 @@ use pbi_baselines::{
     ForceApplication, Harmonic, HarmonicSet, MovingForce, MovingForceOptions, MovingOscillator,
     MovingOscillatorOptions,
 };
-use pbi_testing::dopri5;
 use pbi_core::{Channel, OutputOptions, Simulate, SolverOptions, Walker};
+use pbi_testing::dopri5;
 use std::f64::consts::PI;
 
 use crate::common::{against_dopri5, rider};

@@ -224,6 +224,44 @@ fn print(c: &CheckReport) {
         println!("inputs: {}", inputs.join(", "));
     }
     println!();
+    print_checks(c);
+    print_interaction(c);
+    println!();
+    let iso_worst = r
+        .checks
+        .iter()
+        .filter_map(|k| Some((k, k.quantities.iter().find(|q| q.symbol == "R")?.value)))
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    match r.worst() {
+        Some(_) if r.guideline == Guideline::Iso10137 => {
+            let (w, rf) = iso_worst.expect("every ISO check with a peak has its R");
+            println!(
+                "verdict: {} (largest R: mode {}, {}, R = {rf:.1} against {})",
+                c.verdict.word(),
+                w.mode,
+                w.load_case,
+                w.limit.map_or(String::new(), number),
+            )
+        }
+        Some(w) => println!(
+            "verdict: {} (largest peak: mode {}, {}, {:.4} m/s²{})",
+            c.verdict.word(),
+            w.mode,
+            w.load_case,
+            w.peak_accel_m_s2.unwrap_or(f64::NAN),
+            w.limit
+                .map_or(String::new(), |l| format!(" against {l:.3}")),
+        ),
+        None => println!(
+            "verdict: {} (no mode in the ranges the guideline checks)",
+            c.verdict.word()
+        ),
+    }
+}
+
+/// Each mode and load case: its quantities, peak, limit and verdict; then the notes.
+fn print_checks(c: &CheckReport) {
+    let r = &c.report;
     let limit_head = if r.guideline == Guideline::Iso10137 {
         "R limit"
     } else {
@@ -271,81 +309,55 @@ fn print(c: &CheckReport) {
     for n in &r.notes {
         println!("note: {n}");
     }
-    if !c.interaction.is_empty() {
-        println!(
-            "\nthe scenario's walkers at resonance with each mode through harmonic h (MF and MO \
-             with every mode):"
-        );
-        println!(
-            "{:>4} {:>9} {:>3} {:>8} {:>10} {:>10} {:>10} {:>8} {:>20}",
-            "mode", "pace [Hz]", "h", "x [m]", "PBI", "MO", "MF", "PBI/MF", "guideline × PBI/MF"
-        );
-        for i in &c.interaction {
-            let peak = |m: pbi_study::Model| {
-                i.peaks_m_s2
-                    .iter()
-                    .find(|p| p.0 == m)
-                    .map_or("—".to_string(), |p| format!("{:.4}", p.1))
-            };
-            println!(
-                "{:>4} {:>9.4} {:>3} {:>8.3} {:>10} {:>10} {:>10} {:>8} {:>20}",
-                i.mode,
-                i.pace_hz,
-                i.harmonic,
-                i.response_position_m,
-                peak(pbi_study::Model::Pbi),
-                peak(pbi_study::Model::Mo),
-                peak(pbi_study::Model::Mf),
-                i.pbi_over_mf.map_or("—".into(), |r| format!("{r:.3}")),
-                i.guideline_with_interaction_m_s2
-                    .map_or("—".into(), |p| format!("{p:.4} m/s²")),
-            );
-            if !i.response_factors.is_empty() {
-                let rs: Vec<String> = i
-                    .response_factors
-                    .iter()
-                    .map(|(m, r)| format!("{} R = {r:.1}", m.name()))
-                    .collect();
-                println!("{:>6}{}", "", rs.join(", "));
-            }
-            if let Some(n) = &i.note {
-                println!("{:>6}{n}", "");
-            }
-        }
-        println!(
-            "(peaks of the scenario's signal; guideline × PBI/MF estimates the guideline's case \
-             with interaction)"
-        );
+}
+
+/// The resonant runs through the models, when asked for.
+fn print_interaction(c: &CheckReport) {
+    if c.interaction.is_empty() {
+        return;
     }
-    println!();
-    let iso_worst = r
-        .checks
-        .iter()
-        .filter_map(|k| Some((k, k.quantities.iter().find(|q| q.symbol == "R")?.value)))
-        .max_by(|a, b| a.1.total_cmp(&b.1));
-    match r.worst() {
-        Some(_) if r.guideline == Guideline::Iso10137 => {
-            let (w, rf) = iso_worst.expect("every ISO check with a peak has its R");
-            println!(
-                "verdict: {} (largest R: mode {}, {}, R = {rf:.1} against {})",
-                c.verdict.word(),
-                w.mode,
-                w.load_case,
-                w.limit.map_or(String::new(), number),
-            )
+    println!(
+        "\nthe scenario's walkers at resonance with each mode through harmonic h (MF and MO \
+         with every mode):"
+    );
+    println!(
+        "{:>4} {:>9} {:>3} {:>8} {:>10} {:>10} {:>10} {:>8} {:>20}",
+        "mode", "pace [Hz]", "h", "x [m]", "PBI", "MO", "MF", "PBI/MF", "guideline × PBI/MF"
+    );
+    for i in &c.interaction {
+        let peak = |m: pbi_study::Model| {
+            i.peaks_m_s2
+                .iter()
+                .find(|p| p.0 == m)
+                .map_or("—".to_string(), |p| format!("{:.4}", p.1))
+        };
+        println!(
+            "{:>4} {:>9.4} {:>3} {:>8.3} {:>10} {:>10} {:>10} {:>8} {:>20}",
+            i.mode,
+            i.pace_hz,
+            i.harmonic,
+            i.response_position_m,
+            peak(pbi_study::Model::Pbi),
+            peak(pbi_study::Model::Mo),
+            peak(pbi_study::Model::Mf),
+            i.pbi_over_mf.map_or("—".into(), |r| format!("{r:.3}")),
+            i.guideline_with_interaction_m_s2
+                .map_or("—".into(), |p| format!("{p:.4} m/s²")),
+        );
+        if !i.response_factors.is_empty() {
+            let rs: Vec<String> = i
+                .response_factors
+                .iter()
+                .map(|(m, r)| format!("{} R = {r:.1}", m.name()))
+                .collect();
+            println!("{:>6}{}", "", rs.join(", "));
         }
-        Some(w) => println!(
-            "verdict: {} (largest peak: mode {}, {}, {:.4} m/s²{})",
-            c.verdict.word(),
-            w.mode,
-            w.load_case,
-            w.peak_accel_m_s2.unwrap_or(f64::NAN),
-            w.limit
-                .map_or(String::new(), |l| format!(" against {l:.3}")),
-        ),
-        None => println!(
-            "verdict: {} (no mode in the ranges the guideline checks)",
-            c.verdict.word()
-        ),
+        if let Some(n) = &i.note {
+            println!("{:>6}{n}", "");
+        }
     }
+    println!(
+        "(peaks of the scenario's signal; guideline × PBI/MF estimates the guideline's case \
+         with interaction)"
+    );
 }

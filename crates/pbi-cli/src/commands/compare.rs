@@ -89,52 +89,8 @@ pub fn run(args: Args) -> Result<()> {
         pbi_study::StudyError::Parameter(p) => flag_error(&p, measured_path, sample_rate_hz),
         other => other.into(),
     })?;
-    let fs = report.sample_rate_hz;
-    let signal = report.signal;
     if let Some(dir) = &plot {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
-        let mut series = vec![Series {
-            label: "measured".into(),
-            values: &report.measured,
-            sample_rate_hz: fs,
-            start_s: 0.0,
-        }];
-        for (fit, shifted) in report.models.iter().zip(&report.shifted) {
-            series.push(Series {
-                label: format!(
-                    "{} (lag {:.3} s, NRMSE {})",
-                    fit.model.name().to_uppercase(),
-                    fit.lag_s,
-                    fit.nrmse_percent
-                        .map_or("—".into(), |n| format!("{n:.1} %"))
-                ),
-                values: shifted,
-                sample_rate_hz: fs,
-                start_s: 0.0,
-            });
-        }
-        // The first model's time on the deck, on the measured record's clock.
-        let ((entry, exit), lag) = (report.on_deck_s[0], report.models[0].lag_s);
-        let marks = [entry + lag, exit + lag];
-        for ext in ["svg", "png"] {
-            pbi_cli::plot::time_history(
-                &dir.join(format!("compare.{ext}")),
-                &format!(
-                    "{}: measured and predicted acceleration at x = {:.2} m, {}",
-                    scenario.name,
-                    report.response_position_m,
-                    signal.label()
-                ),
-                "acceleration [m/s²]",
-                &series,
-                &pbi_cli::plot::Marks {
-                    times_s: &marks,
-                    times_label: "first model's entry and exit",
-                    limits: &[],
-                },
-            )?;
-        }
+        plot_compare(dir, &scenario.name, &report)?;
     }
     if json {
         let out = Report {
@@ -144,6 +100,61 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
+    print(measured_path, &report);
+    Ok(())
+}
+
+/// The measured and predicted records, aligned: `DIR/compare.{svg,png}`.
+fn plot_compare(dir: &Path, scenario: &str, report: &compare::Report) -> Result<()> {
+    let (fs, signal) = (report.sample_rate_hz, report.signal);
+    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create `{}`: {e}", dir.display()))?;
+    let mut series = vec![Series {
+        label: "measured".into(),
+        values: &report.measured,
+        sample_rate_hz: fs,
+        start_s: 0.0,
+    }];
+    for (fit, shifted) in report.models.iter().zip(&report.shifted) {
+        series.push(Series {
+            label: format!(
+                "{} (lag {:.3} s, NRMSE {})",
+                fit.model.name().to_uppercase(),
+                fit.lag_s,
+                fit.nrmse_percent
+                    .map_or("—".into(), |n| format!("{n:.1} %"))
+            ),
+            values: shifted,
+            sample_rate_hz: fs,
+            start_s: 0.0,
+        });
+    }
+    // The first model's time on the deck, on the measured record's clock.
+    let ((entry, exit), lag) = (report.on_deck_s[0], report.models[0].lag_s);
+    let marks = [entry + lag, exit + lag];
+    for ext in ["svg", "png"] {
+        pbi_cli::plot::time_history(
+            &dir.join(format!("compare.{ext}")),
+            &format!(
+                "{}: measured and predicted acceleration at x = {:.2} m, {}",
+                scenario,
+                report.response_position_m,
+                signal.label()
+            ),
+            "acceleration [m/s²]",
+            &series,
+            &pbi_cli::plot::Marks {
+                times_s: &marks,
+                times_label: "first model's entry and exit",
+                limits: &[],
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// The report as text.
+fn print(measured_path: &Path, report: &compare::Report) {
+    let fs = report.sample_rate_hz;
     println!(
         "measured `{}`: {} samples at {fs} Hz; each model aligned on its own lag",
         measured_path.display(),
@@ -165,7 +176,6 @@ pub fn run(args: Args) -> Result<()> {
             100.0 * or_nan(r.ire_excluded_fraction)
         );
     }
-    Ok(())
 }
 
 /// A refused request as the command line gave it: its flags, or the record's file.

@@ -91,36 +91,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let label = source.label;
     for file in super::plot_files(plot.as_deref(), "identify")? {
-        let best = report.best();
-        let seg = identify::segment(&request.records[0], fs);
-        let (measured, strikes) = (&seg.accel_m_s2, &seg.heel_strikes_s);
-        let end = (measured.len() - 1) as f64 / fs;
-        let model = biodyn::rigid_floor_at(&best.fit.pedestrian, strikes, end, best.rule, fs)?;
-        let series = [
-            Series {
-                label: "measured".into(),
-                values: measured,
-                sample_rate_hz: fs,
-                start_s: 0.0,
-            },
-            Series {
-                label: format!("fitted ({} rule)", best.rule.name()),
-                values: &model.body_accel_m_s2,
-                sample_rate_hz: fs,
-                start_s: 0.0,
-            },
-        ];
-        pbi_cli::plot::time_history(
-            &file,
-            &format!("BCOM vertical acceleration, {label}"),
-            "acceleration [m/s²]",
-            &series,
-            &pbi_cli::plot::Marks {
-                times_s: strikes,
-                times_label: "heel strikes",
-                limits: &[],
-            },
-        )?;
+        plot_fit(&file, &label, &request, &report)?;
     }
     if json {
         let out = Report {
@@ -135,6 +106,54 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
+    print(&label, &request, &report);
+    Ok(())
+}
+
+/// The measured and fitted acceleration of the first record, and its heel strikes.
+fn plot_fit(
+    file: &Path,
+    label: &str,
+    request: &identify::Request,
+    report: &identify::Report,
+) -> Result<()> {
+    let fs = request.sample_rate_hz;
+    let best = report.best();
+    let seg = identify::segment(&request.records[0], fs);
+    let (measured, strikes) = (&seg.accel_m_s2, &seg.heel_strikes_s);
+    let end = (measured.len() - 1) as f64 / fs;
+    let model = biodyn::rigid_floor_at(&best.fit.pedestrian, strikes, end, best.rule, fs)?;
+    let series = [
+        Series {
+            label: "measured".into(),
+            values: measured,
+            sample_rate_hz: fs,
+            start_s: 0.0,
+        },
+        Series {
+            label: format!("fitted ({} rule)", best.rule.name()),
+            values: &model.body_accel_m_s2,
+            sample_rate_hz: fs,
+            start_s: 0.0,
+        },
+    ];
+    pbi_cli::plot::time_history(
+        file,
+        &format!("BCOM vertical acceleration, {label}"),
+        "acceleration [m/s²]",
+        &series,
+        &pbi_cli::plot::Marks {
+            times_s: strikes,
+            times_label: "heel strikes",
+            limits: &[],
+        },
+    )?;
+    Ok(())
+}
+
+/// The report as text.
+fn print(label: &str, request: &identify::Request, report: &identify::Report) {
+    let fs = request.sample_rate_hz;
     println!(
         "{label}: {} segment(s), {} heel strikes, {fs} Hz, m = {} kg",
         report.records, report.heel_strikes, request.mass_kg
@@ -161,7 +180,6 @@ pub fn run(args: Args) -> Result<()> {
             Some(r) => println!("the {} rule fits better", r.name()),
         }
     }
-    Ok(())
 }
 
 /// A request's records read from the command line's files.

@@ -116,7 +116,6 @@ pub fn run(args: Args) -> Result<()> {
         plot_run(dir, &scenario, &done.runs)?;
     }
     let report = done.report;
-    let walkers = report.walkers;
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
@@ -124,6 +123,12 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
+    print_run(&scenario, &report);
+    Ok(())
+}
+
+/// A run's report as text.
+fn print_run(scenario: &Scenario, report: &pbi_study::RunReport) {
     println!("{}", report.scenario);
     let attached = &scenario.bridge.attachments;
     let with = if attached.is_empty() {
@@ -139,8 +144,11 @@ pub fn run(args: Args) -> Result<()> {
         "figures and verdicts of the {} acceleration (raw peak in brackets)",
         report.signal
     );
-    if walkers > 1 {
-        println!("{walkers} walkers (groups and streams); the gait below is the first one's");
+    if report.walkers > 1 {
+        println!(
+            "{} walkers (groups and streams); the gait below is the first one's",
+            report.walkers
+        );
     }
     println!(
         "F_p = {:.3} Hz (F_p/F_1 = {:.3}), footfalls {} apart, speed {:.3} m/s",
@@ -151,7 +159,7 @@ pub fn run(args: Args) -> Result<()> {
             .map_or("—".into(), |d| format!("{d:.3} m")),
         report.walking_speed_m_per_s
     );
-    for s in report.models {
+    for s in &report.models {
         println!(
             "{:>3} model: peak {:.4} m/s² (raw {:.4}) at {:.2} s, RMS {:.4} (crossing {:.4}), max 1 s RMS {:.4} m/s²; {}; EN 1990 A2 (0.7 m/s²): {}",
             s.model.to_uppercase(),
@@ -192,7 +200,6 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
-    Ok(())
 }
 
 /// Runs the request's Monte Carlo (which writes its files), then prints it (text or JSON) and

@@ -92,11 +92,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(p) if p.key.to_string() == "signal" => anyhow!("`{}`: {}", path.display(), p.allowed),
         _ => super::flagged(e, &flags),
     })?;
-    let (fs, times, track) = (
-        report.sample_rate_hz,
-        &report.times_s,
-        &report.dominant_frequency_hz,
-    );
+    let (times, track) = (&report.times_s, &report.dominant_frequency_hz);
     for file in super::plot_files(plot.as_deref(), "spectrogram")? {
         let s = pbi_metrics::spectral::Spectrogram {
             times_s: times.clone(),
@@ -127,6 +123,18 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
+    print(path, window_s, &report);
+    Ok(())
+}
+
+/// The report as text: each window's dominant frequency.
+fn print(path: &std::path::Path, window_s: f64, report: &pbi_study::spectral::Report) {
+    let (fs, times, track) = (
+        report.sample_rate_hz,
+        &report.times_s,
+        &report.dominant_frequency_hz,
+    );
+    let [lo, hi] = report.band_hz;
     println!(
         "{}: {} windows of {:.2} s, frequency resolution {:.4} Hz (zero-padded)",
         path.display(),
@@ -147,5 +155,4 @@ pub fn run(args: Args) -> Result<()> {
              band)"
         );
     }
-    Ok(())
 }
