@@ -343,104 +343,18 @@ pub fn check(
             verdict: Verdict::NotRequired,
         });
     }
-    let width = || {
-        required(
-            settings.width_m,
-            "width_m",
-            guideline,
-            "the deck width carrying pedestrians [m]",
-        )
-        .and_then(|w| positive("width_m", w).map_err(StudyError::from))
-    };
-    let comfort = settings.comfort_level.unwrap_or(ComfortLevel::CL2);
-    let all = [Model::Pbi, Model::Mo, Model::Mf];
-    let iso_models: &[Model] = if models { &all } else { &[Model::Mf] };
-    let mut iso = Vec::new();
-    let mut report = match guideline {
-        Guideline::Hivoss => hivoss::hivoss(
-            &modes,
-            &hivoss::Request {
-                width_m: width()?,
-                comfort,
-            },
-            required(
-                settings.traffic_class,
-                "traffic_class",
-                guideline,
-                "TC1, TC2, TC3, TC4 or TC5",
-            )?,
-        )?,
-        Guideline::Setra => hivoss::setra(
-            &modes,
-            &hivoss::Request {
-                width_m: width()?,
-                comfort,
-            },
-            required(
-                settings.setra_class,
-                "setra_class",
-                guideline,
-                "I, II, III or IV",
-            )?,
-        )?,
-        Guideline::UkNa => {
-            let d = LimitFactors::default();
-            uk_na::check(
-                &modes,
-                &uk_na::Request {
-                    width_m: width()?,
-                    class: required(
-                        settings.bridge_class,
-                        "bridge_class",
-                        guideline,
-                        "A, B, C or D (Table NA.7)",
-                    )?,
-                    factors: LimitFactors {
-                        k1: settings.k1.unwrap_or(d.k1),
-                        k2: settings.k2.unwrap_or(d.k2),
-                        k3: settings.k3.unwrap_or(d.k3),
-                        k4: settings.k4.unwrap_or(d.k4),
-                    },
-                    gamma: settings.gamma,
-                    crowd_gamma: settings.crowd_gamma,
-                    edition: settings.edition.unwrap_or_default(),
-                    gamma_figure: settings.gamma_figure.unwrap_or_default(),
-                },
-            )?
-        }
-        Guideline::AiscDg11 => dg11::check(&modes, settings.exposure.unwrap_or(Exposure::Outdoor))?,
-        Guideline::Iso10137 => {
-            iso = modes
-                .iter()
-                .filter(|m| excitable(m))
-                .map(|m| resonant_runs(scenario, m, true, iso_models))
-                .collect::<Result<Vec<_>, _>>()?;
-            iso10137(&modes, settings, &iso)?
-        }
-    };
+    let (mut report, iso) = guideline_report(scenario, settings, guideline, &modes, models)?;
     report.notes.extend(unused);
     if above > 0 {
         report.notes.push(format!(
             "{above} mode(s) above {MAX_FREQUENCY_HZ} Hz: outside every guideline's range, not checked"
         ));
     }
-    let mut interaction = Vec::new();
-    if models && guideline != Guideline::Iso10137 {
-        for mode in &modes {
-            let peak = report
-                .checks
-                .iter()
-                .filter(|c| c.mode == mode.number)
-                .filter_map(|c| c.peak_accel_m_s2)
-                .fold(None, |a: Option<f64>, p| Some(a.map_or(p, |a| a.max(p))));
-            let Some(peak) = peak.filter(|p| *p > 0.0) else {
-                continue;
-            };
-            let mut i = resonant_runs(scenario, mode, false, &all)?;
-            i.guideline_with_interaction_m_s2 = i.pbi_over_mf.map(|r| r * peak);
-            interaction.push(i);
-        }
-    }
+    let mut interaction = if models && guideline != Guideline::Iso10137 {
+        resonant_cases(scenario, &modes, &report)?
+    } else {
+        Vec::new()
+    };
     // The walkers that ran (ISO 10137's own, or those of `models`), one note if they crawl.
     let runs = if guideline == Guideline::Iso10137 {
         &iso
@@ -463,6 +377,119 @@ pub fn check(
         interaction,
         verdict,
     })
+}
+
+/// The guideline's report on `modes` with `settings`, and for ISO 10137 its resonant runs
+/// (through MF alone, or every model with `models`).
+fn guideline_report(
+    scenario: &Scenario,
+    settings: &CheckSettings,
+    guideline: Guideline,
+    modes: &[Mode],
+    models: bool,
+) -> Result<(Report, Vec<Interaction>), StudyError> {
+    let width = || {
+        required(
+            settings.width_m,
+            "width_m",
+            guideline,
+            "the deck width carrying pedestrians [m]",
+        )
+        .and_then(|w| positive("width_m", w).map_err(StudyError::from))
+    };
+    let comfort = settings.comfort_level.unwrap_or(ComfortLevel::CL2);
+    let all = [Model::Pbi, Model::Mo, Model::Mf];
+    let iso_models: &[Model] = if models { &all } else { &[Model::Mf] };
+    let mut iso = Vec::new();
+    let report = match guideline {
+        Guideline::Hivoss => hivoss::hivoss(
+            modes,
+            &hivoss::Request {
+                width_m: width()?,
+                comfort,
+            },
+            required(
+                settings.traffic_class,
+                "traffic_class",
+                guideline,
+                "TC1, TC2, TC3, TC4 or TC5",
+            )?,
+        )?,
+        Guideline::Setra => hivoss::setra(
+            modes,
+            &hivoss::Request {
+                width_m: width()?,
+                comfort,
+            },
+            required(
+                settings.setra_class,
+                "setra_class",
+                guideline,
+                "I, II, III or IV",
+            )?,
+        )?,
+        Guideline::UkNa => {
+            let d = LimitFactors::default();
+            uk_na::check(
+                modes,
+                &uk_na::Request {
+                    width_m: width()?,
+                    class: required(
+                        settings.bridge_class,
+                        "bridge_class",
+                        guideline,
+                        "A, B, C or D (Table NA.7)",
+                    )?,
+                    factors: LimitFactors {
+                        k1: settings.k1.unwrap_or(d.k1),
+                        k2: settings.k2.unwrap_or(d.k2),
+                        k3: settings.k3.unwrap_or(d.k3),
+                        k4: settings.k4.unwrap_or(d.k4),
+                    },
+                    gamma: settings.gamma,
+                    crowd_gamma: settings.crowd_gamma,
+                    edition: settings.edition.unwrap_or_default(),
+                    gamma_figure: settings.gamma_figure.unwrap_or_default(),
+                },
+            )?
+        }
+        Guideline::AiscDg11 => dg11::check(modes, settings.exposure.unwrap_or(Exposure::Outdoor))?,
+        Guideline::Iso10137 => {
+            iso = modes
+                .iter()
+                .filter(|m| excitable(m))
+                .map(|m| resonant_runs(scenario, m, true, iso_models))
+                .collect::<Result<Vec<_>, _>>()?;
+            iso10137(modes, settings, &iso)?
+        }
+    };
+    Ok((report, iso))
+}
+
+/// Each mode the guideline loads with a peak, crossed by the scenario's walkers at resonance
+/// through every model; the guideline's peak times PBI/MF beside it.
+fn resonant_cases(
+    scenario: &Scenario,
+    modes: &[Mode],
+    report: &Report,
+) -> Result<Vec<Interaction>, StudyError> {
+    let all = [Model::Pbi, Model::Mo, Model::Mf];
+    let mut interaction = Vec::new();
+    for mode in modes {
+        let peak = report
+            .checks
+            .iter()
+            .filter(|c| c.mode == mode.number)
+            .filter_map(|c| c.peak_accel_m_s2)
+            .fold(None, |a: Option<f64>, p| Some(a.map_or(p, |a| a.max(p))));
+        let Some(peak) = peak.filter(|p| *p > 0.0) else {
+            continue;
+        };
+        let mut i = resonant_runs(scenario, mode, false, &all)?;
+        i.guideline_with_interaction_m_s2 = i.pbi_over_mf.map(|r| r * peak);
+        interaction.push(i);
+    }
+    Ok(interaction)
 }
 
 /// The walkers' pace that resonates with a mode, and the harmonic that does it: `f / h` with

@@ -90,14 +90,13 @@ pub struct Report {
     pub signal: pbi_metrics::Signal,
 }
 
+/// A load case: its pace \[Hz\] (NaN for the walkers as given) and its walkers.
+type Case = (f64, Vec<pbi_types::Walker>);
+
 /// The worst PBI peak over the load cases on `bridge`, and the pace that gives it. One solver
 /// runs them all: the cases share their footfall positions, so their configurations are
 /// decomposed once (the solver's cache).
-fn worst(
-    scenario: &Scenario,
-    cases: &[(f64, Vec<pbi_types::Walker>)],
-    bridge: &Bridge,
-) -> Result<(f64, f64), StudyError> {
+fn worst(scenario: &Scenario, cases: &[Case], bridge: &Bridge) -> Result<(f64, f64), StudyError> {
     let refused = |e| scenario.model_error(Model::Pbi, e);
     let mut solver = pbi_core::Solver::new(bridge, scenario.options.clone()).map_err(refused)?;
     let mut worst = (f64::NEG_INFINITY, f64::NAN);
@@ -113,20 +112,11 @@ fn worst(
     Ok(worst)
 }
 
-/// Designs the damper (see the module).
-pub fn run(scenario: &Scenario, request: &Request) -> Result<Report, StudyError> {
+/// Where the damper goes (the request's position, else where the mode moves most along the
+/// deck) and the mode's unit-mass shape there, refused at a node of the mode.
+fn placement(scenario: &Scenario, request: &Request) -> Result<(f64, f64), StudyError> {
     let bridge = &scenario.bridge;
-    let modes = bridge.modes.len();
-    if request.mode == 0 || request.mode > modes {
-        return Err(ParameterError::new(
-            "mode",
-            request.mode,
-            format!("must lie in [1, {modes}] (the bridge's modes)"),
-        )
-        .into());
-    }
     let j = request.mode - 1;
-    let tuning = DenHartog::new(request.mass_ratio)?;
     let length = bridge.line.deck_length_m();
     let shape_at = |x: f64| -> Result<f64, StudyError> {
         let row = bridge
@@ -175,20 +165,15 @@ pub fn run(scenario: &Scenario, request: &Request) -> Result<Report, StudyError>
         )
         .into());
     }
-    let modal_mass_kg = 1.0 / (phi * phi);
-    let f = bridge.modes.frequencies_hz()[j];
-    let damper = |ratio: f64, zeta: f64| Attachment {
-        kind: AttachmentKind::Damper,
-        position_m,
-        mass_kg: request.mass_ratio * modal_mass_kg,
-        frequency_hz: ratio * f,
-        damping_ratio: zeta,
-    };
-    let with = |a: Attachment| -> Result<Bridge, StudyError> {
-        bridge
-            .with_attachments(&[a])
-            .map_err(|e| scenario.model_error(Model::Pbi, e.into()))
-    };
+    Ok((position_m, phi))
+}
+
+/// The load cases' paces \[Hz\] (none for the walkers as given) and each case's walkers.
+fn load_cases(
+    scenario: &Scenario,
+    request: &Request,
+    f: f64,
+) -> Result<(Vec<f64>, Vec<Case>), StudyError> {
     let walkers = scenario.run_walkers()?;
     let paces_hz = match &request.load_cases {
         LoadCases::Resonant => vec![0.95 * f, f, 1.05 * f],
@@ -222,6 +207,39 @@ pub fn run(scenario: &Scenario, request: &Request) -> Result<Report, StudyError>
             })?;
         cases.push((pace, at));
     }
+    Ok((paces_hz, cases))
+}
+
+/// Designs the damper (see the module).
+pub fn run(scenario: &Scenario, request: &Request) -> Result<Report, StudyError> {
+    let bridge = &scenario.bridge;
+    let modes = bridge.modes.len();
+    if request.mode == 0 || request.mode > modes {
+        return Err(ParameterError::new(
+            "mode",
+            request.mode,
+            format!("must lie in [1, {modes}] (the bridge's modes)"),
+        )
+        .into());
+    }
+    let j = request.mode - 1;
+    let tuning = DenHartog::new(request.mass_ratio)?;
+    let (position_m, phi) = placement(scenario, request)?;
+    let modal_mass_kg = 1.0 / (phi * phi);
+    let f = bridge.modes.frequencies_hz()[j];
+    let damper = |ratio: f64, zeta: f64| Attachment {
+        kind: AttachmentKind::Damper,
+        position_m,
+        mass_kg: request.mass_ratio * modal_mass_kg,
+        frequency_hz: ratio * f,
+        damping_ratio: zeta,
+    };
+    let with = |a: Attachment| -> Result<Bridge, StudyError> {
+        bridge
+            .with_attachments(&[a])
+            .map_err(|e| scenario.model_error(Model::Pbi, e.into()))
+    };
+    let (paces_hz, cases) = load_cases(scenario, request, f)?;
     let tuned = |a: Attachment| -> Result<Tuned, StudyError> {
         let (peak, pace) = worst(scenario, &cases, &with(a)?)?;
         Ok(Tuned {
