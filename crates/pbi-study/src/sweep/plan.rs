@@ -200,11 +200,6 @@ impl SweepPlan {
         file: &SweepFile,
         given: &SweepSettings,
     ) -> Result<SweepPlan, SettingError> {
-        let refuse = |setting, from_file, error: StudyError| SettingError {
-            setting,
-            from_file,
-            error,
-        };
         if let Some(signal) = given.signal.or(file.signal) {
             let fs = scenario.options.output.sample_rate_hz;
             signal.check(fs).map_err(|e| {
@@ -257,76 +252,8 @@ impl SweepPlan {
                 .map_err(|e| refuse(Setting::Models, true, e.into()))?,
             (None, None) => crate::MODELS.to_vec(),
         };
-        let repetitions = given.repetitions.or(file.repetitions).unwrap_or(1);
-        let repetitions_from_file = given.repetitions.is_none() && file.repetitions.is_some();
-        if repetitions == 0 {
-            return Err(refuse(
-                Setting::Repetitions,
-                repetitions_from_file,
-                ParameterError::new(
-                    "repetitions",
-                    0,
-                    "give at least one walk per subject and pace",
-                )
-                .into(),
-            ));
-        }
-        pbi_param::limits::JOBS
-            .check(
-                "repetitions",
-                repetitions,
-                subjects.len() as f64
-                    * paces.len() as f64
-                    * models.len() as f64
-                    * repetitions as f64,
-                &format!(
-                    "{} subjects × {} paces × {} models × {repetitions} repetitions; split the \
-                     study (or shard it over machines)",
-                    subjects.len(),
-                    paces.len(),
-                    models.len()
-                ),
-            )
-            .map_err(|e| {
-                if given.repetitions.is_some() || file.repetitions.is_some() {
-                    return refuse(Setting::Repetitions, repetitions_from_file, e.into());
-                }
-                // No repetitions asked for: the grid is what made the walks.
-                let text = match (&given.ratios, &file.ratios) {
-                    (Some(r), _) => format!("{} ratios", r.len()),
-                    (None, Some(text)) => format!("\"{text}\""),
-                    (None, None) => format!("\"{DEFAULT_RATIOS}\""),
-                };
-                refuse(
-                    Setting::Ratios,
-                    given.ratios.is_none() && file.ratios.is_some(),
-                    ParameterError::new("ratios", text, e.allowed).into(),
-                )
-            })?;
-        let mut variability = file.variability.unwrap_or_default();
-        if let Some(cv) = given.step_time_cv {
-            variability.step_time_cv = cv;
-        }
-        if let Some(cv) = given.kick_cv {
-            variability.heel_strike_velocity_cv = cv;
-        }
-        variability.validate().map_err(|e| {
-            let kick = matches!(&e, pbi_core::ModelError::Parameter(p)
-                if p.key.to_string().ends_with("heel_strike_velocity_cv"));
-            let (setting, given) = if kick {
-                (Setting::KickCv, given.kick_cv.is_some())
-            } else {
-                (Setting::StepTimeCv, given.step_time_cv.is_some())
-            };
-            refuse(
-                setting,
-                !given,
-                StudyError::Parameter(match e {
-                    pbi_core::ModelError::Parameter(p) => p,
-                    other => ParameterError::new("variability", "", other.to_string()),
-                }),
-            )
-        })?;
+        let repetitions = repetitions(file, given, (subjects.len(), paces.len(), models.len()))?;
+        let variability = variability(file, given)?;
         Ok(SweepPlan {
             step_length_m: scenario.gait.step_length_m,
             scenario,
@@ -338,6 +265,97 @@ impl SweepPlan {
             variability,
         })
     }
+}
+
+/// A refused setting: which, whether the sweep file gave it, why.
+fn refuse(setting: Setting, from_file: bool, error: StudyError) -> SettingError {
+    SettingError {
+        setting,
+        from_file,
+        error,
+    }
+}
+
+/// The walks per subject and pace (the caller's, the file's, or 1), checked with the walks'
+/// budget: subjects × paces × models (`counts`) times them. Too many walks and no
+/// repetitions asked for: the grid made them, and the ratios are named.
+fn repetitions(
+    file: &SweepFile,
+    given: &SweepSettings,
+    counts: (usize, usize, usize),
+) -> Result<usize, SettingError> {
+    let (subjects, paces, models) = counts;
+    let repetitions = given.repetitions.or(file.repetitions).unwrap_or(1);
+    let repetitions_from_file = given.repetitions.is_none() && file.repetitions.is_some();
+    if repetitions == 0 {
+        return Err(refuse(
+            Setting::Repetitions,
+            repetitions_from_file,
+            ParameterError::new(
+                "repetitions",
+                0,
+                "give at least one walk per subject and pace",
+            )
+            .into(),
+        ));
+    }
+    pbi_param::limits::JOBS
+        .check(
+            "repetitions",
+            repetitions,
+            (subjects * paces * models) as f64 * repetitions as f64,
+            &format!(
+                "{} subjects × {} paces × {} models × {repetitions} repetitions; split the \
+                 study (or shard it over machines)",
+                subjects, paces, models
+            ),
+        )
+        .map_err(|e| {
+            if given.repetitions.is_some() || file.repetitions.is_some() {
+                return refuse(Setting::Repetitions, repetitions_from_file, e.into());
+            }
+            // No repetitions asked for: the grid is what made the walks.
+            let text = match (&given.ratios, &file.ratios) {
+                (Some(r), _) => format!("{} ratios", r.len()),
+                (None, Some(text)) => format!("\"{text}\""),
+                (None, None) => format!("\"{DEFAULT_RATIOS}\""),
+            };
+            refuse(
+                Setting::Ratios,
+                given.ratios.is_none() && file.ratios.is_some(),
+                ParameterError::new("ratios", text, e.allowed).into(),
+            )
+        })?;
+    Ok(repetitions)
+}
+
+/// The file's scatter with the caller's coefficients over it, checked.
+fn variability(file: &SweepFile, given: &SweepSettings) -> Result<Variability, SettingError> {
+    let mut variability = file.variability.unwrap_or_default();
+    if let Some(cv) = given.step_time_cv {
+        variability.step_time_cv = cv;
+    }
+    if let Some(cv) = given.kick_cv {
+        variability.heel_strike_velocity_cv = cv;
+    }
+    variability.validate().map_err(|e| {
+        let kick = matches!(&e, pbi_core::ModelError::Parameter(p)
+            if p.key.to_string().ends_with("heel_strike_velocity_cv"));
+        let (setting, given) = if kick {
+            (Setting::KickCv, given.kick_cv.is_some())
+        } else {
+            (Setting::StepTimeCv, given.step_time_cv.is_some())
+        };
+        refuse(
+            setting,
+            !given,
+            StudyError::Parameter(match e {
+                pbi_core::ModelError::Parameter(p) => p,
+                other => ParameterError::new("variability", "", other.to_string()),
+            }),
+        )
+    })?;
+    Ok(variability)
 }
 
 /// One walk of a sweep: indices into the plan's subjects and paces, and the repetition.
