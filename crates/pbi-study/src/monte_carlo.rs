@@ -309,12 +309,8 @@ pub fn realise_part(
     indices: std::ops::Range<usize>,
     progress: &(dyn Fn() -> ControlFlow<()> + Sync),
 ) -> Result<Vec<ModelPart>, StudyError> {
-    let mut options = scenario.options.clone();
-    options.output.channels = Some(vec![Channel::ResponseAccel]);
-    let scenario = Scenario {
-        options,
-        ..scenario.clone()
-    };
+    let mut scenario = scenario.clone();
+    scenario.options.output.channels = Some(vec![Channel::ResponseAccel]);
     let mut out = Vec::new();
     for &model in models {
         // Built once here for its errors: inside the realisations the same construction
@@ -350,10 +346,8 @@ pub fn realise_part(
 /// A fingerprint of everything that decides a Monte Carlo's realisations: the scenario (but
 /// the path it was read from), the models and the draws.
 pub fn fingerprint(scenario: &Scenario, models: &[Model], mc: MonteCarlo) -> String {
-    let scenario = Scenario {
-        source: String::new(),
-        ..scenario.clone()
-    };
+    let mut scenario = scenario.clone();
+    scenario.source = String::new();
     crate::shard::fingerprint(&format!("{scenario:?}|{models:?}|{mc:?}"))
 }
 

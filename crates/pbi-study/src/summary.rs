@@ -252,8 +252,7 @@ pub fn warnings<'a>(
             "`{}` walks at {:.1} m/s, faster than a sprinter (about 10 m/s): check the step \
              length or the walking speed",
             scenario
-                .walker_keys
-                .get(i)
+                .walker_key(i)
                 .map_or("walk".into(), ToString::to_string),
             w.walking_speed_m_per_s
         ));
@@ -269,8 +268,7 @@ pub fn warnings<'a>(
              running 2.0–3.5 Hz; Bachmann & Ammann 1987): the results are of the model, not of \
              a person",
             scenario
-                .walker_keys
-                .get(i)
+                .walker_key(i)
                 .map_or("walk".into(), ToString::to_string),
             w.pace_frequency_hz
         ));

@@ -75,18 +75,16 @@ pub struct Scenario {
     pub bridge: Bridge,
     /// The walkers and groups (the same in every realisation).
     pub walkers: Vec<Walker>,
-    /// The table each of `walkers` comes from (`walk`, or the `walkers[i]` of its group), for
-    /// errors.
-    pub walker_keys: Vec<KeyPath>,
+    /// The table each of `walkers` comes from ([`Scenario::walker_key`]).
+    walker_keys: Vec<KeyPath>,
     /// Streams (drawn anew in each realisation).
     pub streams: Vec<crowd::Stream>,
     /// Monte Carlo settings, when the scenario asks for them.
     pub monte_carlo: Option<crowd::MonteCarlo>,
-    /// Whether the walkers are a crowd (`[[walkers]]` or `[[streams]]` given): a sweep then
-    /// sweeps the crowd's pace instead of the subjects'.
-    pub crowd: bool,
-    /// Gait of the first walker given (the default walk when only streams are given).
-    pub gait: Gait,
+    /// Whether the walkers are a crowd ([`Scenario::is_crowd`]).
+    crowd: bool,
+    /// Gait of the first walker given ([`Scenario::gait`]).
+    gait: Gait,
     /// Solver options.
     pub options: SolverOptions,
     /// The signal every summary and verdict reads (`[output] signal`).
@@ -102,6 +100,24 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The table walker `i` of [`Scenario::walkers`] comes from, as its file writes it
+    /// (`walk`, or the `walkers[j]` of its group), for errors.
+    pub fn walker_key(&self, i: usize) -> Option<&KeyPath> {
+        self.walker_keys.get(i)
+    }
+
+    /// Whether the walkers are a crowd (`[[walkers]]` or `[[streams]]` given): a sweep then
+    /// sweeps the crowd's pace instead of the subjects'.
+    pub fn is_crowd(&self) -> bool {
+        self.crowd
+    }
+
+    /// The gait of the first walker given (the default walk when only streams are given): the
+    /// step length a sweep's subjects walk with.
+    pub fn gait(&self) -> Gait {
+        self.gait
+    }
+
     /// The walkers of one run: the walkers and groups, then the streams' realisation 0 drawn
     /// with the Monte Carlo seed (0 when the scenario has no `[monte_carlo]`).
     pub fn run_walkers(&self) -> Result<Vec<Walker>, StudyError> {

@@ -181,12 +181,8 @@ pub fn run_jobs(
     progress: &(dyn Fn() -> ControlFlow<()> + Sync),
 ) -> Result<Vec<SweepRow>, StudyError> {
     let f1 = plan.scenario.bridge.modes.frequencies_hz()[0];
-    let mut options = plan.scenario.options.clone();
-    options.output.channels = Some(vec![Channel::ResponseAccel]);
-    let scenario = Scenario {
-        options,
-        ..plan.scenario.clone()
-    };
+    let mut scenario = plan.scenario.clone();
+    scenario.options.output.channels = Some(vec![Channel::ResponseAccel]);
     // Each worker keeps its models from walk to walk: PBI reuses the contact configurations
     // of the walker's other paces and repetitions (they depend on the footfall positions and
     // the body, not on the pace), and a cached configuration gives the same numbers as a

@@ -59,7 +59,7 @@ pub fn subjects(
     names: Option<&[String]>,
 ) -> Result<Vec<(String, Pedestrian)>, StudyError> {
     use crate::ScenarioProblem;
-    if scenario.crowd {
+    if scenario.is_crowd() {
         if names.is_some() {
             return Err(StudyError::scenario(
                 None,
@@ -255,7 +255,7 @@ impl SweepPlan {
         let repetitions = repetitions(file, given, (subjects.len(), paces.len(), models.len()))?;
         let variability = variability(file, given)?;
         Ok(SweepPlan {
-            step_length_m: scenario.gait.step_length_m,
+            step_length_m: scenario.gait().step_length_m,
             scenario,
             subjects,
             paces_hz: paces,
@@ -408,7 +408,7 @@ impl SweepPlan {
             self.scenario.signal,
             self.scenario.mf,
             self.scenario.mo,
-            self.scenario.crowd.then_some(&self.scenario.walkers),
+            self.scenario.is_crowd().then_some(&self.scenario.walkers),
             self.scenario.streams,
         );
         fingerprint(&description)
@@ -430,7 +430,7 @@ impl SweepPlan {
     /// walker and repetition), and the streams' realisation `repetition` with the population's
     /// mean pace set to the job's (its spread kept).
     pub fn walkers(&self, job: Job) -> Result<Vec<Walker>, StudyError> {
-        if !self.scenario.crowd {
+        if !self.scenario.is_crowd() {
             return Ok(vec![self.walker(job)?]);
         }
         let pace = self.paces_hz[job.pace];

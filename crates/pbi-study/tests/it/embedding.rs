@@ -199,7 +199,7 @@ fn a_sweep_plan_takes_the_callers_settings_over_the_files_and_says_whose_value_i
         (2, 1, 2)
     );
     assert_eq!(plan.subjects[0].0, "SB");
-    assert_eq!(plan.step_length_m, plan.scenario.gait.step_length_m);
+    assert_eq!(plan.step_length_m, plan.scenario.gait().step_length_m);
     // Zero repetitions from the file, then from the caller.
     let zero = SweepFile {
         repetitions: Some(0),
