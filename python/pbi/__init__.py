@@ -204,7 +204,7 @@ COMFORT_CLASSES: Tuple[Tuple[str, float, float], ...] = (
 def simulate(
     scenario: Union[Scenario, Bridge, Mapping[str, Any], "PathLike", None] = None,
     walkers: Union[Walker, Mapping[str, Any], Sequence[Union[Walker, Mapping[str, Any]]], None] = None,
-    models: Union[str, Sequence[str]] = ("pbi", "mf", "mo"),
+    models: Union[str, Sequence[str], None] = None,
     signal: Optional[str] = None,
     streams: Union[Stream, Mapping[str, Any], Sequence[Union[Stream, Mapping[str, Any]]], None] = None,
 ) -> Run:
@@ -214,7 +214,8 @@ def simulate(
     scenario file, ``None`` (the built-in default), or a :class:`Bridge` with ``walkers``
     (:class:`Walker` objects or ``[[walkers]]`` dicts; the default walker when ``None``) and
     ``streams`` (:class:`Stream` objects or ``[[streams]]`` dicts; their realisation 0).
-    ``signal`` overrides the scenario's ``[output] signal`` (``"raw"``, ``"lowpass:10"``,
+    ``models`` are ``"pbi"``, ``"mf"``, ``"mo"`` (a list, or comma separated; all three when
+    ``None``). ``signal`` overrides the scenario's ``[output] signal`` (``"raw"``, ``"lowpass:10"``,
     ``"wb"``, …). Returns a :class:`Run`: ``run["pbi"]["accel_m_s2"]`` is a numpy array,
     ``run.summary()`` what ``pbi run --json`` prints, ``run.to_pandas()`` a DataFrame.
     """

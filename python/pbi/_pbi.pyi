@@ -45,7 +45,7 @@ class Bridge:
         shapes: Union[Sequence[Sequence[float]], npt.NDArray[np.float64]],
         stations_m: Sequence[float],
         modal_masses_kg: Optional[Sequence[float]] = None,
-        name: str = "",
+        name: Optional[str] = None,
         response_position_m: Optional[float] = None,
         interpolation: Optional[str] = None,
     ) -> Bridge:
