@@ -178,72 +178,14 @@ impl Solver {
         let previous = self.runs - 1;
         self.drop_cached(|c| c.last_run >= previous);
         self.ahead.clear();
+        self.check_walkers(walkers)?;
         let fs = self.options.output.sample_rate_hz;
-        let length = self.bridge.line.deck_length_m();
-        for (i, w) in walkers.iter().enumerate() {
-            w.validate(i)?;
-            for (k, f) in w.footfalls.iter().enumerate() {
-                if !(f.position_m.is_finite() && (0.0..=length).contains(&f.position_m)) {
-                    return Err(ParameterError::new(
-                        format!("walkers[{i}].footfalls[{k}].position_m"),
-                        f.position_m,
-                        format!("must lie on the deck, [0, {length}] m"),
-                    )
-                    .into());
-                }
-            }
-            let shortest = w
-                .footfalls
-                .windows(2)
-                .map(|p| p[1].time_s - p[0].time_s)
-                .chain([w.exit_time_s - w.footfalls.last().expect("validated").time_s])
-                .fold(f64::INFINITY, f64::min);
-            if shortest < 1.0 / fs {
-                return Err(ParameterError::new(
-                    format!("walkers[{i}].pace_frequency_hz"),
-                    1.0 / shortest,
-                    format!(
-                        "a step ({shortest:e} s) is shorter than one output sample (1/{fs} s): \
-                         the pace frequency must be below the sample rate {fs} Hz"
-                    ),
-                )
-                .into());
-            }
-        }
         let channels = self.options.output.channels(walkers.len(), true);
         let end = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max)
             + self.options.output.free_vibration_s;
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
-        let mut kicks: Vec<(f64, DVector<f64>)> = Vec::with_capacity(impulses.len());
-        for (i, imp) in impulses.iter().enumerate() {
-            imp.check(i, length)?;
-            if imp.time_s >= end {
-                return Err(ParameterError::new(
-                    format!("impulses[{i}].time_s"),
-                    imp.time_s,
-                    format!("must lie within the run, [0, {end}) s"),
-                )
-                .into());
-            }
-            let row = DVector::from_vec(self.bridge.interpolation_row(imp.position_m)?);
-            kicks.push((imp.time_s, self.ops.participation(&row) * imp.impulse_n_s));
-        }
-        kicks.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut kicks = kicks.into_iter().peekable();
-        if let Integrator::Newmark { time_step_s, .. } | Integrator::Rk4 { time_step_s } =
-            &self.options.integrator
-        {
-            let substeps = (1.0 / fs / time_step_s * (1.0 - 1e-12)).ceil().max(1.0);
-            pbi_param::limits::STEPS.check(
-                "integrator.time_step_s",
-                pbi_param::Num(*time_step_s),
-                samples as f64 * substeps,
-                &format!(
-                    "{samples} samples × {substeps} steps each; lengthen the step (the exact \
-                     integrator needs none)"
-                ),
-            )?;
-        }
+        let mut kicks = self.kicks(impulses, end)?;
+        self.check_steps(samples)?;
         // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
         let mut tracks: Vec<Track> = walkers
             .iter()
@@ -255,39 +197,7 @@ impl Solver {
             })
             .collect();
 
-        // Events: (time, walker, Some((position, heel-strike velocity)) for a footfall, None for
-        // an exit).
-        let mut events: Vec<Event> = Vec::new();
-        for (i, w) in walkers.iter().enumerate() {
-            let kick = w.pedestrian.heel_strike_velocity_m_per_s;
-            events.extend(w.footfalls.iter().map(|f| {
-                let v = f.heel_strike_velocity_m_per_s.unwrap_or(kick);
-                (f.time_s, i, Some((f.position_m, v)))
-            }));
-            events.push((w.exit_time_s, i, None));
-        }
-        events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-
-        // The contacts after each group of simultaneous events: known before the run, so the
-        // configurations can be built ahead, in parallel.
-        let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
-        let mut sets: Vec<Vec<(usize, f64)>> = Vec::new();
-        let mut contacts: Vec<(usize, f64)> = Vec::new();
-        let mut e = 0;
-        while e < events.len() {
-            let start = e;
-            while e < events.len() && events[e].0 == events[start].0 {
-                let (_, w, pos) = events[e];
-                contacts.retain(|c| c.0 != w);
-                if let Some((p, _)) = pos {
-                    contacts.push((w, p));
-                }
-                e += 1;
-            }
-            contacts.sort_by_key(|c| c.0);
-            groups.push(start..e);
-            sets.push(contacts.clone());
-        }
+        let (events, groups, mut sets) = event_groups(walkers);
 
         let n = self.ops.modes;
         let mut contacts: Vec<(usize, f64)> = Vec::new();
@@ -362,6 +272,103 @@ impl Solver {
             &mut buffers,
             (&contacts, &mut tracks),
         )?;
+        let response = self.response(walkers, channels, (samples, data), tracks, records);
+        response.check_finite()?;
+        Ok(response)
+    }
+
+    /// Checks the walkers for a run: each valid, its footfalls on the deck, no step shorter
+    /// than an output sample.
+    fn check_walkers(&self, walkers: &[Walker]) -> Result<(), ModelError> {
+        let fs = self.options.output.sample_rate_hz;
+        let length = self.bridge.line.deck_length_m();
+        for (i, w) in walkers.iter().enumerate() {
+            w.validate(i)?;
+            for (k, f) in w.footfalls.iter().enumerate() {
+                if !(f.position_m.is_finite() && (0.0..=length).contains(&f.position_m)) {
+                    return Err(ParameterError::new(
+                        format!("walkers[{i}].footfalls[{k}].position_m"),
+                        f.position_m,
+                        format!("must lie on the deck, [0, {length}] m"),
+                    )
+                    .into());
+                }
+            }
+            let shortest = w
+                .footfalls
+                .windows(2)
+                .map(|p| p[1].time_s - p[0].time_s)
+                .chain([w.exit_time_s - w.footfalls.last().expect("validated").time_s])
+                .fold(f64::INFINITY, f64::min);
+            if shortest < 1.0 / fs {
+                return Err(ParameterError::new(
+                    format!("walkers[{i}].pace_frequency_hz"),
+                    1.0 / shortest,
+                    format!(
+                        "a step ({shortest:e} s) is shorter than one output sample (1/{fs} s): \
+                         the pace frequency must be below the sample rate {fs} Hz"
+                    ),
+                )
+                .into());
+            }
+        }
+        Ok(())
+    }
+
+    /// The impulses as jumps of the modal velocities, in time order, checked to lie on the deck
+    /// and within the run (which ends at `end` \[s\]).
+    fn kicks(&self, impulses: &[Impulse], end: f64) -> Result<Kicks, ModelError> {
+        let length = self.bridge.line.deck_length_m();
+        let mut kicks: Vec<(f64, DVector<f64>)> = Vec::with_capacity(impulses.len());
+        for (i, imp) in impulses.iter().enumerate() {
+            imp.check(i, length)?;
+            if imp.time_s >= end {
+                return Err(ParameterError::new(
+                    format!("impulses[{i}].time_s"),
+                    imp.time_s,
+                    format!("must lie within the run, [0, {end}) s"),
+                )
+                .into());
+            }
+            let row = DVector::from_vec(self.bridge.interpolation_row(imp.position_m)?);
+            kicks.push((imp.time_s, self.ops.participation(&row) * imp.impulse_n_s));
+        }
+        kicks.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(kicks.into_iter().peekable())
+    }
+
+    /// The integration steps of a stepping integrator over `samples` output samples, checked
+    /// against their budget.
+    fn check_steps(&self, samples: usize) -> Result<(), ModelError> {
+        let fs = self.options.output.sample_rate_hz;
+        if let Integrator::Newmark { time_step_s, .. } | Integrator::Rk4 { time_step_s } =
+            &self.options.integrator
+        {
+            let substeps = (1.0 / fs / time_step_s * (1.0 - 1e-12)).ceil().max(1.0);
+            pbi_param::limits::STEPS.check(
+                "integrator.time_step_s",
+                pbi_param::Num(*time_step_s),
+                samples as f64 * substeps,
+                &format!(
+                    "{samples} samples × {substeps} steps each; lengthen the step (the exact \
+                     integrator needs none)"
+                ),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The response of a run: the recorded channels (a contact force zero while its walker is
+    /// off the deck), the tracks, the times on the deck, the event records and the counters.
+    fn response(
+        &self,
+        walkers: &[Walker],
+        channels: Vec<Channel>,
+        (samples, mut data): (usize, Vec<Vec<f64>>),
+        tracks: Vec<Track>,
+        records: Vec<EventRecord>,
+    ) -> Response {
+        let fs = self.options.output.sample_rate_hz;
         for (c, ch) in channels.iter().enumerate() {
             if let Channel::ContactForce(w) = ch {
                 for (i, v) in data[c].iter_mut().enumerate() {
@@ -371,7 +378,7 @@ impl Solver {
                 }
             }
         }
-        let response = Response {
+        Response {
             sample_rate_hz: fs,
             samples,
             channels,
@@ -385,9 +392,7 @@ impl Solver {
             response_positions_m: self.options.output.response_positions_m.clone(),
             events: records,
             stats: self.stats.clone(),
-        };
-        response.check_finite()?;
-        Ok(response)
+        }
     }
 
     /// The state after an event group: the bridge carried over, walkers that stay keep (w, ẇ)
@@ -559,6 +564,54 @@ impl Solver {
 #[derive(Default)]
 struct Buffers {
     channel: ModalChannel,
+}
+
+/// The events of a run in time order (walker order at the same instant), the groups of
+/// simultaneous ones, and the contacts after each group: known before the run, so that the
+/// configurations can be built ahead, in parallel.
+#[allow(clippy::type_complexity)]
+fn event_groups(
+    walkers: &[Walker],
+) -> (
+    Vec<Event>,
+    Vec<std::ops::Range<usize>>,
+    Vec<Vec<(usize, f64)>>,
+) {
+    // Events: (time, walker, Some((position, heel-strike velocity)) for a footfall, None for
+    // an exit).
+    let mut events: Vec<Event> = Vec::new();
+    for (i, w) in walkers.iter().enumerate() {
+        let kick = w.pedestrian.heel_strike_velocity_m_per_s;
+        events.extend(w.footfalls.iter().map(|f| {
+            let v = f.heel_strike_velocity_m_per_s.unwrap_or(kick);
+            (f.time_s, i, Some((f.position_m, v)))
+        }));
+        events.push((w.exit_time_s, i, None));
+    }
+    events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+
+    // The contacts after each group of simultaneous events: known before the run, so the
+    // configurations can be built ahead, in parallel.
+    let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut sets: Vec<Vec<(usize, f64)>> = Vec::new();
+    let mut contacts: Vec<(usize, f64)> = Vec::new();
+    let mut e = 0;
+    while e < events.len() {
+        let start = e;
+        while e < events.len() && events[e].0 == events[start].0 {
+            let (_, w, pos) = events[e];
+            contacts.retain(|c| c.0 != w);
+            if let Some((p, _)) = pos {
+                contacts.push((w, p));
+            }
+            e += 1;
+        }
+        contacts.sort_by_key(|c| c.0);
+        groups.push(start..e);
+        sets.push(contacts.clone());
+    }
+
+    (events, groups, sets)
 }
 
 fn fill_positions(contacts: &[(usize, f64)], out: &mut [Track], range: std::ops::Range<usize>) {
