@@ -44,6 +44,10 @@ use pbi_baselines::modal_bank::ModalBank;
 use pbi_param::{Num, ParameterError, positive};
 use serde::{Deserialize, Serialize};
 
+mod figures;
+use figures::{GAMMA_CROWD, GAMMA_NA9_2008, GAMMA_PD6688, GAMMA_SPANS_M, GAMMA_STEP};
+pub use figures::{k_joggers, k_walkers};
+
 /// F₀ for walkers \[N\] (Table NA.8).
 pub const WALKER_F0_N: f64 = 280.0;
 /// F₀ for joggers \[N\] (Table NA.8).
@@ -52,190 +56,6 @@ pub const JOGGER_F0_N: f64 = 910.0;
 pub const WALKING_SPEED_M_S: f64 = 1.7;
 /// Jogging speed of a group \[m/s\] (NA.2.44.4).
 pub const JOGGING_SPEED_M_S: f64 = 3.0;
-
-/// Figure NA.8, curve A (walkers): (f_v \[Hz\], k) as digitised in DynSys.
-const K_WALKERS: [(f64, f64); 31] = [
-    (0.0, 0.0),
-    (0.2, 0.0),
-    (0.4, 0.01),
-    (0.6, 0.03),
-    (0.8, 0.08),
-    (1.0, 0.24),
-    (1.2, 0.44),
-    (1.4, 0.72),
-    (1.6, 0.93),
-    (1.7, 0.98),
-    (1.8, 1.0),
-    (2.0, 0.997),
-    (2.1, 0.97),
-    (2.2, 0.9),
-    (2.4, 0.65),
-    (2.6, 0.4),
-    (2.8, 0.25),
-    (3.0, 0.28),
-    (3.2, 0.32),
-    (3.4, 0.34),
-    (3.6, 0.36),
-    (3.8, 0.36),
-    (4.0, 0.35),
-    (4.5, 0.28),
-    (5.0, 0.18),
-    (5.5, 0.13),
-    (6.0, 0.115),
-    (6.5, 0.098),
-    (7.0, 0.08),
-    (8.0, 0.02),
-    (9.0, 0.0),
-];
-
-/// Figure NA.8, curve B (joggers): (f_v \[Hz\], k) as digitised in DynSys.
-const K_JOGGERS: [(f64, f64); 31] = [
-    (0.0, 0.0),
-    (0.2, 0.0),
-    (0.4, 0.0),
-    (0.6, 0.0),
-    (0.8, 0.0),
-    (1.0, 0.01),
-    (1.2, 0.04),
-    (1.4, 0.15),
-    (1.6, 0.3),
-    (1.7, 0.45),
-    (1.8, 0.55),
-    (2.0, 0.87),
-    (2.1, 1.01),
-    (2.2, 1.11),
-    (2.4, 1.16),
-    (2.6, 1.12),
-    (2.8, 0.93),
-    (3.0, 0.64),
-    (3.2, 0.36),
-    (3.4, 0.16),
-    (3.6, 0.1),
-    (3.8, 0.13),
-    (4.0, 0.16),
-    (4.5, 0.21),
-    (5.0, 0.22),
-    (5.5, 0.18),
-    (6.0, 0.11),
-    (6.5, 0.04),
-    (7.0, 0.03),
-    (8.0, 0.02),
-    (9.0, 0.0),
-];
-
-/// Figure NA.9's effective spans \[m\] (columns of the group tables).
-const GAMMA_SPANS_M: [f64; 10] = [
-    10.0, 12.0, 15.0, 20.0, 30.0, 40.0, 60.0, 100.0, 200.0, 300.0,
-];
-/// Figure NA.9's logarithmic decrements (rows of the group tables): 0, 0.02, …, 0.2.
-const GAMMA_STEP: f64 = 0.02;
-/// γ for groups of PD 6688-2:2011 Figure 2, `[δ row][S_eff column]`, as digitised in DynSys
-/// (`UKNA_BSEN1991_2_Figure_NA_9`, `apply_PD6688_2_correction=True`).
-const GAMMA_PD6688: [[f64; 10]; 11] = [
-    [
-        0.685, 0.615, 0.534, 0.432, 0.312, 0.242, 0.167, 0.100, 0.048, 0.030,
-    ],
-    [
-        0.700, 0.632, 0.550, 0.455, 0.343, 0.280, 0.213, 0.155, 0.108, 0.093,
-    ],
-    [
-        0.712, 0.646, 0.568, 0.476, 0.372, 0.315, 0.255, 0.205, 0.167, 0.155,
-    ],
-    [
-        0.725, 0.658, 0.584, 0.499, 0.401, 0.350, 0.298, 0.255, 0.224, 0.215,
-    ],
-    [
-        0.736, 0.673, 0.599, 0.518, 0.428, 0.385, 0.338, 0.302, 0.274, 0.268,
-    ],
-    [
-        0.746, 0.685, 0.613, 0.537, 0.455, 0.415, 0.376, 0.347, 0.323, 0.320,
-    ],
-    [
-        0.756, 0.696, 0.626, 0.554, 0.480, 0.447, 0.413, 0.386, 0.368, 0.366,
-    ],
-    [
-        0.765, 0.705, 0.639, 0.570, 0.505, 0.477, 0.448, 0.428, 0.410, 0.408,
-    ],
-    [
-        0.773, 0.715, 0.651, 0.588, 0.528, 0.506, 0.483, 0.465, 0.449, 0.445,
-    ],
-    [
-        0.780, 0.724, 0.662, 0.602, 0.552, 0.535, 0.515, 0.500, 0.486, 0.480,
-    ],
-    [
-        0.785, 0.730, 0.671, 0.615, 0.575, 0.560, 0.545, 0.532, 0.520, 0.513,
-    ],
-];
-/// γ for groups of Figure NA.9 as printed in the 2008 Annex, `[δ row][S_eff column]`, as
-/// digitised in DynSys (`apply_PD6688_2_correction=False`, which warns that the figure "is
-/// known to contain errors").
-const GAMMA_NA9_2008: [[f64; 10]; 11] = [
-    [
-        0.680, 0.435, 0.315, 0.245, 0.200, 0.135, 0.100, 0.062, 0.048, 0.030,
-    ],
-    [
-        0.692, 0.462, 0.345, 0.283, 0.240, 0.180, 0.150, 0.117, 0.103, 0.093,
-    ],
-    [
-        0.705, 0.488, 0.380, 0.320, 0.280, 0.225, 0.200, 0.175, 0.163, 0.155,
-    ],
-    [
-        0.716, 0.512, 0.410, 0.350, 0.315, 0.267, 0.248, 0.230, 0.218, 0.215,
-    ],
-    [
-        0.728, 0.535, 0.437, 0.382, 0.352, 0.310, 0.292, 0.277, 0.270, 0.268,
-    ],
-    [
-        0.738, 0.556, 0.465, 0.415, 0.385, 0.350, 0.335, 0.322, 0.320, 0.320,
-    ],
-    [
-        0.746, 0.577, 0.492, 0.445, 0.420, 0.390, 0.375, 0.367, 0.366, 0.366,
-    ],
-    [
-        0.755, 0.597, 0.518, 0.473, 0.451, 0.426, 0.415, 0.408, 0.408, 0.408,
-    ],
-    [
-        0.763, 0.614, 0.540, 0.503, 0.482, 0.460, 0.450, 0.445, 0.445, 0.445,
-    ],
-    [
-        0.774, 0.632, 0.565, 0.530, 0.513, 0.496, 0.485, 0.480, 0.480, 0.480,
-    ],
-    [
-        0.783, 0.645, 0.585, 0.555, 0.540, 0.530, 0.520, 0.513, 0.513, 0.513,
-    ],
-];
-/// Figure NA.9's crowd curve (dashed), (δ, γ): A. Darvell's digitisation of the NA+A1:2020
-/// figure (`footbridge-vibration`, `src/data/gamma.json`, WebPlotDigitizer, 2026-10-31, read
-/// to ±0.01), to four decimals; the first point, digitised at δ = 7e-7, is taken at δ = 0.
-const GAMMA_CROWD: [(f64, f64); 6] = [
-    (0.0, 0.0014),
-    (0.0398, 0.0518),
-    (0.0920, 0.1136),
-    (0.1497, 0.1769),
-    (0.1800, 0.2085),
-    (0.2001, 0.2286),
-];
-
-fn interpolate(table: &[(f64, f64)], x: f64) -> f64 {
-    let n = table.len();
-    if !(x > table[0].0 && x < table[n - 1].0) {
-        return 0.0;
-    }
-    let i = table.partition_point(|p| p.0 <= x) - 1;
-    let (x0, y0) = table[i];
-    let (x1, y1) = table[i + 1];
-    y0 + (x - x0) / (x1 - x0) * (y1 - y0)
-}
-
-/// k(f_v) for walkers (Figure NA.8, curve A); 0 outside 0–9 Hz.
-pub fn k_walkers(frequency_hz: f64) -> f64 {
-    interpolate(&K_WALKERS, frequency_hz)
-}
-
-/// k(f_v) for joggers (Figure NA.8, curve B); 0 outside 0–9 Hz.
-pub fn k_joggers(frequency_hz: f64) -> f64 {
-    interpolate(&K_JOGGERS, frequency_hz)
-}
 
 /// The editions of the Annex; a file may write either as a string or as the year.
 #[derive(
@@ -549,168 +369,19 @@ pub fn check(modes: &[Mode], request: &Request) -> Result<Report, ParameterError
     let (walkers, joggers, class_density) = request.class.groups();
     let density = class_density.min(MAX_CROWD_DENSITY_P_M2);
     let c = request.edition.effective_span_constant();
+    let site = Site {
+        length,
+        area,
+        limit,
+        density,
+        class_density,
+        c,
+        walkers,
+        joggers,
+    };
     let mut checks = Vec::new();
     for mode in modes {
-        let f = mode.frequency_hz;
-        let (kw, kj) = (k_walkers(f), k_joggers(f));
-        if kw == 0.0 && kj == 0.0 {
-            checks.push(Check::not_required(
-                mode,
-                format!("class {}", request.class.name()),
-                "k(f_v) = 0 for walkers and joggers (Figure NA.8 ends at 9 Hz)",
-            ));
-            continue;
-        }
-        let s_eff = mode.shape.abs_integral_m() / c;
-        let delta = mode.log_decrement();
-        let read = |given: Option<f64>, key: &str, curve: Option<f64>, domain: &str| match given {
-            Some(g) => Ok(g),
-            None => curve.ok_or_else(|| {
-                ParameterError::new(
-                    key.to_string(),
-                    format!(
-                        "read at δ = {delta:.4}, S_eff = {s_eff:.2} m (mode {})",
-                        mode.number
-                    ),
-                    format!("{domain}: give `{key}` for this bridge explicitly"),
-                )
-            }),
-        };
-        let gamma = read(
-            request.gamma,
-            "gamma",
-            group_gamma(request.gamma_figure, delta, s_eff),
-            "Figure NA.9's group curves cover δ ≤ 0.2 and 10 m ≤ S_eff ≤ 300 m",
-        )?;
-        let common = |k: f64, kname: &str| {
-            vec![
-                Quantity::new(
-                    "S_eff",
-                    s_eff,
-                    "m",
-                    format!("effective span, ∫|φ|/{c} (Figure NA.7)"),
-                ),
-                Quantity::new("δ", delta, "-", "logarithmic decrement, 2πζ/√(1−ζ²)"),
-                Quantity::new("k", k, "-", format!("k(f_v) for {kname}, Figure NA.8")),
-                Quantity::new(
-                    "m*",
-                    mode.modal_mass_kg,
-                    "kg",
-                    "modal mass (unit-peak shape)",
-                ),
-            ]
-        };
-        let gamma_q = |value: f64, given: bool, figure: String| {
-            Quantity::new(
-                "γ",
-                value,
-                "-",
-                if given {
-                    "reduction factor, as given".to_string()
-                } else {
-                    format!("reduction factor, {figure}")
-                },
-            )
-        };
-        for ((name, one), n, f0, k, speed) in [
-            (
-                ("walkers", "walker"),
-                walkers,
-                WALKER_F0_N,
-                kw,
-                WALKING_SPEED_M_S,
-            ),
-            (
-                ("joggers", "jogger"),
-                joggers,
-                JOGGER_F0_N,
-                kj,
-                JOGGING_SPEED_M_S,
-            ),
-        ] {
-            let people = if n == 1 { one } else { name };
-            let case = format!("class {}, {n} {people}", request.class.name());
-            if n == 0 {
-                checks.push(Check::not_required(
-                    mode,
-                    case,
-                    format!(
-                        "class {} has no {name}' group (Table NA.7)",
-                        request.class.name()
-                    ),
-                ));
-                continue;
-            }
-            let force = f0 * k * (1.0 + gamma * f64::from(n - 1)).sqrt();
-            let peak = moving_resonant_peak_m_s2(mode, force, speed);
-            let mut q = common(k, name);
-            q.extend([
-                gamma_q(
-                    gamma,
-                    request.gamma.is_some(),
-                    format!("groups, {}", request.gamma_figure.figure()),
-                ),
-                Quantity::new(
-                    "N",
-                    f64::from(n),
-                    "-",
-                    "pedestrians in the group, Table NA.7",
-                ),
-                Quantity::new("F₀", f0, "N", "Table NA.8"),
-                Quantity::new("F", force, "N", "F₀·k·√(1+γ(N−1)), NA.2.44.4"),
-                Quantity::new("v", speed, "m/s", "the group's speed across the span"),
-            ]);
-            checks.push(Check::computed(mode, case, q, peak, limit));
-        }
-        let case = format!("class {}, crowd", request.class.name());
-        if density == 0.0 {
-            checks.push(Check::not_required(
-                mode,
-                case,
-                "class A has no crowd (Table NA.7: ρ = 0)",
-            ));
-            continue;
-        }
-        let crowd = read(
-            request.crowd_gamma,
-            "crowd_gamma",
-            crowd_gamma(delta),
-            "Figure NA.9's crowd curve covers δ ≤ 0.2",
-        )?;
-        let n = density * area;
-        let lambda = c * s_eff / length;
-        let w = 1.8 * WALKER_F0_N / area * kw * (crowd * n / lambda).sqrt();
-        let peak = resonant_peak_m_s2(mode, w, request.width_m);
-        let mut q = common(kw, "walkers");
-        q.extend([
-            gamma_q(
-                crowd,
-                request.crowd_gamma.is_some(),
-                "crowd, Figure NA.9's crowd curve".into(),
-            ),
-            Quantity::new(
-                "ρ",
-                density,
-                "P/m²",
-                if density < class_density {
-                    format!(
-                        "crowd density, Table NA.7's {class_density} capped at \
-                         {MAX_CROWD_DENSITY_P_M2} (NA.2.44.5(1))"
-                    )
-                } else {
-                    "crowd density, Table NA.7".to_string()
-                },
-            ),
-            Quantity::new("N", n, "-", "walkers on the deck, ρ·A"),
-            Quantity::new(
-                "λ",
-                lambda,
-                "-",
-                format!("effective fraction of the span, {c}·S_eff/S"),
-            ),
-            Quantity::new("w", w, "N/m²", "1.8·(F₀/A)·k·√(γN/λ), NA.2.44.5"),
-        ]);
-        checks.push(Check::computed(mode, case, q, peak, limit));
+        checks.extend(mode_checks(mode, request, &site)?);
     }
     let f = request.factors;
     Ok(Report {
@@ -760,8 +431,203 @@ pub fn check(modes: &[Mode], request: &Request) -> Result<Report, ParameterError
                 .into(),
             "k(f_v) (Figure NA.8) and the groups' γ are linear interpolations of DynSys's \
              digitisations of the figures; the crowd's γ of A. Darvell's digitisation of Figure \
-             NA.9's crowd curve (crates/guidelines/src/uk_na.rs cites each)"
+             NA.9's crowd curve (crates/guidelines/src/uk_na/figures.rs cites each)"
                 .into(),
         ],
     })
+}
+
+/// What a check reads of the site: the deck, its limit, the class's people and the edition's
+/// effective-span constant.
+struct Site {
+    /// Deck length along the walking line \[m\].
+    length: f64,
+    /// Deck area \[m²\].
+    area: f64,
+    /// The acceleration limit \[m/s²\].
+    limit: f64,
+    /// The crowd's density as loaded (capped) and as Table NA.7 gives it \[P/m²\].
+    density: f64,
+    class_density: f64,
+    /// The effective span constant (0.634 or 0.637).
+    c: f64,
+    /// People in the walkers' and the joggers' groups.
+    walkers: u32,
+    joggers: u32,
+}
+
+/// One mode's checks: the walkers' group, the joggers' group and the crowd.
+fn mode_checks(mode: &Mode, request: &Request, site: &Site) -> Result<Vec<Check>, ParameterError> {
+    let &Site {
+        length,
+        area,
+        limit,
+        density,
+        class_density,
+        c,
+        walkers,
+        joggers,
+    } = site;
+    let mut checks = Vec::new();
+    let f = mode.frequency_hz;
+    let (kw, kj) = (k_walkers(f), k_joggers(f));
+    if kw == 0.0 && kj == 0.0 {
+        checks.push(Check::not_required(
+            mode,
+            format!("class {}", request.class.name()),
+            "k(f_v) = 0 for walkers and joggers (Figure NA.8 ends at 9 Hz)",
+        ));
+        return Ok(checks);
+    }
+    let s_eff = mode.shape.abs_integral_m() / c;
+    let delta = mode.log_decrement();
+    let read = |given: Option<f64>, key: &str, curve: Option<f64>, domain: &str| match given {
+        Some(g) => Ok(g),
+        None => curve.ok_or_else(|| {
+            ParameterError::new(
+                key.to_string(),
+                format!(
+                    "read at δ = {delta:.4}, S_eff = {s_eff:.2} m (mode {})",
+                    mode.number
+                ),
+                format!("{domain}: give `{key}` for this bridge explicitly"),
+            )
+        }),
+    };
+    let gamma = read(
+        request.gamma,
+        "gamma",
+        group_gamma(request.gamma_figure, delta, s_eff),
+        "Figure NA.9's group curves cover δ ≤ 0.2 and 10 m ≤ S_eff ≤ 300 m",
+    )?;
+    let common = |k: f64, kname: &str| {
+        vec![
+            Quantity::new(
+                "S_eff",
+                s_eff,
+                "m",
+                format!("effective span, ∫|φ|/{c} (Figure NA.7)"),
+            ),
+            Quantity::new("δ", delta, "-", "logarithmic decrement, 2πζ/√(1−ζ²)"),
+            Quantity::new("k", k, "-", format!("k(f_v) for {kname}, Figure NA.8")),
+            Quantity::new(
+                "m*",
+                mode.modal_mass_kg,
+                "kg",
+                "modal mass (unit-peak shape)",
+            ),
+        ]
+    };
+    let gamma_q = |value: f64, given: bool, figure: String| {
+        Quantity::new(
+            "γ",
+            value,
+            "-",
+            if given {
+                "reduction factor, as given".to_string()
+            } else {
+                format!("reduction factor, {figure}")
+            },
+        )
+    };
+    for ((name, one), n, f0, k, speed) in [
+        (
+            ("walkers", "walker"),
+            walkers,
+            WALKER_F0_N,
+            kw,
+            WALKING_SPEED_M_S,
+        ),
+        (
+            ("joggers", "jogger"),
+            joggers,
+            JOGGER_F0_N,
+            kj,
+            JOGGING_SPEED_M_S,
+        ),
+    ] {
+        let people = if n == 1 { one } else { name };
+        let case = format!("class {}, {n} {people}", request.class.name());
+        if n == 0 {
+            checks.push(Check::not_required(
+                mode,
+                case,
+                format!(
+                    "class {} has no {name}' group (Table NA.7)",
+                    request.class.name()
+                ),
+            ));
+            continue;
+        }
+        let force = f0 * k * (1.0 + gamma * f64::from(n - 1)).sqrt();
+        let peak = moving_resonant_peak_m_s2(mode, force, speed);
+        let mut q = common(k, name);
+        q.extend([
+            gamma_q(
+                gamma,
+                request.gamma.is_some(),
+                format!("groups, {}", request.gamma_figure.figure()),
+            ),
+            Quantity::new(
+                "N",
+                f64::from(n),
+                "-",
+                "pedestrians in the group, Table NA.7",
+            ),
+            Quantity::new("F₀", f0, "N", "Table NA.8"),
+            Quantity::new("F", force, "N", "F₀·k·√(1+γ(N−1)), NA.2.44.4"),
+            Quantity::new("v", speed, "m/s", "the group's speed across the span"),
+        ]);
+        checks.push(Check::computed(mode, case, q, peak, limit));
+    }
+    let case = format!("class {}, crowd", request.class.name());
+    if density == 0.0 {
+        checks.push(Check::not_required(
+            mode,
+            case,
+            "class A has no crowd (Table NA.7: ρ = 0)",
+        ));
+        return Ok(checks);
+    }
+    let crowd = read(
+        request.crowd_gamma,
+        "crowd_gamma",
+        crowd_gamma(delta),
+        "Figure NA.9's crowd curve covers δ ≤ 0.2",
+    )?;
+    let n = density * area;
+    let lambda = c * s_eff / length;
+    let w = 1.8 * WALKER_F0_N / area * kw * (crowd * n / lambda).sqrt();
+    let peak = resonant_peak_m_s2(mode, w, request.width_m);
+    let mut q = common(kw, "walkers");
+    q.extend([
+        gamma_q(
+            crowd,
+            request.crowd_gamma.is_some(),
+            "crowd, Figure NA.9's crowd curve".into(),
+        ),
+        Quantity::new(
+            "ρ",
+            density,
+            "P/m²",
+            if density < class_density {
+                format!(
+                    "crowd density, Table NA.7's {class_density} capped at \
+                     {MAX_CROWD_DENSITY_P_M2} (NA.2.44.5(1))"
+                )
+            } else {
+                "crowd density, Table NA.7".to_string()
+            },
+        ),
+        Quantity::new("N", n, "-", "walkers on the deck, ρ·A"),
+        Quantity::new(
+            "λ",
+            lambda,
+            "-",
+            format!("effective fraction of the span, {c}·S_eff/S"),
+        ),
+        Quantity::new("w", w, "N/m²", "1.8·(F₀/A)·k·√(γN/λ), NA.2.44.5"),
+    ]);
+    checks.push(Check::computed(mode, case, q, peak, limit));
+    Ok(checks)
 }
