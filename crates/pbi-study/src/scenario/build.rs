@@ -45,33 +45,7 @@ impl ScenarioFile {
             None => self.bridge(origin)?,
         };
         let bridge = self.attach(bridge)?;
-        let mut walkers = Vec::new();
-        let mut walker_keys = Vec::new();
-        let mut gaits = Vec::new();
-        let single = self.pedestrian.is_some()
-            || self.walk.is_some()
-            || (self.walkers.is_empty() && self.streams.is_empty());
-        if single {
-            let (p, w) = (
-                self.pedestrian.clone().unwrap_or_default(),
-                self.walk.clone().unwrap_or_default(),
-            );
-            let (walker, gait) = walker_of(&bridge, &p, &w, Direction::Forward, origin, None)?;
-            walkers.push(walker);
-            walker_keys.push(KeyPath::from("walk"));
-            gaits.push(gait);
-        }
-        for (i, raw) in self.walkers.iter().enumerate() {
-            let key = KeyPath::from("walkers").index(i);
-            let (p, w) = raw.split();
-            let (walker, gait) =
-                walker_of(&bridge, &p, &w, raw.direction, origin, Some(key.clone()))?;
-            let group = crowd::group(&walker, raw.count, raw.headway_s)
-                .map_err(|e| e.within(key.clone()))?;
-            walker_keys.extend(std::iter::repeat_n(key, group.len()));
-            walkers.extend(group);
-            gaits.push(gait);
-        }
+        let (walkers, walker_keys, gaits) = self.walkers_of(&bridge, origin)?;
         for (i, stream) in self.streams.iter().enumerate() {
             stream.validate(&format!("streams[{i}]"))?;
         }
@@ -95,31 +69,7 @@ impl ScenarioFile {
                 .into());
             }
         }
-        let defaults = OutputOptions::default();
-        let options = SolverOptions {
-            output: OutputOptions {
-                sample_rate_hz: self
-                    .output
-                    .sample_rate_hz
-                    .unwrap_or(defaults.sample_rate_hz),
-                free_vibration_s: self
-                    .output
-                    .free_vibration_s
-                    .unwrap_or(defaults.free_vibration_s),
-                response_position_m: self.output.response_position_m,
-                response_positions_m: self.output.response_positions_m.clone().unwrap_or_default(),
-                include_weight: self.solver.include_weight,
-                gravity_m_s2: match self.solver.gravity_m_s2 {
-                    Some(g) => pbi_param::positive("solver.gravity_m_s2", g)?,
-                    None => defaults.gravity_m_s2,
-                },
-                ..defaults
-            },
-            integrator: self.solver.integrator.clone().unwrap_or_default(),
-            continuous_body_motion: self.solver.continuous_body_motion,
-            modes: self.solver.modes,
-            ..SolverOptions::default()
-        };
+        let options = self.solver_options()?;
         self.check_sizes(
             bridge.line.deck_length_m(),
             &walkers,
@@ -156,6 +106,73 @@ impl ScenarioFile {
             options,
             check: self.check.clone().unwrap_or_default(),
             impulses: self.impulses.clone(),
+        })
+    }
+
+    /// The walkers of `[pedestrian]`/`[walk]` and every `[[walkers]]` group on `bridge`,
+    /// with the table each comes from and each table's gait.
+    #[allow(clippy::type_complexity)]
+    fn walkers_of(
+        &self,
+        bridge: &Bridge,
+        origin: Option<&Path>,
+    ) -> Result<(Vec<Walker>, Vec<KeyPath>, Vec<Gait>), ScenarioProblem> {
+        let mut walkers = Vec::new();
+        let mut walker_keys = Vec::new();
+        let mut gaits = Vec::new();
+        let single = self.pedestrian.is_some()
+            || self.walk.is_some()
+            || (self.walkers.is_empty() && self.streams.is_empty());
+        if single {
+            let (p, w) = (
+                self.pedestrian.clone().unwrap_or_default(),
+                self.walk.clone().unwrap_or_default(),
+            );
+            let (walker, gait) = walker_of(bridge, &p, &w, Direction::Forward, origin, None)?;
+            walkers.push(walker);
+            walker_keys.push(KeyPath::from("walk"));
+            gaits.push(gait);
+        }
+        for (i, raw) in self.walkers.iter().enumerate() {
+            let key = KeyPath::from("walkers").index(i);
+            let (p, w) = raw.split();
+            let (walker, gait) =
+                walker_of(bridge, &p, &w, raw.direction, origin, Some(key.clone()))?;
+            let group = crowd::group(&walker, raw.count, raw.headway_s)
+                .map_err(|e| e.within(key.clone()))?;
+            walker_keys.extend(std::iter::repeat_n(key, group.len()));
+            walkers.extend(group);
+            gaits.push(gait);
+        }
+        Ok((walkers, walker_keys, gaits))
+    }
+
+    /// The solver's options of `[output]` and `[solver]`, defaults where a key is left out.
+    fn solver_options(&self) -> Result<SolverOptions, ScenarioProblem> {
+        let defaults = OutputOptions::default();
+        Ok(SolverOptions {
+            output: OutputOptions {
+                sample_rate_hz: self
+                    .output
+                    .sample_rate_hz
+                    .unwrap_or(defaults.sample_rate_hz),
+                free_vibration_s: self
+                    .output
+                    .free_vibration_s
+                    .unwrap_or(defaults.free_vibration_s),
+                response_position_m: self.output.response_position_m,
+                response_positions_m: self.output.response_positions_m.clone().unwrap_or_default(),
+                include_weight: self.solver.include_weight,
+                gravity_m_s2: match self.solver.gravity_m_s2 {
+                    Some(g) => pbi_param::positive("solver.gravity_m_s2", g)?,
+                    None => defaults.gravity_m_s2,
+                },
+                ..defaults
+            },
+            integrator: self.solver.integrator.clone().unwrap_or_default(),
+            continuous_body_motion: self.solver.continuous_body_motion,
+            modes: self.solver.modes,
+            ..SolverOptions::default()
         })
     }
 
