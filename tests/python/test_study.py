@@ -262,3 +262,29 @@ def test_merge_is_the_clis(tmp_path):
     with pytest.raises(pbi.InputError) as e:
         pbi.merge([tmp_path / "s1", tmp_path / "s2"], tmp_path / "s1")
     assert e.value.key == "out"
+
+
+def test_a_sweeps_refusals_name_the_keywords_and_the_file(tmp_path):
+    with pytest.raises(pbi.InputError) as e:
+        pbi.sweep(kick_cv=float("nan"))
+    assert e.value.key == "kick_cv"
+    with pytest.raises(pbi.InputError) as e:
+        pbi.sweep(step_time_cv=-1.0)
+    assert e.value.key == "step_time_cv"
+    with pytest.raises(pbi.InputError) as e:
+        pbi.sweep(ratios=[0.9, -1.0])
+    assert e.value.key == "ratios[1]"
+    with pytest.raises(pbi.InputError) as e:
+        pbi.sweep(models=[])
+    assert e.value.key == "models"
+    with pytest.raises(pbi.InputError) as e:
+        pbi.sweep(shard=(3, 2), out=tmp_path / "x")
+    assert e.value.key == "shard"
+    sweep_file = tmp_path / "bad.toml"
+    sweep_file.write_text("repetitions = 0\n")
+    with pytest.raises(pbi.InputError) as e:
+        pbi.sweep(sweep_file)
+    assert e.value.key == "repetitions" and e.value.file == str(sweep_file)
+    with pytest.raises(pbi.InputError) as e:
+        pbi.tmd(paces_hz=[float("nan")])
+    assert e.value.key == "paces_hz[0]"

@@ -319,7 +319,9 @@ impl Bridge {
                 .line
                 .interpolation_row(x)
                 .map_err(|e| {
-                    Failure::from(pbi::types::ModelError::from(e).within(format!("positions_m[{i}]")))
+                    Failure::from(
+                        pbi::types::ModelError::from(e).within(format!("positions_m[{i}]")),
+                    )
                 })
                 .or_raise()?;
             rows.push(
@@ -366,7 +368,7 @@ impl Bridge {
         let report = py
             .detach(|| pbi::study::modes::run(&self.inner, &request))
             .map_err(|e| crate::errors::keyword(e, &[("standing.positions_m", "positions_m")]))?;
-        let frozen = report.coupled.expect("asked for").positions;
+        let frozen = report.coupled.map(|c| c.positions).unwrap_or_default();
         let (mut x, mut mode, mut f, mut fn_, mut z) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for at in &frozen {

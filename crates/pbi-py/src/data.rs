@@ -1,5 +1,5 @@
 //! Reports as Python objects, through their serde form (`pythonize`): a report as dicts,
-//! lists, floats and strings; a table\'s records as columns (numpy arrays for numbers, lists
+//! lists, floats and strings; a table's records as columns (numpy arrays for numbers, lists
 //! otherwise) that pandas makes a DataFrame of. No JSON or CSV text between Rust and Python.
 
 use crate::errors::Failure;
@@ -13,9 +13,9 @@ pub fn object<'py>(py: Python<'py>, value: &impl Serialize) -> PyResult<Bound<'p
     pythonize::pythonize(py, value).map_err(|e| Failure::other(e.to_string()).into())
 }
 
-/// Records (structs of one shape) as columns: a dict of column name → values, in the records\'
+/// Records (structs of one shape) as columns: a dict of column name → values, in the records'
 /// field order; a column of floats (and `None`, a missing value) as a float64 numpy array with
-/// NaN where missing, any other column as a list.
+/// NaN where missing, any other column (text, counts) as a list. No records: no columns.
 pub fn columns<'py, T: Serialize>(
     py: Python<'py>,
     records: impl IntoIterator<Item = T>,
@@ -32,7 +32,10 @@ pub fn columns<'py, T: Serialize>(
             values = vec![Vec::new(); names.len()];
         }
         for (name, column) in names.iter().zip(&mut values) {
-            column.push(row.get_item(name)?.expect("records of one shape"));
+            let value = row
+                .get_item(name)?
+                .ok_or_else(|| Failure::other(format!("a record without the column `{name}`")))?;
+            column.push(value);
         }
     }
     let out = PyDict::new(py);

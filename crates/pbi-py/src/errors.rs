@@ -2,8 +2,8 @@
 //! `pbi.errors` (a `PbiError`), carrying what the Rust error knows as attributes: the key
 //! path as the scenario writes it, the value, what is allowed, the file and line.
 
-use pbi::study::{FileError, ScenarioProblem, StudyError};
 use pbi::param::ParameterError;
+use pbi::study::{FileError, ScenarioProblem, StudyError};
 use pbi::types::ModelError;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
@@ -82,7 +82,7 @@ impl Failure {
         self
     }
 
-    fn in_file(mut self, path: &std::path::Path, line: Option<usize>) -> Failure {
+    pub(crate) fn in_file(mut self, path: &std::path::Path, line: Option<usize>) -> Failure {
         self.0.file = Some(path.display().to_string());
         self.0.line = line;
         self
@@ -250,6 +250,29 @@ pub fn keyword(e: StudyError, renames: &[(&str, &str)]) -> Failure {
         }
     }
     Failure::from(e)
+}
+
+/// A sweep's refused setting: one from the sweep file names the file; one the caller gave, its
+/// keyword (the scatter's coefficients are `step_time_cv` and `kick_cv` here, under
+/// `variability` in a file).
+pub fn sweep_setting(
+    e: pbi::study::sweep::SettingError,
+    file: Option<&std::path::Path>,
+) -> Failure {
+    use pbi::study::sweep::Setting;
+    if e.from_file {
+        let f = Failure::from(e.error);
+        return match file {
+            Some(path) => f.in_file(path, None),
+            None => f,
+        };
+    }
+    let renames: &[(&str, &str)] = match e.setting {
+        Setting::StepTimeCv => &[("variability.step_time_cv", "step_time_cv")],
+        Setting::KickCv => &[("variability.heel_strike_velocity_cv", "kick_cv")],
+        _ => &[],
+    };
+    keyword(e.error, renames)
 }
 
 /// `?` on any pbi error inside a function returning `PyResult`.

@@ -97,25 +97,18 @@ fn shard_of(shard: Option<(usize, usize)>) -> PyResult<Option<Shard>> {
         .or_raise()
 }
 
-/// Grid of F_p/F_1: `"FROM:TO:COUNT"` or a sequence of ratios.
+/// Grid of F_p/F_1: `"FROM:TO:COUNT"` or a sequence of ratios (checked by the sweep).
 fn ratios_of(object: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     if let Ok(text) = object.extract::<String>() {
         return pbi::study::sweep::parse_grid(&text, "ratios").or_raise();
     }
-    let ratios: Vec<f64> = object.extract().map_err(|_| {
+    object.extract().map_err(|_| {
         PyErr::from(Failure::input(
             "ratios",
             object,
             "give \"FROM:TO:COUNT\" or a sequence of F_p/F_1 ratios",
         ))
-    })?;
-    if ratios.is_empty() {
-        return Err(Failure::input("ratios", "[]", "give at least one ratio").into());
-    }
-    for (i, r) in ratios.iter().enumerate() {
-        pbi::param::positive(format!("ratios[{i}]"), *r).or_raise()?;
-    }
-    Ok(ratios)
+    })
 }
 
 /// A sweep of pace over F_p/F_1 (`pbi_study::sweep`, the study the command line runs): every
@@ -168,17 +161,13 @@ fn sweep<'py>(
     };
     request.shard = shard_of(shard)?;
     request.out = out;
-    let setting = |e: pbi::study::sweep::SettingError| e.error;
-    pbi::study::sweep::check(&request)
-        .map_err(setting)
-        .or_raise()?;
+    let setting = |e| crate::errors::sweep_setting(e, sweep_file.as_deref());
+    pbi::study::sweep::check(&request).map_err(setting)?;
     let scenario = match (scenario, request.scenario_path()) {
         (Some(s), _) => scenario_of(Some(s))?,
         (None, path) => crate::scenario::Scenario::load(path)?,
     };
-    let plan = pbi::study::sweep::plan(scenario.inner, &request)
-        .map_err(setting)
-        .or_raise()?;
+    let plan = pbi::study::sweep::plan(scenario.inner, &request).map_err(setting)?;
     let report = detached(py, threads, |progress| {
         pbi::study::sweep::run(&plan, &request, progress)
     })?;

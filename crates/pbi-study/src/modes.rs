@@ -195,11 +195,8 @@ pub fn report(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> 
             return Err(ParameterError::new(
                 "update",
                 "true",
-                format!(
-                    "fits the parameters of an fe-beam bridge file; `{}` gives its modes or \
-                     matrices directly: update them in the program they come from",
-                    bridge.name
-                ),
+                "fits the parameters of an fe-beam bridge file; this bridge's file gives its \
+                 modes or matrices directly: update them in the program they come from",
             )
             .into());
         }

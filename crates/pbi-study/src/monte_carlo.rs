@@ -90,7 +90,7 @@ pub fn settings(scenario: &Scenario, request: &Request) -> Result<Option<MonteCa
         return Err(ParameterError::new(
             "seed",
             request.seed.unwrap_or_default(),
-            "given alone: give the number of realisations too (or a `[monte_carlo]` table)",
+            "given alone: give `realisations` too (or a `[monte_carlo]` table)",
         )
         .into());
     }
@@ -115,12 +115,14 @@ pub fn settings(scenario: &Scenario, request: &Request) -> Result<Option<MonteCa
         )?;
     }
     if let Some(shard) = request.shard {
+        shard.check("shard")?;
         let value = format!("{}/{}", shard.index, shard.count);
         if mc.is_none() {
             return Err(ParameterError::new(
                 "shard",
                 value,
-                "splits a Monte Carlo's realisations; this scenario has none (give the                  realisations, or a `[monte_carlo]` table)",
+                "splits a Monte Carlo's realisations; this scenario has none (give \
+                 `realisations`, or a `[monte_carlo]` table)",
             )
             .into());
         }

@@ -42,17 +42,35 @@ pub fn file_kinds() -> Vec<FileKind> {
 /// (the same request gives the same report), as a program gives it in JSON.
 pub fn request_kinds() -> Vec<FileKind> {
     vec![
-        kind::<crate::run::Request>("run", "`run`: a crossing through the models"),
-        kind::<crate::sweep::Request>("sweep", "`sweep`: pace over F_p/F_1"),
-        kind::<crate::monte_carlo::Request>("monte-carlo", "`monte_carlo`: the streams drawn"),
-        kind::<crate::shard::Request>("merge", "`merge`: shards into one run"),
-        kind::<crate::check::Request>("check", "`check`: a guideline"),
-        kind::<crate::compare::Request>("compare", "`compare`: a measured record"),
-        kind::<crate::identify::Request>("identify", "`identify`: a walker from its record"),
-        kind::<crate::modes::Request>("modes", "`modes`: the bridge's modes"),
-        kind::<crate::tmd::Request>("tmd", "`tmd`: a tuned mass damper"),
-        kind::<crate::spectral::Request>("spectrogram", "`spectrogram`: STFT and its track"),
-        kind::<crate::export::Request>("export", "`export`: a bridge for other programs"),
+        kind::<crate::run::Request>(
+            "run",
+            "`run` (`pbi_study::run`): a crossing through the models",
+        ),
+        kind::<crate::sweep::Request>("sweep", "`sweep` (`pbi_study::sweep`): pace over F_p/F_1"),
+        kind::<crate::monte_carlo::Request>(
+            "monte-carlo",
+            "`run --realisations`, Python's `monte_carlo` (`pbi_study::monte_carlo`): the streams drawn",
+        ),
+        kind::<crate::shard::Request>("merge", "`merge` (`pbi_study::shard`): shards into one run"),
+        kind::<crate::check::Request>("check", "`check` (`pbi_study::check`): a guideline"),
+        kind::<crate::compare::Request>(
+            "compare",
+            "`compare` (`pbi_study::compare`): a measured record",
+        ),
+        kind::<crate::identify::Request>(
+            "identify",
+            "`identify` (`pbi_study::identify`): a walker from its record",
+        ),
+        kind::<crate::modes::Request>("modes", "`modes` (`pbi_study::modes`): the bridge's modes"),
+        kind::<crate::tmd::Request>("tmd", "`tmd` (`pbi_study::tmd`): a tuned mass damper"),
+        kind::<crate::spectral::Request>(
+            "spectrogram",
+            "`spectrogram` (`pbi_study::spectral`): STFT and its track",
+        ),
+        kind::<crate::export::Request>(
+            "export",
+            "`export` (`pbi_study::export`): a bridge for other programs",
+        ),
     ]
 }
 
@@ -75,10 +93,12 @@ pub fn markdown(kinds: &[FileKind]) -> String {
 pub fn requests_markdown(kinds: &[FileKind]) -> String {
     page(
         "# Reference of the studies' requests\n\nEvery study of pbi is a request run into a \
-         report (`pbi_study::<study>::{Request, run, Report}`): the command line maps its flags \
-         to the request, Python its keywords, and a program may build it, or read it from JSON \
-         with these schemas. A request's errors name its keys as written here (the command line \
-         names them by its flags, Python by its keywords). Generated from the request types \
+         typed report: its module of `pbi_study` (named in each heading) has the `Request` and \
+         a `run` (the sweep resolves its plan first, `sweep::plan`); the command line maps its \
+         flags to the request, Python its keywords, and a program may build it, or read it from \
+         JSON with these schemas. A request's errors name its keys as written here, or, for \
+         settings that are a file's keys (a sweep's, a check's), as the file writes them; the \
+         command line names them by its flags, Python by its keywords. Generated from the request types \
          (`pbi_study::reference`; do not edit: `PBI_WRITE_REFERENCE=1 cargo test -p pbi-study \
          --test it reference` rewrites it). Every key is optional unless its type says \
          *required*.\n",

@@ -10,10 +10,13 @@ use std::path::Path;
 
 /// Part K (1-based) of N of a study's jobs (walks or realisations).
 #[derive(schemars::JsonSchema, Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Shard {
     /// K, from 1.
+    #[schemars(range(min = 1))]
     pub index: usize,
     /// N.
+    #[schemars(range(min = 1))]
     pub count: usize,
 }
 
@@ -33,10 +36,21 @@ impl Shard {
             k.trim().parse().map_err(|_| bad())?,
             n.trim().parse().map_err(|_| bad())?,
         );
-        if index == 0 || index > count {
-            return Err(bad());
+        let shard = Shard { index, count };
+        shard.check(key.clone()).map_err(|_| bad())?;
+        Ok(shard)
+    }
+
+    /// Checks 1 ≤ K ≤ N (a shard built in code or read from JSON); an error names `key`.
+    pub fn check(&self, key: impl Into<KeyPath>) -> Result<(), ParameterError> {
+        if self.index == 0 || self.index > self.count {
+            return Err(ParameterError::new(
+                key,
+                format!("{}/{}", self.index, self.count),
+                "give K/N with 1 ≤ K ≤ N, e.g. 3/8",
+            ));
         }
-        Ok(Shard { index, count })
+        Ok(())
     }
 
     /// The contiguous block of `total` jobs this shard runs: shards in order concatenate to

@@ -12,7 +12,7 @@ use crate::{Model, Scenario, StudyError, summary::RunSummary};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use fe_beam::{Attachment, AttachmentKind, Bridge, DenHartog};
-use pbi_param::{KeyPath, ParameterError};
+use pbi_param::{KeyPath, Num, ParameterError};
 use pbi_types::ModelError;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -182,12 +182,40 @@ fn load_cases(
             return Err(ParameterError::new(
                 "load_cases.paces",
                 "[]",
-                "give at least one pace frequency (or the scenario's own walkers: `as_given`)",
+                "give at least one pace frequency (or design for the scenario's walkers at their \
+                 own paces)",
             )
             .into());
         }
         LoadCases::Paces(p) => p.clone(),
     };
+    let top = biodyn::MAX_PACE_FREQUENCY_HZ;
+    if let Some((i, &pace)) = paces_hz
+        .iter()
+        .enumerate()
+        .find(|(_, p)| !(p.is_finite() && **p > 0.0 && **p <= top))
+    {
+        return Err(ParameterError::new(
+            KeyPath::from("load_cases.paces").index(i),
+            Num(pace),
+            format!("a pace frequency must lie in (0, {top}] Hz"),
+        )
+        .into());
+    }
+    // Each evaluation of the optimum runs every case; Nelder–Mead takes one to three a step.
+    let runs = paces_hz.len().max(1) as f64 * (3.0 * request.max_iterations as f64 + 2.0);
+    pbi_param::limits::JOBS.check(
+        "load_cases.paces",
+        format!("{} paces", paces_hz.len().max(1)),
+        runs,
+        &format!(
+            "{} load cases × up to {} runs each ({} iterations); give fewer paces or \
+             iterations",
+            paces_hz.len().max(1),
+            3 * request.max_iterations + 2,
+            request.max_iterations
+        ),
+    )?;
     let mut cases = Vec::new();
     if paces_hz.is_empty() {
         cases.push((f64::NAN, walkers.clone()));

@@ -9,8 +9,9 @@
 //! bridge), [`biodyn`] (the walker's body), [`types`] (what every model shares: walkers,
 //! responses, `Simulate`), [`core`] (the PBI solver), [`baselines`] (moving force and
 //! oscillator), [`metrics`], [`guidelines`], [`crowd`], [`study`] (scenario files and every
-//! study as a request run into a report) and [`param`] (the parameter error). Each type has one
-//! path here, under its part.
+//! study as a request run into a report) and [`param`] (the parameter error). The facade adds
+//! no path of its own: a type is named under its part (each part also re-exports the types its
+//! API takes, so that it stands alone as a crate: `pbi::core::Walker` is `pbi::types::Walker`).
 //!
 //! A scenario file, then a scenario built in code, through the three models:
 //!

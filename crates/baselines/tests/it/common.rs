@@ -36,7 +36,7 @@ pub fn against_dopri5(
         if ts >= exit_s - 0.01 {
             break;
         }
-        pbi_testing::dopri5(&rhs, &mut x, t, ts, 1e-10, 1e-14, &mut h);
+        crate::dopri5::dopri5(&rhs, &mut x, t, ts, 1e-10, 1e-14, &mut h);
         t = ts;
         reference.push(read(&x));
         got.push(record.data[0][s]);

@@ -4,5 +4,7 @@
 
 mod attached;
 mod common;
+#[path = "../../../pbi-core/tests/it/support/dopri5.rs"]
+mod dopri5;
 mod external_bridges;
 mod validation;

@@ -1,5 +1,6 @@
 //! The baselines against closed forms, a published sprung-mass formulation and each other.
 
+use crate::dopri5::dopri5;
 use biodyn::{HeelStrikeRule, Pedestrian};
 use fe_beam::{BeamSpec, Bridge, BridgeSpec, Damping, Mesh, ModeShapeField, Tuning};
 use nalgebra::DVector;
@@ -8,7 +9,6 @@ use pbi_baselines::{
     MovingOscillatorOptions,
 };
 use pbi_core::{Channel, OutputOptions, Simulate, SolverOptions, Walker};
-use pbi_testing::dopri5;
 use std::f64::consts::PI;
 
 use crate::common::{against_dopri5, rider};

@@ -110,22 +110,10 @@ pub fn output_folder(path: &Path, flag: &str) -> Result<()> {
 }
 
 /// Checks a `--plot DIR` (or `--out DIR`) given as `flag` before any work: a folder, or a
-/// name to create as one, not a file (nor a name that looks like one, `run.png`).
+/// name to create as one, not a file (nor a name that looks like one, `run.png`)
+/// ([`pbi_study::output::check_folder`], as every study checks its `out`).
 pub fn folder_flag(dir: &Path, flag: &str) -> Result<()> {
-    if dir.is_dir() {
-        return Ok(());
-    }
-    if dir.exists() {
-        anyhow::bail!("`{flag}` = `{}`: a file, not a folder", dir.display());
-    }
-    if dir.extension().is_some() {
-        anyhow::bail!(
-            "`{flag}` = `{}`: names a folder to write into, and this looks like a file name; \
-             give a folder (it is created)",
-            dir.display()
-        );
-    }
-    Ok(())
+    Ok(pbi_study::output::check_folder(dir, flag)?)
 }
 
 /// The bridge of a bridge file, or the paper's beam when none is given.

@@ -62,7 +62,9 @@ pub fn run(args: Args) -> Result<()> {
             .is_some_and(|p| flags.iter().any(|(k, _)| p.key.to_string() == *k));
         match file {
             Some(path) if !by_flag => anyhow::anyhow!("in `{}`: {e}", path.display()),
-            _ => super::flagged(e, &flags),
+            // The flag's refusal is of this file's bridge.
+            Some(path) => anyhow::anyhow!("{} (`{}`)", super::flagged(e, &flags), path.display()),
+            None => super::flagged(e, &flags),
         }
     };
     let built = pbi_study::modes::bridge_of(&bridge, &request).map_err(refused)?;

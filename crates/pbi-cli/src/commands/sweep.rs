@@ -203,7 +203,6 @@ pub(crate) fn plot_sweep(dir: &std::path::Path, rows: &[pbi_study::sweep::SweepR
     Ok(())
 }
 
-/// The sweep file's name for messages.
 /// A refused setting, named as the user gave it: the flag, or the sweep file's key.
 fn setting_error(e: pbi_study::sweep::SettingError, args: &Args) -> anyhow::Error {
     use pbi_study::sweep::Setting;
@@ -246,6 +245,7 @@ fn setting_error(e: pbi_study::sweep::SettingError, args: &Args) -> anyhow::Erro
     anyhow!("`{flag}` = {}: {}", p.value, p.allowed)
 }
 
+/// The sweep file's name for messages.
 fn file_name(path: &Option<PathBuf>) -> String {
     path.as_ref()
         .map_or("the sweep file".into(), |p| format!("`{}`", p.display()))

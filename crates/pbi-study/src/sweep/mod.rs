@@ -92,7 +92,7 @@ pub struct Report {
 }
 
 impl Report {
-    /// The row of the largest peak acceleration (the first of equals).
+    /// The row of the largest peak acceleration (the last of equals).
     pub fn largest(&self) -> Option<&SweepRow> {
         self.rows
             .iter()
@@ -118,8 +118,13 @@ pub fn check(request: &Request) -> Result<(), SettingError> {
         from_file: false,
         error,
     };
-    if request.shard.is_some() && request.out.is_none() {
-        return Err(refuse(Setting::Out, shard_without_out("rows")));
+    if let Some(shard) = request.shard {
+        shard
+            .check("shard")
+            .map_err(|e| refuse(Setting::Shard, e.into()))?;
+        if request.out.is_none() {
+            return Err(refuse(Setting::Out, shard_without_out("rows")));
+        }
     }
     if let Some(dir) = &request.out {
         crate::output::check_folder(dir, "out").map_err(|e| refuse(Setting::Out, e))?;
@@ -156,6 +161,7 @@ pub fn run(
     request: &Request,
     progress: &(dyn Fn() -> ControlFlow<()> + Sync),
 ) -> Result<Report, StudyError> {
+    check(request).map_err(|e| e.error)?;
     let all = plan.jobs();
     let range = request.shard.map_or(0..all.len(), |s| s.range(all.len()));
     let jobs = &all[range];

@@ -209,7 +209,10 @@ impl SweepPlan {
             scenario.signal = signal;
         }
         let ratios = match (&given.ratios, &file.ratios) {
-            (Some(r), _) => r.clone(),
+            (Some(r), _) => {
+                check_ratios(r).map_err(|e| refuse(Setting::Ratios, false, e.into()))?;
+                r.clone()
+            }
             (None, Some(text)) => {
                 parse_grid(text, "ratios").map_err(|e| refuse(Setting::Ratios, true, e.into()))?
             }
@@ -247,6 +250,11 @@ impl SweepPlan {
         let subjects = subjects(&scenario, names.map(Vec::as_slice))
             .map_err(|e| refuse(Setting::Subjects, given.subjects.is_none(), e))?;
         let models = match (&given.models, &file.models) {
+            (Some(m), _) if m.is_empty() => {
+                let error =
+                    ParameterError::new("models", "none", "name at least one of pbi, mf, mo");
+                return Err(refuse(Setting::Models, false, error.into()));
+            }
             (Some(m), _) => m.clone(),
             (None, Some(m)) => crate::parse_models(m, "models")
                 .map_err(|e| refuse(Setting::Models, true, e.into()))?,
@@ -265,6 +273,28 @@ impl SweepPlan {
             variability,
         })
     }
+}
+
+/// A grid of F_p/F_1 given as a list: at least one ratio, each a finite number > 0, and no more
+/// than the walks' budget allows.
+fn check_ratios(ratios: &[f64]) -> Result<(), ParameterError> {
+    if ratios.is_empty() {
+        return Err(ParameterError::new(
+            "ratios",
+            "[]",
+            "give at least one ratio",
+        ));
+    }
+    for (i, r) in ratios.iter().enumerate() {
+        pbi_param::positive(KeyPath::from("ratios").index(i), *r)?;
+    }
+    pbi_param::limits::JOBS.check(
+        "ratios",
+        format!("{} ratios", ratios.len()),
+        ratios.len() as f64,
+        "a sweep's grid of a few hundred ratios resolves its peaks",
+    )?;
+    Ok(())
 }
 
 /// A refused setting: which, whether the sweep file gave it, why.

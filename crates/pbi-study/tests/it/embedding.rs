@@ -243,3 +243,62 @@ fn a_sweep_plan_takes_the_callers_settings_over_the_files_and_says_whose_value_i
     .unwrap_err();
     assert_eq!((e.setting, e.from_file), (Setting::KickCv, false));
 }
+
+#[test]
+fn a_studys_request_from_json_is_checked_as_the_flags_are() {
+    use pbi_study::sweep::{Request, SweepSettings};
+    // A shard read from JSON, where no `K/N` parser stood guard.
+    let request: Request =
+        serde_json::from_str(r#"{"shard": {"index": 3, "count": 2}, "out": "/tmp/x"}"#).unwrap();
+    let e = pbi_study::sweep::check(&request).unwrap_err();
+    assert_eq!(e.error.parameter().unwrap().key.to_string(), "shard");
+    let zero: Request =
+        serde_json::from_str(r#"{"shard": {"index": 1, "count": 0}, "out": "/tmp/x"}"#).unwrap();
+    assert!(pbi_study::sweep::check(&zero).is_err());
+    // Ratios and models given as lists are checked by the study, not by each adapter.
+    let key = |given: SweepSettings| {
+        let request = Request {
+            given,
+            ..Request::default()
+        };
+        let e = pbi_study::sweep::plan(load_scenario(None).unwrap(), &request).unwrap_err();
+        e.error.parameter().unwrap().key.to_string()
+    };
+    let ratios = |r: Vec<f64>| SweepSettings {
+        ratios: Some(r),
+        ..Default::default()
+    };
+    assert_eq!(key(ratios(vec![])), "ratios");
+    assert_eq!(key(ratios(vec![0.9, -1.0])), "ratios[1]");
+    assert_eq!(key(ratios(vec![f64::NAN])), "ratios[0]");
+    let none = SweepSettings {
+        models: Some(vec![]),
+        ..Default::default()
+    };
+    assert_eq!(key(none), "models");
+}
+
+#[test]
+fn a_dampers_paces_are_checked_and_budgeted() {
+    use pbi_study::tmd::{LoadCases, Request, run};
+    let scenario = load_scenario(None).unwrap();
+    let key = |paces: Vec<f64>, iterations: usize| {
+        let request = Request {
+            mode: 1,
+            mass_ratio: 0.02,
+            position_m: None,
+            max_iterations: iterations,
+            load_cases: LoadCases::Paces(paces),
+        };
+        run(&scenario, &request)
+            .unwrap_err()
+            .parameter()
+            .unwrap()
+            .key
+            .to_string()
+    };
+    assert_eq!(key(vec![], 4), "load_cases.paces");
+    assert_eq!(key(vec![2.0, f64::NAN], 4), "load_cases.paces[1]");
+    assert_eq!(key(vec![2000.0], 4), "load_cases.paces[0]");
+    assert_eq!(key(vec![2.0; 3], 10_000_000), "load_cases.paces");
+}

@@ -79,8 +79,9 @@ impl Equations {
     }
 }
 
+mod dopri5;
 #[allow(unused_imports)]
-pub use pbi_testing::dopri5;
+pub use dopri5::dopri5;
 
 /// Sorted eigenvalues (conjugates added back) for comparison.
 pub fn spectrum(modal: &Modal) -> Vec<Complex<f64>> {

@@ -1,5 +1,6 @@
 //! Dormand–Prince 5(4): an adaptive reference integrator, independent of the solvers, for
-//! verification: the tests of pbi-core and the baselines check their integrators against it.
+//! verification: the tests of pbi-core and the baselines (which include this file by its path)
+//! check their integrators against it.
 
 use nalgebra::DVector;
 
