@@ -48,19 +48,13 @@ impl Scenario {
     /// The scenario, with another signal for its summaries when given (checked at its sample
     /// rate).
     pub(crate) fn with_signal(self, signal: Option<&str>) -> PyResult<pbi::study::Scenario> {
-        let mut s = self.inner;
-        if let Some(text) = signal {
-            let parsed: pbi::metrics::Signal = text
-                .parse()
-                .map_err(|e: String| Failure::input("signal", format!("\"{text}\""), &e))
-                .or_raise()?;
-            parsed
-                .check(s.options.output.sample_rate_hz)
-                .map_err(|e| Failure::input("signal", format!("\"{text}\""), &e.to_string()))
-                .or_raise()?;
-            s.signal = parsed;
-        }
-        Ok(s)
+        let Some(text) = signal else {
+            return Ok(self.inner);
+        };
+        let parsed: pbi::metrics::Signal = text
+            .parse()
+            .map_err(|e: String| Failure::input("signal", format!("\"{text}\""), &e))?;
+        self.inner.with_signal(parsed).or_raise()
     }
 
     pub(crate) fn spec(&self) -> PyResult<(String, String)> {

@@ -314,46 +314,7 @@ fn compare<'py>(
     };
     let scenario = scenario_of(scenario)?.with_signal(signal)?;
     let report = py.detach(|| run(&scenario, &request)).or_raise()?;
-    let fits = &report.models;
-    let columns = PyDict::new(py);
-    columns.set_item(
-        "model",
-        fits.iter().map(|f| f.model.name()).collect::<Vec<_>>(),
-    )?;
-    let column = |name: &str, values: Vec<Option<f64>>| columns.set_item(name, values);
-    column("lag_s", fits.iter().map(|f| Some(f.lag_s)).collect())?;
-    column(
-        "nrmse_percent",
-        fits.iter().map(|f| f.nrmse_percent).collect(),
-    )?;
-    column(
-        "ire_mean_percent",
-        fits.iter().map(|f| f.ire_mean_percent).collect(),
-    )?;
-    column(
-        "ire_median_percent",
-        fits.iter().map(|f| f.ire_median_percent).collect(),
-    )?;
-    column(
-        "ire_p95_percent",
-        fits.iter().map(|f| f.ire_p95_percent).collect(),
-    )?;
-    column(
-        "ire_excluded_fraction",
-        fits.iter().map(|f| f.ire_excluded_fraction).collect(),
-    )?;
-    columns.set_item(
-        "compared_samples",
-        fits.iter().map(|f| f.compared_samples).collect::<Vec<_>>(),
-    )?;
-    column(
-        "peak_measured_m_s2",
-        fits.iter().map(|f| Some(f.peak_measured_m_s2)).collect(),
-    )?;
-    column(
-        "peak_model_m_s2",
-        fits.iter().map(|f| Some(f.peak_model_m_s2)).collect(),
-    )?;
+    let columns = crate::data::columns(py, &report.models)?;
     Ok((columns, report.notes))
 }
 

@@ -76,7 +76,7 @@ pub fn run(args: Args) -> Result<()> {
     )?;
     let mut scenario = load_scenario(scenario_path.as_deref())?;
     if let Some(signal) = signal {
-        super::set_signal(&mut scenario, signal, "`--signal`")?;
+        scenario = super::set_signal(scenario, signal)?;
     }
     let request = compare::Request {
         measured_accel_m_s2: record.values,

@@ -124,19 +124,14 @@ pub fn bridge_or_paper_beam(path: Option<&Path>) -> Result<Bridge> {
     })
 }
 
-/// Sets the signal given as `given` (`--signal`, or a file's key) on a scenario, refused
-/// (naming what was written) when it cannot be made at the scenario's sample rate.
+/// Sets the signal given as `--signal` on a scenario ([`pbi_study::Scenario::with_signal`]).
 pub fn set_signal(
-    scenario: &mut pbi_study::Scenario,
+    scenario: pbi_study::Scenario,
     signal: pbi_metrics::Signal,
-    given: &str,
-) -> anyhow::Result<()> {
-    let fs = scenario.options.output.sample_rate_hz;
-    signal
-        .check(fs)
-        .map_err(|e| anyhow::anyhow!("{given} = `{signal}`: {e}"))?;
-    scenario.signal = signal;
-    Ok(())
+) -> anyhow::Result<pbi_study::Scenario> {
+    scenario
+        .with_signal(signal)
+        .map_err(|e| flagged(e, &[("signal", "--signal")]))
 }
 
 /// A study's error on a key of its request, named by the flag that gave it (`flags` pairs a

@@ -74,7 +74,7 @@ pub fn run(args: Args) -> Result<()> {
         .transpose()?;
     let mut scenario = load_scenario(path.as_deref())?;
     if let Some(signal) = signal {
-        super::set_signal(&mut scenario, signal, "`--signal`")?;
+        scenario = super::set_signal(scenario, signal)?;
     }
     if let Some(dir) = &plot {
         super::folder_flag(dir, "--plot")?;

@@ -118,6 +118,16 @@ impl Scenario {
         self.gait
     }
 
+    /// This scenario with another signal for its summaries and verdicts (over `[output]
+    /// signal`), refused (keyed `signal`) when it cannot be made at the scenario's sample rate.
+    pub fn with_signal(mut self, signal: pbi_metrics::Signal) -> Result<Scenario, StudyError> {
+        signal
+            .check(self.options.output.sample_rate_hz)
+            .map_err(|e| ParameterError::new("signal", signal.to_string(), e.to_string()))?;
+        self.signal = signal;
+        Ok(self)
+    }
+
     /// The walkers of one run: the walkers and groups, then the streams' realisation 0 drawn
     /// with the Monte Carlo seed (0 when the scenario has no `[monte_carlo]`).
     pub fn run_walkers(&self) -> Result<Vec<Walker>, StudyError> {

@@ -201,12 +201,9 @@ impl SweepPlan {
         given: &SweepSettings,
     ) -> Result<SweepPlan, SettingError> {
         if let Some(signal) = given.signal.or(file.signal) {
-            let fs = scenario.options.output.sample_rate_hz;
-            signal.check(fs).map_err(|e| {
-                let error = ParameterError::new("signal", signal.to_string(), e.to_string());
-                refuse(Setting::Signal, given.signal.is_none(), error.into())
-            })?;
-            scenario.signal = signal;
+            scenario = scenario
+                .with_signal(signal)
+                .map_err(|e| refuse(Setting::Signal, given.signal.is_none(), e))?;
         }
         let ratios = match (&given.ratios, &file.ratios) {
             (Some(r), _) => {
