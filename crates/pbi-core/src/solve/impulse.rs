@@ -7,7 +7,7 @@ use pbi_types::ParameterError;
 /// A force impulse on the deck, as a hammer blow or a heel drop gives: at `time_s` the deck's
 /// modal velocities jump by `ψ(x) I` (unit modal masses) and each walker's velocity relative
 /// to its contact point by `−ψ_pᵀ ψ(x) I` (the body, held by its spring and damper, does not
-/// jump). Added to a run, [`Solver::run_with_impulses`](super::Solver::run_with_impulses), the difference from the same run
+/// jump). Added to a run (`Solver::run_with_impulses`), the difference from the same run
 /// without it is the impulse response of the deck *with the walkers walking*: with either
 /// heel-strike rule the run is affine in its impulses (tested).
 #[derive(
