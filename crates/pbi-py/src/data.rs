@@ -1,6 +1,7 @@
 //! Reports as Python objects, through their serde form (`pythonize`): a report as dicts,
-//! lists, floats and strings; a table's records as columns (numpy arrays for numbers, lists
-//! otherwise) that pandas makes a DataFrame of. No JSON or CSV text between Rust and Python.
+//! lists, floats and strings; a table's records as columns (float64 numpy arrays for numbers,
+//! lists for text and counts) that pandas makes a DataFrame of. No JSON or CSV text between Rust
+//! and Python.
 
 use crate::errors::Failure;
 use numpy::PyArray1;
