@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 pub mod identify;
+pub mod lateral;
 
 /// Errors of the pedestrian model; each names the key, the value and what is allowed.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -39,6 +40,12 @@ pub enum PedestrianError {
         "unknown pedestrian preset `{0}`: the presets are SA, SB and SC (Table 1 of the paper)"
     )]
     UnknownPreset(String),
+    /// An unknown lateral walker preset.
+    #[error(
+        "unknown lateral walker preset `{0}`: the presets are macdonald2009 (Macdonald 2009, \
+         Table 1) and hof2007 (the averages of Hof et al. 2007)"
+    )]
+    UnknownLateralPreset(String),
 }
 
 impl PedestrianError {
