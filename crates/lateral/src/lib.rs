@@ -36,6 +36,7 @@
 //! its own foot placement at each of its footfalls, so round-off cannot grow as `e^{Ω t}`.
 
 mod interval;
+pub mod stability;
 
 use biodyn::lateral::{Foot, LateralPedestrian, steady_gait};
 use fe_beam::Bridge;

@@ -9,6 +9,7 @@ use biodyn::lateral::{FootPlacement, LateralPedestrian, steady_gait, steady_stat
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::{Bridge, ModalBridgeSpec};
 use nalgebra::{DMatrix, DVector};
+use pbi_lateral::stability::{ARUP_K_N_S_PER_M, Curve, Smeared, arup_critical_number};
 use pbi_lateral::{LateralOptions, LateralSolver};
 use pbi_types::{Channel, OutputOptions, Placement, Walker};
 use std::f64::consts::PI;
@@ -359,4 +360,54 @@ fn a_crowd_turns_unstable_at_the_size_its_walkers_equivalent_damping_predicts() 
         (onset - n_crit).abs() < 0.03 * n_crit,
         "onset {onset} against {n_crit}"
     );
+}
+
+#[test]
+fn arups_number_is_its_closed_form_and_the_eigenvalues_agree() {
+    // A half sine: ⟨φ²⟩ = 1/2, N_crit = 8π ζ f M / k (Arup; Macdonald 2009 Eq. 1.1).
+    let length = 100.0;
+    let (f, zeta, mass) = (1.0, 0.01, 5.0e4);
+    let bridge = modal_bridge(length, &[(f, zeta, mass)], |_, x| (PI * x / length).sin());
+    let smeared = Smeared::new(&bridge, None).unwrap();
+    let mode = smeared.modes()[0];
+    assert!((mode.mean_square_shape - 0.5).abs() < 1e-6, "{mode:?}");
+    assert!((mode.modal_mass_kg / mass - 1.0).abs() < 1e-9, "{mode:?}");
+    assert!((mode.damping_ratio - zeta).abs() < 1e-12);
+    let k = ARUP_K_N_S_PER_M;
+    let arup = arup_critical_number(f, zeta, mode.modal_mass_kg, mode.mean_square_shape, k);
+    let closed = 8.0 * PI * zeta * f * mass / k;
+    assert!(
+        (arup.unwrap() / closed - 1.0).abs() < 1e-6,
+        "{arup:?} against {closed}"
+    );
+    // The complex eigenvalues with the same constant coefficient: the same number.
+    let (n, pole) = smeared
+        .critical_number(&Curve::arup(k), 1e5)
+        .unwrap()
+        .unwrap();
+    assert!((n / closed - 1.0).abs() < 1e-5, "{n} against {closed}");
+    assert!(pole.damping_ratio.abs() < 1e-6 && (pole.frequency_hz - f).abs() < 1e-3);
+    // No negative damping, no critical number.
+    let none = smeared.critical_number(&Curve::arup(-k), 1e5).unwrap();
+    assert_eq!(none, None);
+}
+
+#[test]
+fn the_eigenvalue_onset_with_the_walkers_own_curve_is_the_time_domain_onset() {
+    // The platform of `a_crowd_turns_unstable_…`: the time-domain onset was at 14.9 walkers
+    // (between 13 and 17, where the measured growth changes sign). The p–k iteration evaluates
+    // c_p and ΔM at the loaded pole's own frequency.
+    let (f, zeta, mass) = (1.2, 0.01, 2.0e4);
+    let bridge = modal_bridge(1000.0, &[(f, zeta, mass)], |_, _| 1.0);
+    let smeared = Smeared::new(&bridge, None).unwrap();
+    let curve = Curve::Walker {
+        body: LateralPedestrian::MACDONALD_2009,
+        lateral_frequency_hz: 0.9,
+        gravity_m_s2: G,
+    };
+    let (n, pole) = smeared.critical_number(&curve, 1e4).unwrap().unwrap();
+    let c = steady_state_coefficients(&LateralPedestrian::MACDONALD_2009, 0.9, f, G).unwrap();
+    let single = -2.0 * zeta * 2.0 * PI * f * mass / c.damping_n_s_per_m;
+    assert!((n - single).abs() < 0.01 * single, "{n} against {single}");
+    assert!((pole.frequency_hz - f).abs() < 0.01, "{pole:?}");
 }
