@@ -42,6 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             first_frequency_hz: Some(2.0),
         },
         measured: Default::default(),
+        lateral: None,
     };
     let beam = spec.build()?;
     let vertical = 6;

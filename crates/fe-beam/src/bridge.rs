@@ -54,10 +54,56 @@ pub struct BridgeSpec {
     /// Measured modal data, for `--update`.
     #[serde(default)]
     pub measured: Measured,
+    /// The beam bending in the horizontal plane, for the lateral models (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralBeam>,
 }
 
 fn no_damping() -> Damping {
     Damping::None
+}
+
+/// `[lateral]` of a bridge file: the same beam (spans, supports, mass, mesh) bending in the
+/// horizontal plane, as the lateral models read it. The supports hold the deck laterally as they
+/// do vertically; torsion and the coupling of vertical, lateral and torsional motion are out of
+/// scope.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LateralBeam {
+    /// Flexural rigidity about the vertical axis, EI_z [N·m²], uniform over the deck (the
+    /// vertical `[[beam.segments]]` stiffnesses are not carried over; their masses are).
+    pub flexural_rigidity_n_m2: f64,
+    /// The lateral modes' damping (default: the bridge's `[damping]`).
+    #[serde(default)]
+    pub damping: Option<Damping>,
+}
+
+/// Which way a bridge's modes move the walking line.
+#[derive(
+    schemars::JsonSchema, Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeDirection {
+    /// Vertically (every model but the lateral one).
+    #[default]
+    Vertical,
+    /// Horizontally, across the deck (the lateral model).
+    Lateral,
+}
+
+impl ModeDirection {
+    /// Whether it is the vertical direction (the default, which files leave out).
+    pub fn is_vertical(&self) -> bool {
+        *self == ModeDirection::Vertical
+    }
+
+    /// The name as files write it: `vertical` or `lateral`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeDirection::Vertical => "vertical",
+            ModeDirection::Lateral => "lateral",
+        }
+    }
 }
 
 /// The checked, assembled bridge the dynamic models consume: M_B, C_B, K_B over its DOFs, its
@@ -87,6 +133,8 @@ pub struct Bridge {
     /// Oscillators fixed to the deck (dampers, stationary people), one DOF each after the
     /// walking line's ([`Bridge::with_attachments`]); M, K, C and the modes include them.
     pub attachments: Vec<crate::attach::Attachment>,
+    /// Which way the modes move the walking line.
+    pub direction: ModeDirection,
 }
 
 /// Where a [`Bridge`] came from.
@@ -138,6 +186,7 @@ impl BridgeSpec {
                 frequencies_hz: vec![2.15, 8.31, 18.12],
                 damping_ratios: vec![0.0028, 0.0048, 0.0031],
             },
+            lateral: None,
         }
     }
 
@@ -176,7 +225,49 @@ impl BridgeSpec {
                 flexural_rigidity_factor: factor,
             },
             attachments: Vec::new(),
+            direction: ModeDirection::Vertical,
         })
+    }
+
+    /// The beam bending laterally (`[lateral]`): the same spans, supports, masses and mesh
+    /// with the lateral flexural rigidity and damping, untuned; an error keyed `lateral` when
+    /// the file has no `[lateral]`.
+    pub fn build_lateral(&self) -> Result<Bridge, BeamError> {
+        let Some(lateral) = &self.lateral else {
+            return Err(pbi_param::ParameterError::new(
+                "lateral",
+                "not given",
+                "a lateral model of a beam needs `[lateral] flexural_rigidity_n_m2` in the \
+                 bridge file (the beam's stiffness about its vertical axis)",
+            )
+            .into());
+        };
+        positive(
+            "lateral.flexural_rigidity_n_m2",
+            lateral.flexural_rigidity_n_m2,
+        )?;
+        let mut spec = self.clone();
+        spec.beam.flexural_rigidity_n_m2 = lateral.flexural_rigidity_n_m2;
+        for s in &mut spec.beam.segments {
+            s.flexural_rigidity_n_m2 = None;
+        }
+        spec.damping = lateral
+            .damping
+            .clone()
+            .unwrap_or_else(|| self.damping.clone());
+        spec.damping
+            .validate()
+            .map_err(|e| match &lateral.damping {
+                Some(_) => e.within("lateral.damping"),
+                None => e,
+            })?;
+        spec.tuning = Tuning::default();
+        spec.measured = Measured::default();
+        spec.lateral = None;
+        let mut bridge = spec.build()?;
+        bridge.name = format!("{} (lateral)", self.name);
+        bridge.direction = ModeDirection::Lateral;
+        Ok(bridge)
     }
 }
 

@@ -15,7 +15,7 @@
 
 #![allow(non_snake_case)]
 
-use crate::bridge::{Bridge, Origin};
+use crate::bridge::{Bridge, ModeDirection, Origin};
 use crate::damping::Damping;
 use crate::dense::{faer_view, to_nalgebra};
 use crate::error::BeamError;
@@ -82,6 +82,10 @@ pub struct ModalSection {
     /// Default response point \[m\] (default: the middle of the walking line).
     #[serde(default)]
     pub response_position_m: Option<f64>,
+    /// Which way the modes move the walking line: `vertical` (default) or `lateral` (the
+    /// shapes' ordinates are then the deck's horizontal displacement across the walking line).
+    #[serde(default, skip_serializing_if = "ModeDirection::is_vertical")]
+    pub direction: ModeDirection,
 }
 
 /// A matrix bridge file (TOML): `name`, `[matrices]` and, without a damping matrix, `[damping]`.
@@ -122,6 +126,9 @@ pub struct MatrixSection {
     /// Default response point \[m\] (default: the middle of the walking line).
     #[serde(default)]
     pub response_position_m: Option<f64>,
+    /// Which way the modes move the walking line: `vertical` (default) or `lateral`.
+    #[serde(default, skip_serializing_if = "ModeDirection::is_vertical")]
+    pub direction: ModeDirection,
 }
 
 /// The header and the rows of a CSV of numbers, each row with its line number.
@@ -429,6 +436,7 @@ impl ModalBridgeSpec {
                 modes_in_file: modes,
             },
             attachments: Vec::new(),
+            direction: m.direction,
         })
     }
 }
@@ -592,6 +600,7 @@ impl MatrixBridgeSpec {
                 full_frequencies_hz: full[..kept.min(full.len())].to_vec(),
             },
             attachments: Vec::new(),
+            direction: m.direction,
         })
     }
 }
@@ -665,6 +674,7 @@ pub fn export_modal(
             max_frequency_hz: None,
             interpolation: Interpolation::Cubic,
             response_position_m: Some(bridge.response_position_m),
+            direction: bridge.direction,
         },
     };
     Ok((spec, csv))

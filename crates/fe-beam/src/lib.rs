@@ -49,7 +49,8 @@ pub mod spec;
 
 pub use attach::{Attachment, AttachmentKind, DampedMode, DenHartog};
 pub use bridge::{
-    Bridge, BridgeSpec, Measured, Origin, Tuning, UpdateParameter, UpdateReport, update,
+    Bridge, BridgeSpec, LateralBeam, Measured, ModeDirection, Origin, Tuning, UpdateParameter,
+    UpdateReport, update,
 };
 pub use damping::Damping;
 pub use error::BeamError;

@@ -7,7 +7,7 @@ mod dopri5;
 
 use biodyn::lateral::{FootPlacement, LateralPedestrian, steady_gait, steady_state_coefficients};
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
-use fe_beam::{Bridge, ModalBridgeSpec};
+use fe_beam::{Attachment, AttachmentKind, Bridge, ModalBridgeSpec};
 use nalgebra::{DMatrix, DVector};
 use pbi_lateral::stability::{ARUP_K_N_S_PER_M, Curve, Smeared, arup_critical_number};
 use pbi_lateral::{LateralOptions, LateralSolver};
@@ -410,4 +410,103 @@ fn the_eigenvalue_onset_with_the_walkers_own_curve_is_the_time_domain_onset() {
     let single = -2.0 * zeta * 2.0 * PI * f * mass / c.damping_n_s_per_m;
     assert!((n - single).abs() < 0.01 * single, "{n} against {single}");
     assert!((pole.frequency_hz - f).abs() < 0.01, "{pole:?}");
+}
+
+/// Stockton Infinity's two lateral modes (DynSys's validation inputs,
+/// `fixtures/lateral/stockton/`), linearly interpolated shapes, with its three TMDs or not.
+fn stockton(with_tmds: bool) -> Bridge {
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/lateral/stockton");
+    let read = |name: &str| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(dir.join(name))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                l.split(',')
+                    .filter_map(|v| v.trim().parse::<f64>().ok())
+                    .collect()
+            })
+            .collect()
+    };
+    let modes = read("modal_params.csv");
+    let shapes = read("deck_modeshapes.csv");
+    let spec: ModalBridgeSpec = toml::from_str(&format!(
+        "name = \"Stockton Infinity, lateral\"\n[modal]\nshapes = \"deck_modeshapes.csv\"\n\
+         frequencies_hz = [{}, {}]\ndamping_ratios = [{}, {}]\nmodal_masses_kg = [{}, {}]\n\
+         interpolation = \"linear\"\ndirection = \"lateral\"\n",
+        modes[0][0], modes[1][0], modes[0][2], modes[1][2], modes[0][1], modes[1][1]
+    ))
+    .unwrap();
+    let stations: Vec<f64> = shapes.iter().map(|r| r[0]).collect();
+    let ordinates: Vec<Vec<f64>> = shapes.iter().map(|r| r[1..].to_vec()).collect();
+    let bridge = spec
+        .build_from_shapes("deck_modeshapes.csv", &stations, &ordinates)
+        .unwrap();
+    if !with_tmds {
+        return bridge;
+    }
+    let tmds: Vec<Attachment> = read("TMD_defs.csv")
+        .iter()
+        .map(|r| Attachment {
+            kind: AttachmentKind::Damper,
+            position_m: r[3],
+            mass_kg: r[0],
+            frequency_hz: r[1],
+            damping_ratio: r[2],
+        })
+        .collect();
+    bridge.with_attachments(&tmds).unwrap()
+}
+
+#[test]
+fn stocktons_critical_crowd_is_dynsyss() {
+    // DynSys (fixtures/lateral/stockton/README.md): 1956.2 and 313.9 walkers with its default
+    // curves, with and without the TMDs; 2021.2 and 333.4 with c_p = −300 N s/m, ΔM = 0.
+    for (tmds, curve, dynsys) in [
+        (true, Curve::dynsys(), 1956.2),
+        (false, Curve::dynsys(), 313.9),
+        (true, Curve::arup(300.0), 2021.2),
+        (false, Curve::arup(300.0), 333.4),
+    ] {
+        let smeared = Smeared::new(&stockton(tmds), None).unwrap();
+        let (n, pole) = smeared.critical_number(&curve, 1e5).unwrap().unwrap();
+        println!("TMDs {tmds}, {curve:?}: {n:.1} (DynSys {dynsys}), {pole:?}");
+        assert!(
+            (n - dynsys).abs() < 0.002 * dynsys,
+            "{n} against DynSys's {dynsys}"
+        );
+    }
+    // The least damping ratio of any pole against the crowd, DynSys's default curves.
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/lateral/stockton");
+    for (tmds, file) in [
+        (true, "dynsys-zeta-with-tmds.csv"),
+        (false, "dynsys-zeta-without-tmds.csv"),
+    ] {
+        let smeared = Smeared::new(&stockton(tmds), None).unwrap();
+        let text = std::fs::read_to_string(dir.join(file)).unwrap();
+        let mut compared = 0;
+        for row in text.lines().skip(1) {
+            let v: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
+            if v[0] % 250.0 != 0.0 || v[1] <= 0.0 {
+                continue;
+            }
+            let poles = smeared.poles(v[0], &Curve::dynsys()).unwrap();
+            let least = poles
+                .iter()
+                .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+                .unwrap();
+            assert!(
+                (least.damping_ratio - v[1]).abs() < 2e-3 * v[1] + 1e-6
+                    && (least.frequency_hz - v[2]).abs() < 1e-3,
+                "TMDs {tmds}, {} walkers: {least:?} against DynSys's ζ {} at {} Hz",
+                v[0],
+                v[1],
+                v[2]
+            );
+            compared += 1;
+        }
+        assert!(compared >= 2, "{file}: {compared} rows compared");
+    }
 }

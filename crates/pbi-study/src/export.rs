@@ -64,6 +64,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
                 max_frequency_hz: None,
                 interpolation: fe_beam::Interpolation::Cubic,
                 response_position_m: Some(bridge.response_position_m),
+                direction: bridge.direction,
             },
             damping: Some(spec.damping.clone()),
         };

@@ -22,6 +22,7 @@ fn beam(span: f64, ei: f64, m: f64, elements: usize, damping: Damping) -> Bridge
         damping,
         tuning: Tuning::default(),
         measured: Default::default(),
+        lateral: None,
     }
     .build()
     .unwrap()

@@ -21,6 +21,7 @@ fn beam(point_masses: Vec<PointMass>) -> Bridge {
         damping: Damping::Modal { ratios: vec![0.01] },
         tuning: Tuning::default(),
         measured: Measured::default(),
+        lateral: None,
     }
     .build()
     .unwrap()
@@ -56,6 +57,7 @@ fn one_mode(f_hz: f64) -> Bridge {
             max_frequency_hz: None,
             interpolation: Default::default(),
             response_position_m: None,
+            direction: Default::default(),
         },
     }
     .build_from_shapes("shapes", &stations, &shapes)

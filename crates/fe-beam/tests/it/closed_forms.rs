@@ -258,3 +258,45 @@ fn a_shape_with_two_equal_peaks_takes_the_sign_of_the_first() {
     // Half the modes of a symmetric two-span beam are antisymmetric.
     assert!(ties >= 3, "{ties} modes with two opposite peaks");
 }
+
+#[test]
+fn a_beams_lateral_modes_are_those_of_its_lateral_stiffness() {
+    // A simply supported span of EI_z = 4 EI_y: the lateral frequencies are n²π/(2L²)·√(EI_z/m),
+    // twice the vertical ones; the lateral damping as given, the vertical when not.
+    use fe_beam::{BridgeSpec, Damping, LateralBeam, Measured, ModeDirection, Tuning};
+    let (l, ei, m) = (30.0, 2.0e9, 1500.0);
+    let mut spec = BridgeSpec {
+        name: "span".into(),
+        beam: fe_beam::BeamSpec::simply_supported(l, ei, m, fe_beam::Mesh::NodeSpacingM(0.5)),
+        damping: Damping::Modal { ratios: vec![0.01] },
+        tuning: Tuning::default(),
+        measured: Measured::default(),
+        lateral: Some(LateralBeam {
+            flexural_rigidity_n_m2: 4.0 * ei,
+            damping: Some(Damping::Modal {
+                ratios: vec![0.007],
+            }),
+        }),
+    };
+    let lateral = spec.build_lateral().unwrap();
+    assert_eq!(lateral.direction, ModeDirection::Lateral);
+    assert_eq!(spec.build().unwrap().direction, ModeDirection::Vertical);
+    for (j, f) in lateral.modes.frequencies_hz().iter().take(3).enumerate() {
+        let n = (j + 1) as f64;
+        let exact = n * n * std::f64::consts::PI / (2.0 * l * l) * (4.0 * ei / m).sqrt();
+        assert!(
+            (f / exact - 1.0).abs() < 1e-4,
+            "mode {}: {f} Hz against {exact}",
+            j + 1
+        );
+    }
+    assert!((lateral.damping_ratio(0) - 0.007).abs() < 1e-12);
+    spec.lateral.as_mut().unwrap().damping = None;
+    assert!((spec.build_lateral().unwrap().damping_ratio(0) - 0.01).abs() < 1e-12);
+    spec.lateral = None;
+    let e = spec.build_lateral().unwrap_err().to_string();
+    assert!(
+        e.contains("lateral") && e.contains("flexural_rigidity_n_m2"),
+        "{e}"
+    );
+}
