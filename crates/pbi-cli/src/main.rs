@@ -7,7 +7,9 @@ mod commands;
 mod progress;
 
 use clap::{CommandFactory, Parser, Subcommand};
-use commands::{check, compare, export, identify, merge, modes, run, spectrogram, sweep, tmd};
+use commands::{
+    check, compare, export, identify, lateral, merge, modes, run, spectrogram, sweep, tmd,
+};
 
 #[derive(Parser)]
 #[command(
@@ -32,6 +34,7 @@ enum Command {
     Spectrogram(spectrogram::Args),
     Tmd(tmd::Args),
     Check(check::Args),
+    Lateral(lateral::Args),
     Completions(Completions),
     Manpage(Manpage),
 }
@@ -67,6 +70,7 @@ fn main() {
         Command::Spectrogram(args) => spectrogram::run(args),
         Command::Tmd(args) => tmd::run(args),
         Command::Check(args) => check::run(args),
+        Command::Lateral(args) => lateral::run(args),
         Command::Completions(c) => {
             clap_complete::generate(c.shell, &mut Cli::command(), "pbi", &mut std::io::stdout());
             Ok(())

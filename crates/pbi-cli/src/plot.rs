@@ -666,4 +666,6 @@ where
 }
 
 mod check;
+mod lateral;
 pub use check::check;
+pub use lateral::coefficients;

@@ -35,6 +35,7 @@ mod error;
 pub mod export;
 pub mod identify;
 pub mod imu;
+pub mod lateral;
 pub mod measured;
 mod model;
 pub mod modes;
@@ -51,5 +52,5 @@ pub mod tmd;
 
 pub use error::{FileError, ScenarioProblem, StudyError};
 pub use model::{MODELS, Model, parse_models};
-pub use scenario::{Scenario, ScenarioFile, load_bridge, load_scenario};
+pub use scenario::{Scenario, ScenarioFile, load_bridge, load_lateral_bridge, load_scenario};
 pub use summary::{RunReport, RunSummary};

@@ -4,6 +4,7 @@ pub mod check;
 pub mod compare;
 pub mod export;
 pub mod identify;
+pub mod lateral;
 pub mod merge;
 pub mod modes;
 pub mod run;

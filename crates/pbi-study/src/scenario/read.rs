@@ -85,6 +85,33 @@ fn is_bridge_file(table: &toml::Table) -> bool {
         .any(|k| table.contains_key(*k))
 }
 
+/// Loads a bridge file's lateral modes: a modal or matrix bridge whose `direction` is
+/// `lateral`, or an fe-beam bridge's `[lateral]` beam ([`fe_beam::BridgeSpec::build_lateral`]).
+pub fn load_lateral_bridge(path: &Path) -> Result<Bridge, FileError> {
+    let text = FileError::read(path)?;
+    let table: toml::Table = parse_toml(path, &text)?;
+    if table.contains_key("beam") {
+        let spec = parse_toml::<BridgeSpec>(path, &text)?;
+        return spec.build_lateral().map_err(|error| FileError::Bridge {
+            path: path.into(),
+            error,
+        });
+    }
+    let bridge = load_bridge(path)?;
+    if bridge.direction != fe_beam::ModeDirection::Lateral {
+        let table = if table.contains_key("modal") { "modal" } else { "matrices" };
+        return Err(FileError::at(
+            path,
+            None,
+            format!(
+                "its modes are vertical: for the lateral models, a modal or matrix bridge of \
+                 lateral modes says so with `[{table}] direction = \"lateral\"`"
+            ),
+        ));
+    }
+    Ok(bridge)
+}
+
 /// Loads a bridge file: an fe-beam bridge (`[beam]`), a modal bridge (`[modal]`) or a matrix
 /// bridge (`[matrices]`), told apart by their tables; relative paths inside are relative to
 /// the file.

@@ -1,0 +1,233 @@
+//! `pbi lateral stability`: each lateral mode's critical number of walkers by Arup's formula,
+//! and the bridge's (all modes and attachments together) by the complex eigenvalues with the
+//! walkers smeared over the deck (`pbi_lateral::stability`).
+
+use super::Body;
+use crate::StudyError;
+use fe_beam::{Bridge, ModeDirection};
+use pbi_lateral::stability::{
+    ARUP_K_N_S_PER_M, Curve, ModeFacts, Pole, Smeared, arup_critical_number,
+};
+use pbi_param::{Num, ParameterError};
+use serde::{Deserialize, Serialize};
+
+/// The walker's equivalent damping and added mass the eigenvalues read.
+#[derive(schemars::JsonSchema, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CurveChoice {
+    /// The walker's own c_p(f), ΔM(f), in closed form (`pbi lateral coefficients`; default).
+    #[default]
+    Walker,
+    /// Arup's constant `c_p = −k`, no added mass.
+    Arup,
+    /// DynSys's default curves (c_p −300 N s/m on 0.5–1.0 Hz, to 0 at 0 and 1.5 Hz; ΔM +70 kg
+    /// at 0 Hz, −45 kg on 0.5–0.8 Hz, 0 from 1.25 Hz).
+    Dynsys,
+    /// A table, linear between its rows and held beyond them.
+    Table {
+        /// Frequencies \[Hz\], increasing.
+        frequencies_hz: Vec<f64>,
+        /// c_p at each [N s/m] (negative: the walkers feed the deck).
+        damping_n_s_per_m: Vec<f64>,
+        /// ΔM at each \[kg\].
+        added_mass_kg: Vec<f64>,
+    },
+}
+
+/// A stability check.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Request {
+    /// Arup's coefficient k [N s/m] (default 300, Dallard et al. 2001).
+    #[serde(default = "default_k")]
+    pub k_n_s_per_m: f64,
+    /// The curves of the eigenvalue route (default: the walker's own).
+    #[serde(default)]
+    pub curve: CurveChoice,
+    /// The walker of the `walker` curve (default: Macdonald's Table 1).
+    #[serde(default)]
+    pub pedestrian: Body,
+    /// Its pace frequency \[Hz\] (default 1.8; the lateral gait is at half).
+    #[serde(default = "default_pace")]
+    pub pace_frequency_hz: f64,
+    /// The lateral modes kept (default: all the bridge has).
+    #[serde(default)]
+    pub modes: Option<usize>,
+    /// The largest crowd searched (default 100 000).
+    #[serde(default = "default_max_walkers")]
+    pub max_walkers: f64,
+    /// g \[m/s²\] (default 9.80665).
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+}
+
+fn default_k() -> f64 {
+    ARUP_K_N_S_PER_M
+}
+fn default_pace() -> f64 {
+    1.8
+}
+fn default_max_walkers() -> f64 {
+    1e5
+}
+fn default_gravity() -> f64 {
+    9.80665
+}
+
+impl Default for Request {
+    fn default() -> Request {
+        Request {
+            k_n_s_per_m: default_k(),
+            curve: CurveChoice::default(),
+            pedestrian: Body::default(),
+            pace_frequency_hz: default_pace(),
+            modes: None,
+            max_walkers: default_max_walkers(),
+            gravity_m_s2: default_gravity(),
+        }
+    }
+}
+
+/// One lateral mode and Arup's critical crowd on it alone.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize)]
+pub struct ModeStability {
+    /// The mode.
+    #[serde(flatten)]
+    pub mode: ModeFacts,
+    /// Arup's critical number of walkers spread over the deck, `4π ζ f M / (k ⟨φ²⟩)`.
+    pub arup_critical_walkers: Option<f64>,
+}
+
+/// The bridge's lateral stability (`pbi lateral stability --json`).
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The bridge.
+    pub bridge: String,
+    /// Arup's k [N s/m].
+    pub k_n_s_per_m: f64,
+    /// Each kept mode (of the bridge with its attachments).
+    pub modes: Vec<ModeStability>,
+    /// The curves of the eigenvalue route, described.
+    pub curve: String,
+    /// The smallest crowd spread over the deck at which a pole loses its damping, by the
+    /// complex eigenvalues (`None`: stable up to `max_walkers`).
+    pub critical_walkers: Option<f64>,
+    /// That pole.
+    pub onset: Option<Pole>,
+    /// The largest crowd searched.
+    pub max_walkers: f64,
+}
+
+/// The lateral bridge's stability.
+pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
+    if bridge.direction != ModeDirection::Lateral {
+        return Err(ParameterError::new(
+            "bridge",
+            format!("\"{}\"", bridge.name),
+            "its modes are vertical: a lateral check needs lateral modes (a modal file with \
+             `direction = \"lateral\"`, or a beam file's `[lateral]`)",
+        )
+        .into());
+    }
+    let k = pbi_param::finite("k_n_s_per_m", request.k_n_s_per_m)?;
+    let g = pbi_param::positive("gravity_m_s2", request.gravity_m_s2)?;
+    let pace = pbi_param::positive("pace_frequency_hz", request.pace_frequency_hz)?;
+    let max = pbi_param::positive("max_walkers", request.max_walkers)?;
+    if max > 1e7 {
+        return Err(ParameterError::new("max_walkers", Num(max), "at most 1e7").into());
+    }
+    let (curve, described) = match &request.curve {
+        CurveChoice::Walker => {
+            let body = request
+                .pedestrian
+                .build(pace, g)
+                .map_err(|e| e.within("pedestrian"))?;
+            (
+                Curve::Walker {
+                    body,
+                    lateral_frequency_hz: 0.5 * pace,
+                    gravity_m_s2: g,
+                },
+                format!(
+                    "the walker's own ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
+                    Num(body.mass_kg),
+                    Num(body.pendulum_length_m),
+                    Num(body.margin_m),
+                    body.placement.name(),
+                    Num(pace)
+                ),
+            )
+        }
+        CurveChoice::Arup => (Curve::arup(k), format!("Arup's, c_p = −{} N s/m", Num(k))),
+        CurveChoice::Dynsys => (Curve::dynsys(), "DynSys's default curves".into()),
+        CurveChoice::Table {
+            frequencies_hz,
+            damping_n_s_per_m,
+            added_mass_kg,
+        } => {
+            check_table(frequencies_hz, damping_n_s_per_m, added_mass_kg)?;
+            (
+                Curve::Table {
+                    frequencies_hz: frequencies_hz.clone(),
+                    damping_n_s_per_m: damping_n_s_per_m.clone(),
+                    added_mass_kg: added_mass_kg.clone(),
+                },
+                format!("a table of {} rows", frequencies_hz.len()),
+            )
+        }
+    };
+    let smeared = Smeared::new(bridge, request.modes)?;
+    let modes = smeared
+        .modes()
+        .into_iter()
+        .map(|m| ModeStability {
+            arup_critical_walkers: arup_critical_number(
+                m.frequency_hz,
+                m.damping_ratio,
+                m.modal_mass_kg,
+                m.mean_square_shape,
+                k,
+            ),
+            mode: m,
+        })
+        .collect();
+    let critical = smeared.critical_number(&curve, max)?;
+    Ok(Report {
+        bridge: bridge.name.clone(),
+        k_n_s_per_m: k,
+        modes,
+        curve: described,
+        critical_walkers: critical.map(|c| c.0),
+        onset: critical.map(|c| c.1),
+        max_walkers: max,
+    })
+}
+
+fn check_table(f: &[f64], c: &[f64], m: &[f64]) -> Result<(), ParameterError> {
+    if f.is_empty() || c.len() != f.len() || m.len() != f.len() {
+        return Err(ParameterError::new(
+            "curve.frequencies_hz",
+            format!("{} frequencies, {} dampings, {} masses", f.len(), c.len(), m.len()),
+            "give as many of each, at least one",
+        ));
+    }
+    for (i, w) in f.windows(2).enumerate() {
+        if !(w[1] > w[0]) {
+            return Err(ParameterError::new(
+                format!("curve.frequencies_hz[{}]", i + 1),
+                Num(w[1]),
+                format!("must be greater than the one before ({})", Num(w[0])),
+            ));
+        }
+    }
+    for (key, values) in [
+        ("curve.frequencies_hz", f),
+        ("curve.damping_n_s_per_m", c),
+        ("curve.added_mass_kg", m),
+    ] {
+        for (i, v) in values.iter().enumerate() {
+            pbi_param::finite(format!("{key}[{i}]"), *v)?;
+        }
+    }
+    Ok(())
+}
