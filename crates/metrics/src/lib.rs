@@ -171,6 +171,11 @@ pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
 /// EN 1990 Annex A2 (A2.4.3.2): recommended maximum vertical deck acceleration [m/s²].
 pub const EN1990_VERTICAL_LIMIT_M_S2: f64 = 0.7;
 
+/// EN 1990 Annex A2 (A2.4.3.2): recommended maximum horizontal deck acceleration for normal
+/// use [m/s²] (0.4 m/s² in exceptional crowd conditions). Recalled, as
+/// `../shared/research-lateral.md` §3.4 gives it: the Annex was not read.
+pub const EN1990_LATERAL_LIMIT_M_S2: f64 = 0.2;
+
 /// Comfort class of a vertical acceleration by the Sétra footbridge guide (2006, Table 2):
 /// maximum < 0.5, mean 0.5–1.0, minimum 1.0–2.5, unacceptable > 2.5 m/s². A value on a
 /// boundary takes the lower comfort (0.5 is "mean", 1.0 "minimum"); 2.5 is still "minimum".
@@ -196,6 +201,22 @@ impl ComfortClass {
         } else if a < 1.0 {
             ComfortClass::Mean
         } else if a <= 2.5 {
+            ComfortClass::Minimum
+        } else {
+            ComfortClass::Unacceptable
+        }
+    }
+
+    /// The class of a lateral acceleration [m/s²] (its absolute value) by Sétra's lateral
+    /// ranges: below 0.15 (CL1), 0.15–0.3 (CL2), 0.3–0.8 (CL3), above 0.8 m/s² (CL4).
+    /// Recalled, as `../shared/research-lateral.md` §3.2 gives them: the guide was not read.
+    pub fn of_lateral(accel_m_s2: f64) -> ComfortClass {
+        let a = accel_m_s2.abs();
+        if a < 0.15 {
+            ComfortClass::Maximum
+        } else if a < 0.3 {
+            ComfortClass::Mean
+        } else if a <= 0.8 {
             ComfortClass::Minimum
         } else {
             ComfortClass::Unacceptable

@@ -24,10 +24,16 @@ pub enum Model {
     Mf,
     /// Moving oscillator (`pbi-baselines`).
     Mo,
+    /// The lateral walkers on the lateral modes (`pbi-lateral`); not among `all`, which are the
+    /// vertical models.
+    Lateral,
 }
 
-/// Every model, in the order reports list them.
+/// Every vertical model, in the order reports list them (`all`).
 pub const MODELS: [Model; 3] = [Model::Pbi, Model::Mf, Model::Mo];
+
+/// Every model by name, the lateral one last.
+const NAMED: [Model; 4] = [Model::Pbi, Model::Mf, Model::Mo, Model::Lateral];
 
 /// [`MODELS`] as a list (a request's default).
 pub(crate) fn all_models() -> Vec<Model> {
@@ -35,18 +41,24 @@ pub(crate) fn all_models() -> Vec<Model> {
 }
 
 impl Model {
-    /// Short name: `pbi`, `mf`, `mo`.
+    /// Short name: `pbi`, `mf`, `mo`, `lateral`.
     pub fn name(self) -> &'static str {
         match self {
             Model::Pbi => "pbi",
             Model::Mf => "mf",
             Model::Mo => "mo",
+            Model::Lateral => "lateral",
         }
     }
 
     /// The model of this short name.
     pub fn named(name: &str) -> Option<Model> {
-        MODELS.into_iter().find(|m| m.name() == name)
+        NAMED.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether it is the lateral model.
+    pub fn is_lateral(self) -> bool {
+        self == Model::Lateral
     }
 }
 
@@ -74,11 +86,29 @@ pub fn parse_models<S: AsRef<str>>(names: &[S], key: &str) -> Result<Vec<Model>,
                 return Err(ParameterError::new(
                     key,
                     format!("\"{name}\""),
-                    "the models are pbi, mf, mo (or all)",
+                    "the models are pbi, mf, mo (or all), and lateral",
                 ));
             }
         }
     }
     out.dedup();
     Ok(out)
+}
+
+/// Refuses the lateral model beside vertical ones under `key`: their accelerations are of
+/// different directions, and one report, table or figure would set them side by side.
+pub(crate) fn one_direction(models: &[Model], key: &str) -> Result<(), ParameterError> {
+    let lateral = models.iter().any(|m| m.is_lateral());
+    if lateral && models.iter().any(|m| !m.is_lateral()) {
+        return Err(ParameterError::new(
+            key,
+            models
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(","),
+            "the lateral model's acceleration is lateral, the others' vertical: run it apart",
+        ));
+    }
+    Ok(())
 }

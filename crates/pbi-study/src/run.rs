@@ -96,6 +96,7 @@ pub fn run(
             ParameterError::new("models", "none", "name at least one of pbi, mf, mo").into(),
         );
     }
+    crate::model::one_direction(&request.models, "models")?;
     if let Some(dir) = &request.out {
         crate::output::check_folder(dir, "out")?;
     }

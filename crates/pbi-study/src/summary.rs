@@ -2,7 +2,7 @@
 
 use crate::Scenario;
 use pbi_core::{Channel, Response, Walker};
-use pbi_metrics::{ComfortClass, EN1990_VERTICAL_LIMIT_M_S2, Signal};
+use pbi_metrics::{ComfortClass, EN1990_LATERAL_LIMIT_M_S2, EN1990_VERTICAL_LIMIT_M_S2, Signal};
 use pbi_types::samples_before;
 use serde::{Deserialize, Serialize};
 
@@ -48,10 +48,13 @@ pub struct RunSummary {
     /// recorded.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub points: Vec<PointPeaks>,
-    /// Sétra comfort class of the peak (of `signal`).
+    /// Sétra comfort class of the peak (of `signal`): of its vertical ranges, or of its lateral
+    /// ones for the lateral model.
     pub comfort_class: ComfortClass,
-    /// Peak within the EN 1990 A2 vertical limit 0.7 m/s².
-    pub en1990_vertical_ok: bool,
+    /// EN 1990 A2's limit for the model's direction [m/s²]: 0.7 vertical, 0.2 lateral.
+    pub en1990_limit_m_s2: f64,
+    /// Peak within that limit.
+    pub en1990_ok: bool,
 }
 
 /// The peaks at one further response point.
@@ -99,6 +102,12 @@ impl RunSummary {
         let i1 = samples_before(exit, fs).clamp(i0, a.len());
         let (peak, i_peak) = pbi_metrics::peak_with_index(a);
         let peak_of = |c: Channel| response.channel(c).map(pbi_metrics::peak);
+        let lateral = model.as_ref() == crate::Model::Lateral.name();
+        let limit = if lateral {
+            EN1990_LATERAL_LIMIT_M_S2
+        } else {
+            EN1990_VERTICAL_LIMIT_M_S2
+        };
         Ok(RunSummary {
             model: model.as_ref().into(),
             signal,
@@ -116,8 +125,13 @@ impl RunSummary {
             peak_velocity_m_s: peak_of(Channel::ResponseVelocity),
             peak_displacement_m: peak_of(Channel::ResponseDisplacement),
             points: point_peaks(response, signal)?,
-            comfort_class: ComfortClass::of_vertical(peak),
-            en1990_vertical_ok: peak <= EN1990_VERTICAL_LIMIT_M_S2,
+            comfort_class: if lateral {
+                ComfortClass::of_lateral(peak)
+            } else {
+                ComfortClass::of_vertical(peak)
+            },
+            en1990_limit_m_s2: limit,
+            en1990_ok: peak <= limit,
         })
     }
 }
@@ -185,7 +199,7 @@ pub struct RunReport {
     pub scenario: String,
     /// The bridge's name.
     pub bridge: String,
-    /// Its first natural frequency F_1 \[Hz\].
+    /// Its first natural frequency F_1 \[Hz\] (of its lateral modes, for the lateral model).
     pub first_frequency_hz: f64,
     /// What every summary is of.
     pub quantity: &'static str,
@@ -197,7 +211,8 @@ pub struct RunReport {
     pub walkers: usize,
     /// Pace frequency F_p of the first walker \[Hz\].
     pub pace_frequency_hz: f64,
-    /// F_p / F_1 [-].
+    /// F_p / F_1 [-]; for the lateral model, the lateral gait over the first lateral mode,
+    /// F_p / (2 F_1).
     pub frequency_ratio: f64,
     /// Mean distance between the first walker's footfalls as simulated \[m\] (`None` for a
     /// single footfall).
@@ -293,9 +308,16 @@ impl RunReport {
         response_position_m: f64,
         models: Vec<RunSummary>,
     ) -> RunReport {
-        let f1 = scenario.bridge.modes.frequencies_hz()[0];
+        // The lateral model's report is of its lateral modes and the lateral gait, F_p/2.
+        let lateral = scenario
+            .lateral
+            .as_ref()
+            .filter(|_| !models.is_empty() && models.iter().all(|m| m.model == "lateral"));
+        let bridge = lateral.map_or(&scenario.bridge, |l| &l.bridge);
+        let f1 = bridge.modes.frequencies_hz()[0];
         let first = walkers.first();
         let pace = first.map_or(f64::NAN, |w| w.pace_frequency_hz);
+        let gait = if lateral.is_some() { 0.5 * pace } else { pace };
         let spacing = first.and_then(|w| match w.footfalls.as_slice() {
             [a, .., b] => {
                 Some((b.position_m - a.position_m).abs() / (w.footfalls.len() - 1) as f64)
@@ -304,14 +326,18 @@ impl RunReport {
         });
         RunReport {
             scenario: scenario.name.clone(),
-            bridge: scenario.bridge.name.clone(),
+            bridge: bridge.name.clone(),
             first_frequency_hz: f1,
-            quantity: "vertical deck acceleration",
+            quantity: if lateral.is_some() {
+                "lateral deck acceleration"
+            } else {
+                "vertical deck acceleration"
+            },
             signal: scenario.signal.describe(),
             response_position_m,
             walkers: walkers.len(),
             pace_frequency_hz: pace,
-            frequency_ratio: pace / f1,
+            frequency_ratio: gait / f1,
             footfall_spacing_m: spacing,
             walking_speed_m_per_s: first.map_or(f64::NAN, |w| w.walking_speed_m_per_s),
             warnings: warnings(

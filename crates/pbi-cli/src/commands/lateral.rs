@@ -111,7 +111,11 @@ const WALKER_FLAGS: [(&str, &str); 9] = [
 struct StabilityArgs {
     /// A bridge file of lateral modes (a modal or matrix file with `direction = "lateral"`,
     /// or a beam file with `[lateral]`).
-    bridge: PathBuf,
+    #[arg(required_unless_present = "scenario", conflicts_with = "scenario")]
+    bridge: Option<PathBuf>,
+    /// The lateral bridge of this scenario, with its lateral dampers.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
     /// Arup's coefficient k [N s/m].
     #[arg(long, default_value_t = 300.0)]
     k: f64,
@@ -197,7 +201,21 @@ fn run_coefficients(args: CoefficientsArgs) -> Result<()> {
 }
 
 fn run_stability(args: StabilityArgs) -> Result<()> {
-    let bridge = pbi_study::load_lateral_bridge(&args.bridge)?;
+    let (bridge, file) = match (&args.bridge, &args.scenario) {
+        (Some(b), _) => (pbi_study::load_lateral_bridge(b)?, b),
+        (None, Some(s)) => {
+            let scenario = pbi_study::load_scenario(Some(s))?;
+            let Some(lateral) = scenario.lateral else {
+                anyhow::bail!(
+                    "`{}` has no lateral modes: give it a `[lateral]` table naming a bridge of \
+                     lateral modes, or a bridge whose modes are lateral (docs/lateral.md)",
+                    s.display()
+                );
+            };
+            (lateral.bridge, s)
+        }
+        (None, None) => anyhow::bail!("give a bridge file of lateral modes, or `--scenario`"),
+    };
     let request = stability::Request {
         k_n_s_per_m: args.k,
         curve: match args.curve {
@@ -220,9 +238,8 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
             ("max_walkers", "--max-walkers"),
         ])
         .collect();
-    let report = stability::run(&bridge, &request).map_err(|e| {
-        anyhow::anyhow!("{} (`{}`)", super::flagged(e, &flags), args.bridge.display())
-    })?;
+    let report = stability::run(&bridge, &request)
+        .map_err(|e| anyhow::anyhow!("{} (`{}`)", super::flagged(e, &flags), file.display()))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
@@ -230,8 +247,12 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
     println!("{}: lateral stability", report.bridge);
     println!(
         "{:>4} {:>10} {:>8} {:>16} {:>8} {:>22}",
-        "mode", "f [Hz]", "ζ [%]", "modal mass [kg]", "⟨φ²⟩", "Arup N_crit (k = ".to_string()
-            + &format!("{})", report.k_n_s_per_m)
+        "mode",
+        "f [Hz]",
+        "ζ [%]",
+        "modal mass [kg]",
+        "⟨φ²⟩",
+        "Arup N_crit (k = ".to_string() + &format!("{})", report.k_n_s_per_m)
     );
     for m in &report.modes {
         let f = &m.mode;
@@ -246,14 +267,20 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
                 .map_or("—".into(), |n| format!("{n:.1}"))
         );
     }
+    if report.damper_modes > 0 {
+        println!(
+            "({} further modes are the dampers' own: the deck barely moves in them)",
+            report.damper_modes
+        );
+    }
     match (report.critical_walkers, report.onset) {
         (Some(n), Some(p)) => println!(
-            "complex eigenvalues, {} curves: unstable from {n:.1} walkers spread over the \
+            "complex eigenvalues with {}: unstable from {n:.1} walkers spread over the \
              deck (the pole at {:.4} Hz loses its damping)",
             report.curve, p.frequency_hz
         ),
         _ => println!(
-            "complex eigenvalues, {} curves: stable up to {} walkers",
+            "complex eigenvalues with {}: stable up to {} walkers",
             report.curve, report.max_walkers
         ),
     }

@@ -26,8 +26,11 @@ pub enum ModelArg {
     Mf,
     /// Moving oscillator.
     Mo,
-    /// All three.
+    /// All three (the vertical models).
     All,
+    /// The lateral walkers on the lateral modes (`[lateral]`, docs/lateral.md), apart from the
+    /// vertical models.
+    Lateral,
 }
 
 /// The models in the order given, `all` expanded, repeats in a row dropped.
@@ -39,6 +42,7 @@ pub fn models(models: &[ModelArg]) -> Vec<Model> {
             ModelArg::Mf => out.push(Model::Mf),
             ModelArg::Mo => out.push(Model::Mo),
             ModelArg::All => out.extend(pbi_study::MODELS),
+            ModelArg::Lateral => out.push(Model::Lateral),
         }
     }
     out.dedup();

@@ -130,7 +130,11 @@ pub fn run(args: Args) -> Result<()> {
 /// A run's report as text.
 fn print_run(scenario: &Scenario, report: &pbi_study::RunReport) {
     println!("{}", report.scenario);
-    let attached = &scenario.bridge.attachments;
+    let lateral = report.quantity.starts_with("lateral");
+    let attached = match (&scenario.lateral, lateral) {
+        (Some(l), true) => &l.bridge.attachments,
+        _ => &scenario.bridge.attachments,
+    };
     let with = if attached.is_empty() {
         String::new()
     } else {
@@ -151,8 +155,13 @@ fn print_run(scenario: &Scenario, report: &pbi_study::RunReport) {
         );
     }
     println!(
-        "F_p = {:.3} Hz (F_p/F_1 = {:.3}), footfalls {} apart, speed {:.3} m/s",
+        "F_p = {:.3} Hz ({} = {:.3}), footfalls {} apart, speed {:.3} m/s",
         report.pace_frequency_hz,
+        if lateral {
+            "lateral gait over F_1, F_p/(2 F_1)"
+        } else {
+            "F_p/F_1"
+        },
         report.frequency_ratio,
         report
             .footfall_spacing_m
@@ -161,7 +170,7 @@ fn print_run(scenario: &Scenario, report: &pbi_study::RunReport) {
     );
     for s in &report.models {
         println!(
-            "{:>3} model: peak {:.4} m/s² (raw {:.4}) at {:.2} s, RMS {:.4} (crossing {:.4}), max 1 s RMS {:.4} m/s²; {}; EN 1990 A2 (0.7 m/s²): {}",
+            "{:>3} model: peak {:.4} m/s² (raw {:.4}) at {:.2} s, RMS {:.4} (crossing {:.4}), max 1 s RMS {:.4} m/s²; {}; EN 1990 A2 ({} m/s²): {}",
             s.model.to_uppercase(),
             s.peak_accel_m_s2,
             s.raw_peak_accel_m_s2,
@@ -170,11 +179,8 @@ fn print_run(scenario: &Scenario, report: &pbi_study::RunReport) {
             s.rms_crossing_accel_m_s2,
             s.max_rms_1s_m_s2,
             s.comfort_class.label(),
-            if s.en1990_vertical_ok {
-                "met"
-            } else {
-                "exceeded"
-            }
+            s.en1990_limit_m_s2,
+            if s.en1990_ok { "met" } else { "exceeded" }
         );
         println!(
             "           on the bridge {:.3}–{:.3} s, {} samples over {:.3} s; peak velocity {} \
@@ -344,16 +350,30 @@ fn plot_run(dir: &Path, scenario: &Scenario, runs: &[pbi_study::run::ModelRun]) 
             label,
             verdict: false,
         };
-        let all = [
-            boundary(0.5, "Sétra CL1/CL2"),
-            Limit {
-                value: pbi_metrics::EN1990_VERTICAL_LIMIT_M_S2,
-                label: "EN 1990 A2 limit",
-                verdict: true,
-            },
-            boundary(1.0, "Sétra CL2/CL3"),
-            boundary(2.5, "Sétra CL3/CL4"),
-        ];
+        let lateral = runs[0].model.is_lateral();
+        let all = if lateral {
+            [
+                boundary(0.15, "Sétra lateral CL1/CL2"),
+                Limit {
+                    value: pbi_metrics::EN1990_LATERAL_LIMIT_M_S2,
+                    label: "EN 1990 A2 lateral limit",
+                    verdict: true,
+                },
+                boundary(0.3, "Sétra lateral CL2/CL3"),
+                boundary(0.8, "Sétra lateral CL3/CL4"),
+            ]
+        } else {
+            [
+                boundary(0.5, "Sétra CL1/CL2"),
+                Limit {
+                    value: pbi_metrics::EN1990_VERTICAL_LIMIT_M_S2,
+                    label: "EN 1990 A2 limit",
+                    verdict: true,
+                },
+                boundary(1.0, "Sétra CL2/CL3"),
+                boundary(2.5, "Sétra CL3/CL4"),
+            ]
+        };
         let weighted = matches!(signal, pbi_metrics::Signal::Weighted(_));
         let limits: &[Limit] = if name == "run" && !weighted {
             &all

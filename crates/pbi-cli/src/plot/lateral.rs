@@ -31,9 +31,17 @@ where
     let area = area
         .titled(&title, ("sans-serif", 19))
         .map_err(|e| anyhow!("{e}"))?;
-    let f0 = r.rows.iter().map(|c| c.frequency_hz).fold(f64::INFINITY, f64::min);
+    let f0 = r
+        .rows
+        .iter()
+        .map(|c| c.frequency_hz)
+        .fold(f64::INFINITY, f64::min);
     let f1 = r.rows.iter().map(|c| c.frequency_hz).fold(0.0f64, f64::max);
-    let (f0, f1) = if f1 > f0 { (f0, f1) } else { (f0 - 0.05, f0 + 0.05) };
+    let (f0, f1) = if f1 > f0 {
+        (f0, f1)
+    } else {
+        (f0 - 0.05, f0 + 0.05)
+    };
     let panels = area.split_evenly((1, 2));
     type Value = fn(&biodyn::lateral::EquivalentCoefficients) -> f64;
     let damping: Value = |c| c.damping_n_s_per_m;
@@ -80,7 +88,9 @@ where
             ))
             .map_err(|e| anyhow!("{e}"))?
             .label(format!("the walker ({})", r.method))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLOURS[0].stroke_width(2)));
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], COLOURS[0].stroke_width(2))
+            });
         if k == 0 {
             let orange = RGBColor(230, 120, 0);
             chart

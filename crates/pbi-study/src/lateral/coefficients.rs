@@ -128,7 +128,9 @@ pub fn run(request: &Request) -> Result<Report, StudyError> {
                 }
             }
             .map_err(|e| match e {
-                biodyn::PedestrianError::Parameter(mut p) if p.key.to_string() == "frequency_hz" => {
+                biodyn::PedestrianError::Parameter(mut p)
+                    if p.key.to_string() == "frequency_hz" =>
+                {
                     p.key = key.into();
                     StudyError::from(p)
                 }

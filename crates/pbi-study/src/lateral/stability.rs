@@ -105,8 +105,11 @@ pub struct Report {
     pub bridge: String,
     /// Arup's k [N s/m].
     pub k_n_s_per_m: f64,
-    /// Each kept mode (of the bridge with its attachments).
+    /// Each kept mode of the bridge with its attachments that moves the deck.
     pub modes: Vec<ModeStability>,
+    /// Kept modes left out of `modes` as a damper's own (the deck barely moves: a unit-peak
+    /// modal mass over 10⁴ times the lightest mode's); the eigenvalues include them.
+    pub damper_modes: usize,
     /// The curves of the eigenvalue route, described.
     pub curve: String,
     /// The smallest crowd spread over the deck at which a pole loses its damping, by the
@@ -117,6 +120,10 @@ pub struct Report {
     /// The largest crowd searched.
     pub max_walkers: f64,
 }
+
+/// A mode whose unit-peak modal mass exceeds the lightest mode's this many times is a
+/// damper's own, not the deck's.
+pub const DECK_MODE_MASS_RATIO: f64 = 1e4;
 
 /// The lateral bridge's stability.
 pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
@@ -149,7 +156,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
                     gravity_m_s2: g,
                 },
                 format!(
-                    "the walker's own ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
+                    "the walker's own curves ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
                     Num(body.mass_kg),
                     Num(body.pendulum_length_m),
                     Num(body.margin_m),
@@ -158,7 +165,10 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
                 ),
             )
         }
-        CurveChoice::Arup => (Curve::arup(k), format!("Arup's, c_p = −{} N s/m", Num(k))),
+        CurveChoice::Arup => (
+            Curve::arup(k),
+            format!("Arup's constant c_p = −{} N s/m", Num(k)),
+        ),
         CurveChoice::Dynsys => (Curve::dynsys(), "DynSys's default curves".into()),
         CurveChoice::Table {
             frequencies_hz,
@@ -172,13 +182,22 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
                     damping_n_s_per_m: damping_n_s_per_m.clone(),
                     added_mass_kg: added_mass_kg.clone(),
                 },
-                format!("a table of {} rows", frequencies_hz.len()),
+                format!("a table of {} frequencies", frequencies_hz.len()),
             )
         }
     };
     let smeared = Smeared::new(bridge, request.modes)?;
-    let modes = smeared
-        .modes()
+    let all = smeared.modes();
+    // A damper's own modes barely move the deck: their unit-peak modal mass is orders of
+    // magnitude above the deck's modes'.
+    let lightest = all
+        .iter()
+        .map(|m| m.modal_mass_kg)
+        .fold(f64::INFINITY, f64::min);
+    let (deck, dampers): (Vec<ModeFacts>, Vec<ModeFacts>) = all
+        .into_iter()
+        .partition(|m| m.modal_mass_kg <= DECK_MODE_MASS_RATIO * lightest);
+    let modes = deck
         .into_iter()
         .map(|m| ModeStability {
             arup_critical_walkers: arup_critical_number(
@@ -196,6 +215,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
         bridge: bridge.name.clone(),
         k_n_s_per_m: k,
         modes,
+        damper_modes: dampers.len(),
         curve: described,
         critical_walkers: critical.map(|c| c.0),
         onset: critical.map(|c| c.1),
@@ -207,7 +227,12 @@ fn check_table(f: &[f64], c: &[f64], m: &[f64]) -> Result<(), ParameterError> {
     if f.is_empty() || c.len() != f.len() || m.len() != f.len() {
         return Err(ParameterError::new(
             "curve.frequencies_hz",
-            format!("{} frequencies, {} dampings, {} masses", f.len(), c.len(), m.len()),
+            format!(
+                "{} frequencies, {} dampings, {} masses",
+                f.len(),
+                c.len(),
+                m.len()
+            ),
             "give as many of each, at least one",
         ));
     }

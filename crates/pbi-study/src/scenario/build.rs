@@ -83,7 +83,13 @@ impl ScenarioFile {
                 .check(fs)
                 .map_err(|e| ParameterError::new("output.signal", signal, e.to_string()))?;
         }
+        let first_gait = gaits.first().copied().unwrap_or(Gait {
+            pace_frequency_hz: 1.9,
+            step_length_m: 0.7,
+        });
+        let lateral = self.lateral(&bridge, origin, first_gait, options.output.gravity_m_s2)?;
         Ok(Scenario {
+            lateral,
             signal,
             mf: self.mf.moving_force()?,
             mo: self.mo.moving_oscillator()?,
@@ -99,10 +105,7 @@ impl ScenarioFile {
             streams: self.streams.clone(),
             monte_carlo: self.monte_carlo,
             crowd: !(self.walkers.is_empty() && self.streams.is_empty()),
-            gait: gaits.first().copied().unwrap_or(Gait {
-                pace_frequency_hz: 1.9,
-                step_length_m: 0.7,
-            }),
+            gait: first_gait,
             options,
             check: self.check.clone().unwrap_or_default(),
             impulses: self.impulses.clone(),
@@ -317,6 +320,102 @@ impl ScenarioFile {
             })
     }
 
+    /// The lateral model's bridge and walker: the scenario's bridge when its modes are lateral,
+    /// `[lateral] bridge`, or the beam's `[lateral]`; `None` when there are no lateral modes
+    /// and no `[lateral]`.
+    fn lateral(
+        &self,
+        bridge: &Bridge,
+        origin: Option<&Path>,
+        gait: Gait,
+        gravity_m_s2: f64,
+    ) -> Result<Option<Lateral>, ScenarioProblem> {
+        let raw = self.lateral.clone().unwrap_or_default();
+        let own = bridge.direction == fe_beam::ModeDirection::Lateral;
+        if own && !self.occupants.is_empty() {
+            return Err(ScenarioProblem::conflict(
+                "occupants",
+                "the scenario's bridge has lateral modes, and people standing still are \
+                 modelled vertically only (IStructE's body): leave `[[occupants]]` out",
+            ));
+        }
+        let lateral_bridge = if own {
+            if raw.bridge.is_some() || !raw.dampers.is_empty() {
+                return Err(ScenarioProblem::conflict(
+                    if raw.bridge.is_some() {
+                        "lateral.bridge"
+                    } else {
+                        "lateral.dampers"
+                    },
+                    "the scenario's bridge has lateral modes itself, with its `[[dampers]]`: \
+                     leave `[lateral] bridge` and `[[lateral.dampers]]` out",
+                ));
+            }
+            bridge.clone()
+        } else {
+            let bare = match (&raw.bridge, bridge.beam_spec()) {
+                (Some(file), _) => load_lateral_bridge(&relative_to(origin, file))?,
+                (None, Some(spec)) if spec.lateral.is_some() => {
+                    spec.build_lateral()
+                        .map_err(|error| ScenarioProblem::Bridge {
+                            key: KeyPath::from("bridge"),
+                            error,
+                        })?
+                }
+                _ if self.lateral.is_none() => return Ok(None),
+                _ => {
+                    return Err(ScenarioProblem::Missing {
+                        key: KeyPath::from("lateral.bridge"),
+                        hint: "the scenario's bridge has no lateral modes: name a bridge file of \
+                               lateral modes (a modal file with `direction = \"lateral\"`, or a \
+                               beam file with `[lateral]`), or give the beam file a `[lateral]` \
+                               table"
+                            .into(),
+                    });
+                }
+            };
+            let (ours, theirs) = (bridge.line.deck_length_m(), bare.line.deck_length_m());
+            if (ours - theirs).abs() > 1e-6 * ours {
+                return Err(ParameterError::new(
+                    "lateral.bridge",
+                    format!("a walking line of {theirs} m"),
+                    format!(
+                        "the walkers cross the scenario's bridge, whose walking line is {ours} m: \
+                         the lateral bridge's must be as long"
+                    ),
+                )
+                .into());
+            }
+            let dampers = crate::attachments::attachments(&raw.dampers, &[], theirs)
+                .map_err(|e| e.within("lateral"))?;
+            bare.with_attachments(&dampers)
+                .map_err(|error| ScenarioProblem::Bridge {
+                    key: KeyPath::from("lateral.dampers"),
+                    error,
+                })?
+        };
+        let body = raw
+            .pedestrian
+            .build(gait.pace_frequency_hz, gravity_m_s2)
+            .map_err(|e| e.within("lateral.pedestrian"))?;
+        if let Some(k) = raw.modes {
+            let available = lateral_bridge.modes.len();
+            if k == 0 || k > available {
+                return Err(ParameterError::new(
+                    "lateral.modes",
+                    k,
+                    format!("must lie in [1, {available}] (the lateral bridge's modes)"),
+                )
+                .into());
+            }
+        }
+        Ok(Some(Lateral {
+            bridge: lateral_bridge,
+            body,
+            modes: raw.modes,
+        }))
+    }
+
     fn is_default(&self) -> bool {
         self.dampers.is_empty()
             && self.occupants.is_empty()
@@ -328,6 +427,7 @@ impl ScenarioFile {
             && self.bridge.file.is_none()
             && self.bridge.inline.is_none()
             && self.impulses.is_empty()
+            && self.lateral.is_none()
     }
 
     fn title(&self, origin: Option<&Path>, default: bool) -> String {

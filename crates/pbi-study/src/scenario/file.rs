@@ -306,8 +306,32 @@ pub struct ScenarioFile {
     pub occupants: Vec<crate::attachments::OccupantsRaw>,
     /// The guideline check's settings (`pbi check`).
     pub check: Option<crate::check::CheckSettings>,
+    /// The lateral model: its bridge, walker and modes (`--model lateral`, docs/lateral.md).
+    pub lateral: Option<LateralRaw>,
     /// Force impulses on the deck besides the walkers (a hammer blow or a heel drop: `time_s`,
     /// `position_m`, `impulse_n_s`), in PBI only: MF and MO refuse a scenario that has them.
     #[serde(default)]
     pub impulses: Vec<pbi_core::Impulse>,
+}
+
+/// `[lateral]`: what the lateral model (`--model lateral`) reads besides the walkers, whose
+/// footfalls and exits it takes from the scenario's walkers and streams.
+#[derive(schemars::JsonSchema, Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LateralRaw {
+    /// A bridge file of lateral modes, relative to the scenario file: a modal or matrix file
+    /// with `direction = "lateral"`, or a beam file with `[lateral]` (its walking line as long as
+    /// the scenario's bridge's). Default: the scenario's bridge, when its modes are lateral, or
+    /// its beam's `[lateral]`.
+    pub bridge: Option<PathBuf>,
+    /// The walkers' lateral body, every walker's (default: Macdonald 2009 Table 1).
+    #[serde(default)]
+    pub pedestrian: crate::lateral::Body,
+    /// Lateral modes kept (default: all the lateral bridge has).
+    pub modes: Option<usize>,
+    /// Tuned mass dampers acting laterally, on a lateral bridge of its own (`bridge`, or the
+    /// beam's `[lateral]`); on a scenario bridge whose modes are lateral, `[[dampers]]` act
+    /// laterally already.
+    #[serde(default)]
+    pub dampers: Vec<crate::attachments::DamperRaw>,
 }

@@ -97,6 +97,19 @@ pub struct Scenario {
     pub check: crate::check::CheckSettings,
     /// Force impulses on the deck (PBI only; checked to lie on the deck, finite).
     pub impulses: Vec<pbi_core::Impulse>,
+    /// The lateral model's bridge and walker, when the scenario has lateral modes.
+    pub lateral: Option<Lateral>,
+}
+
+/// What the lateral model of a scenario runs on.
+#[derive(Debug, Clone)]
+pub struct Lateral {
+    /// The lateral modes (with their dampers), on a walking line as long as the scenario's.
+    pub bridge: Bridge,
+    /// Every walker's lateral body.
+    pub body: biodyn::lateral::LateralPedestrian,
+    /// Lateral modes kept (all when `None`).
+    pub modes: Option<usize>,
 }
 
 impl Scenario {
@@ -175,6 +188,7 @@ impl Scenario {
             Model::Pbi => "solver",
             Model::Mf => "mf",
             Model::Mo => "mo",
+            Model::Lateral => "lateral",
         };
         // The keys of the model's own table, as its serde type reads them: an option added
         // there is remapped without a list to keep.
@@ -187,6 +201,20 @@ impl Scenario {
             Model::Mf | Model::Mo => BASELINE
                 .get_or_init(property_names::<BaselineRaw>)
                 .contains(k),
+            // The lateral solver's `modes` and `body` (its walker, `[lateral] pedestrian`).
+            Model::Lateral => k == "modes",
+        };
+        let error = match (model, error) {
+            (Model::Lateral, ModelError::Parameter(p)) if matches!(p.key.segments(), [Segment::Key(k), ..] if k == "body") =>
+            {
+                let rest = p
+                    .key
+                    .strip_prefix(&KeyPath::from("body"))
+                    .expect("starts so");
+                let key = rest.within("lateral.pedestrian");
+                ModelError::Parameter(ParameterError { key, ..p })
+            }
+            (_, e) => e,
         };
         error.map_key(|key| match key.segments() {
             [Segment::Key(k), ..] if own(k) => key.within(section),
@@ -211,6 +239,19 @@ impl Scenario {
         &self,
         model: Model,
     ) -> Result<Box<dyn pbi_core::Simulate>, ModelError> {
+        let lateral_bridge = self.bridge.direction == fe_beam::ModeDirection::Lateral;
+        if lateral_bridge && !model.is_lateral() {
+            return Err(ParameterError::new(
+                "bridge",
+                format!("\"{}\"", self.bridge.name),
+                format!(
+                    "its modes are lateral: {} is a vertical model; run the lateral one \
+                     (`--model lateral`)",
+                    model.name()
+                ),
+            )
+            .into());
+        }
         if !self.impulses.is_empty() && model != Model::Pbi {
             return Err(ParameterError::new(
                 "impulses",
@@ -239,6 +280,26 @@ impl Scenario {
                 self.options.output.clone(),
                 self.mo.clone(),
             )?),
+            Model::Lateral => {
+                let Some(lateral) = &self.lateral else {
+                    return Err(ParameterError::new(
+                        "lateral",
+                        "not given",
+                        "the lateral model needs lateral modes: a `[lateral]` table naming a \
+                         bridge of lateral modes, a beam file with `[lateral]`, or a scenario \
+                         bridge whose modes are lateral (docs/lateral.md)",
+                    )
+                    .into());
+                };
+                Box::new(pbi_lateral::LateralSolver::new(
+                    &lateral.bridge,
+                    pbi_lateral::LateralOptions {
+                        output: self.options.output.clone(),
+                        body: lateral.body,
+                        modes: lateral.modes,
+                    },
+                )?)
+            }
         })
     }
 }

@@ -99,7 +99,11 @@ pub fn load_lateral_bridge(path: &Path) -> Result<Bridge, FileError> {
     }
     let bridge = load_bridge(path)?;
     if bridge.direction != fe_beam::ModeDirection::Lateral {
-        let table = if table.contains_key("modal") { "modal" } else { "matrices" };
+        let table = if table.contains_key("modal") {
+            "modal"
+        } else {
+            "matrices"
+        };
         return Err(FileError::at(
             path,
             None,

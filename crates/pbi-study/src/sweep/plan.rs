@@ -257,6 +257,20 @@ impl SweepPlan {
                 .map_err(|e| refuse(Setting::Models, true, e.into()))?,
             (None, None) => crate::MODELS.to_vec(),
         };
+        if models.iter().any(|m| m.is_lateral()) {
+            let error = ParameterError::new(
+                "models",
+                "lateral",
+                "a sweep walks the vertical subjects at paces over the first vertical mode's \
+                 frequency; for the lateral model, run the crowd (`pbi run --model lateral`) or \
+                 check its stability (`pbi lateral stability`)",
+            );
+            return Err(refuse(
+                Setting::Models,
+                given.models.is_none(),
+                error.into(),
+            ));
+        }
         let repetitions = repetitions(file, given, (subjects.len(), paces.len(), models.len()))?;
         let variability = variability(file, given)?;
         Ok(SweepPlan {
