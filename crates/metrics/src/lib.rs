@@ -52,7 +52,27 @@ pub fn rms(x: &[f64]) -> f64 {
     if x.is_empty() {
         return 0.0;
     }
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+    let plain = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+    match overflow_scale(plain, x) {
+        Some(m) => m * rms(&scaled(x, m)),
+        None => plain,
+    }
+}
+
+/// When a figure of squares or fourth powers overflowed though every sample is finite (a
+/// record of 1e160, say, from a linear model run far past its instability), the largest
+/// magnitude to divide the record by and multiply the figure back with; `None` otherwise, so a
+/// record that does not overflow gets the plain figure, bit for bit.
+fn overflow_scale(figure: f64, x: &[f64]) -> Option<f64> {
+    if figure.is_finite() || !x.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let largest = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (largest > 0.0).then_some(largest)
+}
+
+fn scaled(x: &[f64], by: f64) -> Vec<f64> {
+    x.iter().map(|v| v / by).collect()
 }
 
 /// Running RMS over a trailing window of `window` samples: element `i` is the RMS of
@@ -97,14 +117,22 @@ pub fn max_running_rms(x: &[f64], sample_rate_hz: f64, window_s: f64) -> f64 {
     }
     let mut largest = f64::NEG_INFINITY;
     running_sums_of_squares(x, window, |sum| largest = largest.max(sum));
-    (largest / window as f64).max(0.0).sqrt()
+    let plain = (largest / window as f64).max(0.0).sqrt();
+    match overflow_scale(plain, x) {
+        Some(m) => m * max_running_rms(&scaled(x, m), sample_rate_hz, window_s),
+        None => plain,
+    }
 }
 
 /// Vibration dose value VDV = (∫ x⁴ dt)^¼ of a record sampled at `sample_rate_hz`
 /// \[m/s^1.75 for an acceleration in m/s²\] (ISO 2631-1:1997, 6.3.2, Eq. 8; BS 6472-1:2008), by
 /// the rectangle rule; on a weighted acceleration (W_k, or W_b for BS 6472).
 pub fn vdv(x: &[f64], sample_rate_hz: f64) -> f64 {
-    (x.iter().map(|v| v.powi(4)).sum::<f64>() / sample_rate_hz).powf(0.25)
+    let plain = (x.iter().map(|v| v.powi(4)).sum::<f64>() / sample_rate_hz).powf(0.25);
+    match overflow_scale(plain, x) {
+        Some(m) => m * vdv(&scaled(x, m), sample_rate_hz),
+        None => plain,
+    }
 }
 
 /// Mean, sample standard deviation and quantiles of one quantity over realisations or
@@ -252,6 +280,26 @@ mod tests {
         assert_eq!(quantile(&[], 0.5), None);
         assert_eq!(quantile(&x, 1.5), None);
         assert_eq!(quantile(&[1.0, f64::NAN], 0.5), None);
+    }
+
+    #[test]
+    fn huge_records_give_finite_figures() {
+        // A linear model run far past its instability: squares and fourth powers overflow.
+        let x: Vec<f64> = (0..100).map(|i| 1e200 * (i as f64 * 0.3).sin()).collect();
+        let small: Vec<f64> = x.iter().map(|v| v / 1e200).collect();
+        for (big, unit) in [
+            (rms(&x), rms(&small)),
+            (
+                max_running_rms(&x, 10.0, 1.0),
+                max_running_rms(&small, 10.0, 1.0),
+            ),
+            (vdv(&x, 10.0), vdv(&small, 10.0)),
+        ] {
+            assert!(
+                big.is_finite() && (big / 1e200 / unit - 1.0).abs() < 1e-12,
+                "{big} {unit}"
+            );
+        }
     }
 
     #[test]

@@ -225,6 +225,11 @@ pub struct RunReport {
     pub warnings: Vec<String>,
 }
 
+/// The lateral acceleration above which Sétra (2006) expects lock-in: 0.10 m/s² (recalled,
+/// `../shared/research-lateral.md` §3.2; Macdonald 2009 §1a confirms "approximately
+/// 0.15 m/s²" from Sétra's tests).
+pub const LOCK_IN_M_S2: f64 = 0.1;
+
 /// Warnings about a run's inputs and results that are legal but physically suspect: a bridge
 /// whose first mode has no damping (its response never decays: a `[damping]` table left out
 /// means none), and a peak above g (the walker would lose contact: the linear model no longer
@@ -289,6 +294,19 @@ pub fn warnings<'a>(
         ));
     }
     let g = scenario.options.output.gravity_m_s2;
+    let peaks: Vec<(&str, &str, f64)> = peaks.into_iter().collect();
+    for (_, what, peak) in peaks
+        .iter()
+        .filter(|p| p.0 == "lateral" && p.2 > LOCK_IN_M_S2)
+    {
+        out.push(format!(
+            "LATERAL: {what} {peak:.3} m/s² passes {LOCK_IN_M_S2} m/s², above which Sétra \
+             (2006) expects walkers to synchronise with the deck (lock-in): the balancing \
+             walker here keeps its own pace and grows linearly without bound above its critical \
+             crowd, so the response beyond is of the model, not of a crowd \
+             (`pbi lateral stability`; docs/lateral.md)"
+        ));
+    }
     for (model, what, peak) in peaks.into_iter().filter(|p| p.2 > g) {
         out.push(format!(
             "{}: {what} {peak:.2} m/s² exceeds g = {g} m/s²: a walker would lose contact with \

@@ -310,11 +310,16 @@ fn plot_run(dir: &Path, scenario: &Scenario, runs: &[pbi_study::run::ModelRun]) 
     let (entry, exit) = runs[0].response.on_deck_span_s();
     let position = runs[0].response.response_position_m;
     let signal = scenario.signal;
+    let quantity = if runs[0].model.is_lateral() {
+        "lateral acceleration"
+    } else {
+        "acceleration"
+    };
     let mut figures = vec![(
         "run",
         signal,
         format!(
-            "{} — acceleration at x = {position:.2} m, {}",
+            "{} — {quantity} at x = {position:.2} m, {}",
             scenario.name,
             signal.label()
         ),
@@ -323,10 +328,7 @@ fn plot_run(dir: &Path, scenario: &Scenario, runs: &[pbi_study::run::ModelRun]) 
         figures.push((
             "run-raw",
             pbi_metrics::Signal::Raw,
-            format!(
-                "{} — acceleration at x = {position:.2} m, raw",
-                scenario.name
-            ),
+            format!("{} — {quantity} at x = {position:.2} m, raw", scenario.name),
         ));
     }
     for (name, signal, title) in figures {
@@ -389,7 +391,7 @@ fn plot_run(dir: &Path, scenario: &Scenario, runs: &[pbi_study::run::ModelRun]) 
             pbi_cli::plot::time_history(
                 &dir.join(format!("{name}.{ext}")),
                 &title,
-                "acceleration [m/s²]",
+                &format!("{quantity} [m/s²]"),
                 &series,
                 &marks,
             )?;
