@@ -29,6 +29,7 @@ use serde::Serialize;
 
 pub mod dg11;
 pub mod hivoss;
+pub mod lateral;
 pub mod response_factor;
 pub mod uk_na;
 

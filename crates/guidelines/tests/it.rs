@@ -527,3 +527,99 @@ fn a_steady_sine_has_the_response_factor_of_its_weighted_rms() {
         assert!(close(r, expected / 0.005, 5e-3));
     }
 }
+
+#[test]
+fn hivoss_lateral_on_a_50_m_span_by_hand() {
+    // The lateral reading (HiVoSS with P = 35 N and the lateral ψ as DynSys implements them):
+    // L 50 m, b 2.5 m → S 125 m²; TC3 d 0.5 → n 62.5; ζ 1 %: n_eq = 10.8·√(0.01·62.5) = 8.5381,
+    // n' = 0.068305 /m²; f 0.9 Hz → ψ 1; p = 35·0.068305 = 2.39067 N/m²; μ 1500 kg/m:
+    // a = 2·2.390682·2.5/(π·0.01·1500) = 0.253659 m/s² (lateral CL2, below 0.3).
+    // Arup: N_crit = 8π·0.01·0.9·37 500/300 = 28.274 walkers < 62.5 on the deck: unstable.
+    let mode = span_mode(1, 50.0, 1500.0, 0.9, 0.01);
+    let r = pbi_guidelines::lateral::hivoss(&[mode], 2.5, TrafficClass::TC3, ComfortLevel::CL2)
+        .unwrap();
+    let (accel, lock_in) = (&r.checks[0], &r.checks[1]);
+    let q = |c: &pbi_guidelines::Check, s: &str| {
+        c.quantities.iter().find(|q| q.symbol == s).unwrap().value
+    };
+    assert!(close(q(accel, "n_eq"), 8.538150, 1e-6));
+    assert!(close(q(accel, "p"), 2.390682, 1e-5));
+    assert!(
+        close(accel.peak_accel_m_s2.unwrap(), 0.2536592, 1e-5),
+        "{accel:?}"
+    );
+    assert_eq!(accel.limit, Some(0.3));
+    assert_eq!(accel.verdict, Verdict::Pass);
+    assert!(close(q(lock_in, "N_crit"), 28.27433, 1e-5), "{lock_in:?}");
+    assert_eq!(lock_in.verdict, Verdict::Fail);
+    // Outside 0.5–1.2 Hz nothing is required; DynSys's `HIVOSS` takes ψ at 3.05 Hz vertical
+    // (0.153) for every lateral mode, a bug: here ψ(1.0 Hz) = 1, ψ(0.6) = 0.5, ψ(1.1) = 0.5.
+    let high = span_mode(1, 50.0, 1500.0, 1.3, 0.01);
+    let r = pbi_guidelines::lateral::hivoss(&[high], 2.5, TrafficClass::TC3, ComfortLevel::CL2)
+        .unwrap();
+    assert_eq!(r.checks[0].verdict, Verdict::NotRequired);
+    use pbi_guidelines::lateral::{psi_lateral_hivoss, psi_lateral_setra, setra_lateral_range};
+    for (f, psi) in [
+        (0.4, 0.0),
+        (0.6, 0.5),
+        (0.7, 1.0),
+        (1.0, 1.0),
+        (1.1, 0.5),
+        (1.25, 0.0),
+    ] {
+        assert!((psi_lateral_hivoss(f) - psi).abs() < 1e-12, "{f} Hz");
+    }
+    for (f, psi) in [(0.3, 0.0), (0.4, 0.5), (0.8, 1.0), (1.2, 0.5), (1.3, 0.0)] {
+        assert!((psi_lateral_setra(f) - psi).abs() < 1e-12, "{f} Hz");
+    }
+    for (f, range) in [(0.2, 4), (0.4, 2), (0.8, 1), (1.2, 2), (2.0, 3), (2.6, 4)] {
+        assert_eq!(setra_lateral_range(f), range, "{f} Hz");
+    }
+}
+
+#[test]
+fn setra_lateral_checks_comfort_lock_in_and_the_critical_crowd() {
+    // Class II (0.8 P/m²) on the span above at 0.9 Hz (range 1, case 1): n 100,
+    // n_eq = 10.8·√(0.01·100) = 10.8, p = 35·10.8/125 = 3.024 N/m², a = 2·3.024·2.5/(π·0.01·1500)
+    // = 0.32086 m/s²: above the mean comfort 0.3 and above 0.10 against lock-in.
+    let mode = span_mode(1, 50.0, 1500.0, 0.9, 0.01);
+    let r =
+        pbi_guidelines::lateral::setra(&[mode], 2.5, SetraClass::II, ComfortLevel::CL2).unwrap();
+    assert_eq!(r.checks.len(), 3);
+    assert!(close(r.checks[0].peak_accel_m_s2.unwrap(), 0.320856, 1e-5));
+    assert_eq!(r.checks[0].limit, Some(0.3));
+    assert_eq!(r.checks[1].limit, Some(0.10));
+    assert_eq!(r.checks[1].verdict, Verdict::Fail);
+    assert_eq!(r.checks[2].verdict, Verdict::Fail);
+}
+
+#[test]
+fn uk_na_lateral_d_is_arups_criterion_for_a_uniform_deck() {
+    // D = ζ m / m_ped; a uniform deck and crowd is stable by Arup exactly when
+    // D > k/(4π f m_p) (research-lateral.md §3.3): with k 300, 70 kg, 1.0 Hz, 0.3410; the
+    // digitised Figure NA.11 reads 0.34 there. Class C: 0.8 P/m² × 2.5 m × 70 kg = 140 kg/m.
+    // μ 1500, ζ 1 %: D = 15/140 = 0.10714 < 0.34: unstable; ζ 4 %: 0.4286 ≥ 0.34: stable.
+    let arup = 300.0 / (4.0 * PI * 1.0 * 70.0);
+    assert!((arup - 0.3410).abs() < 1e-4);
+    let figure = pbi_guidelines::lateral::uk_na_figure_na11(1.0).unwrap();
+    assert!(
+        (figure - arup).abs() < 0.02 * arup,
+        "{figure} against {arup}"
+    );
+    for (zeta, verdict) in [(0.01, Verdict::Fail), (0.04, Verdict::Pass)] {
+        let mode = span_mode(1, 50.0, 1500.0, 1.0, zeta);
+        let r = pbi_guidelines::lateral::uk_na(&[mode], 2.5, BridgeClass::C, None).unwrap();
+        let d = r.checks[0]
+            .quantities
+            .iter()
+            .find(|q| q.symbol == "D")
+            .unwrap()
+            .value;
+        assert!(close(d, zeta * 1500.0 / 140.0, 1e-6), "{d}");
+        assert_eq!(r.checks[0].verdict, verdict);
+    }
+    // Above 1.5 Hz, none; class A has no crowd.
+    let mode = span_mode(1, 50.0, 1500.0, 1.6, 0.01);
+    let r = pbi_guidelines::lateral::uk_na(&[mode], 2.5, BridgeClass::C, None).unwrap();
+    assert_eq!(r.checks[0].verdict, Verdict::NotRequired);
+}
