@@ -252,18 +252,58 @@ impl Smeared {
     }
 
     /// Every pole with `walkers` walkers, the curve evaluated at each pole's own damped
-    /// frequency (a p–k iteration from the bridge's own pole); a pole whose iteration finds no
-    /// oscillatory pole (overdamped) is left out.
+    /// frequency: a p–k iteration per pole, each followed from the bridge's own pole as the
+    /// crowd grows (so that no two poles are taken for one where they come close); a pole that
+    /// turns overdamped is left out.
     pub fn poles(&self, walkers: f64, curve: &Curve) -> Result<Vec<Pole>, ModelError> {
-        let bare = self.poles_with(0.0, 0.0, 0.0);
-        let mut out = Vec::with_capacity(bare.len());
-        for start in bare {
+        let mut tracked = self.poles_with(0.0, 0.0, 0.0);
+        let mut n = 0.0;
+        while n < walkers {
+            let next = continuation_step(n).min(walkers);
+            (n, tracked) = self.advance(n, next, &tracked, curve)?;
+        }
+        Ok(tracked.iter().map(|&l| pole_of(l)).collect())
+    }
+
+    /// The poles at `to` walkers followed from `tracked`, those at `from`: the step halved
+    /// until every pole's iteration converges on a pole of its own.
+    fn advance(
+        &self,
+        from: f64,
+        to: f64,
+        tracked: &[Complex<f64>],
+        curve: &Curve,
+    ) -> Result<(f64, Vec<Complex<f64>>), ModelError> {
+        let mut target = to;
+        for _ in 0..MAX_HALVINGS {
+            if let Some(poles) = self.follow(target, tracked, curve)? {
+                return Ok((target, poles));
+            }
+            target = 0.5 * (from + target);
+        }
+        Err(ModelError::Numerical(format!(
+            "the lateral poles could not be followed from {} to {} walkers: two of them meet",
+            Num(from),
+            Num(to)
+        )))
+    }
+
+    /// Each of `starts` iterated to its pole with `walkers` walkers; `None` when two end on
+    /// the same pole (the step was too long) or one fails to converge. Overdamped poles drop.
+    fn follow(
+        &self,
+        walkers: f64,
+        starts: &[Complex<f64>],
+        curve: &Curve,
+    ) -> Result<Option<Vec<Complex<f64>>>, ModelError> {
+        let mut out: Vec<Complex<f64>> = Vec::with_capacity(starts.len());
+        let mut from: Vec<Complex<f64>> = Vec::with_capacity(starts.len());
+        for &start in starts {
             let mut lambda = start;
             let mut converged = false;
             let mut overdamped = false;
             for _ in 0..MAX_ITERATIONS {
-                let f = lambda.im / (2.0 * PI);
-                let (c, m) = curve.at(f)?;
+                let (c, m) = curve.at(lambda.im / (2.0 * PI))?;
                 let poles = self.poles_with(walkers, c, m);
                 let Some(next) = poles
                     .iter()
@@ -283,24 +323,24 @@ impl Smeared {
             if overdamped {
                 continue;
             }
-            if !converged {
-                return Err(ModelError::Numerical(format!(
-                    "the p–k iteration of the pole from {} Hz did not converge in \
-                     {MAX_ITERATIONS} iterations with {} walkers",
-                    Num(start.im / (2.0 * PI)),
-                    Num(walkers)
-                )));
-            }
-            out.push(Pole {
-                frequency_hz: lambda.im / (2.0 * PI),
-                damping_ratio: -lambda.re / lambda.norm(),
+            // Two poles that were apart must stay apart (two that started together, as two
+            // identical dampers' own, may end together).
+            let taken = out.iter().zip(&from).any(|(p, s)| {
+                (*p - lambda).norm() <= 1e-9 * lambda.norm()
+                    && (*s - start).norm() > 1e-6 * start.norm()
             });
+            if !converged || taken {
+                return Ok(None);
+            }
+            out.push(lambda);
+            from.push(start);
         }
-        Ok(out)
+        Ok(Some(out))
     }
 
     /// The smallest number of walkers at which a pole's damping ratio reaches zero (to 1e-6 of
-    /// it), and the pole there; `None` when no pole loses its damping up to `max_walkers`.
+    /// it), and the pole there; `None` when no pole loses its damping up to `max_walkers`. The
+    /// poles are followed from the bridge's own as the crowd grows, then bisected.
     pub fn critical_number(
         &self,
         curve: &Curve,
@@ -314,43 +354,58 @@ impl Smeared {
             )
             .into());
         }
-        let least = |n: f64| -> Result<Pole, ModelError> {
-            let poles = self.poles(n, curve)?;
-            Ok(poles
-                .into_iter()
+        let least = |poles: &[Complex<f64>]| {
+            poles
+                .iter()
+                .map(|&l| pole_of(l))
                 .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
-                .unwrap_or(Pole {
-                    frequency_hz: f64::NAN,
-                    damping_ratio: f64::INFINITY,
-                }))
         };
-        if least(0.0)?.damping_ratio <= 0.0 {
-            return Ok(Some((0.0, least(0.0)?)));
+        let bare = self.poles_with(0.0, 0.0, 0.0);
+        if let Some(p) = least(&bare).filter(|p| p.damping_ratio <= 0.0) {
+            return Ok(Some((0.0, p)));
         }
-        // Double until unstable, then bisect.
-        let (mut lo, mut hi) = (0.0, 1.0);
-        while least(hi)?.damping_ratio > 0.0 {
-            lo = hi;
-            hi *= 2.0;
-            if hi > max_walkers {
-                if least(max_walkers)?.damping_ratio > 0.0 {
-                    return Ok(None);
+        let (mut lo, mut lo_poles) = (0.0, bare);
+        loop {
+            if lo >= max_walkers {
+                return Ok(None);
+            }
+            let next = continuation_step(lo).min(max_walkers);
+            let (hi, hi_poles) = self.advance(lo, next, &lo_poles, curve)?;
+            if least(&hi_poles).is_some_and(|p| p.damping_ratio <= 0.0) {
+                // Bisect between lo (stable) and hi (not), following from lo's poles.
+                let mut hi = hi;
+                let mut hi_poles = hi_poles;
+                while hi - lo > 1e-6 * hi {
+                    let mid = 0.5 * (lo + hi);
+                    let (at, poles) = self.advance(lo, mid, &lo_poles, curve)?;
+                    if least(&poles).is_some_and(|p| p.damping_ratio <= 0.0) {
+                        (hi, hi_poles) = (at, poles);
+                    } else {
+                        (lo, lo_poles) = (at, poles);
+                    }
                 }
-                hi = max_walkers;
-                break;
+                let onset = least(&hi_poles).expect("an unstable pole");
+                return Ok(Some((hi, onset)));
             }
+            (lo, lo_poles) = (hi, hi_poles);
         }
-        while hi - lo > 1e-6 * hi {
-            let mid = 0.5 * (lo + hi);
-            if least(mid)?.damping_ratio > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        Ok(Some((hi, least(hi)?)))
     }
 }
+
+/// The next crowd size of the continuation from `walkers`: 5 % more, and at least one more.
+fn continuation_step(walkers: f64) -> f64 {
+    (walkers * 1.05).max(walkers + 1.0)
+}
+
+fn pole_of(lambda: Complex<f64>) -> Pole {
+    Pole {
+        frequency_hz: lambda.im / (2.0 * PI),
+        damping_ratio: -lambda.re / lambda.norm(),
+    }
+}
+
+/// Most halvings of one continuation step.
+pub const MAX_HALVINGS: usize = 40;
 
 /// Most p–k iterations of one pole.
 pub const MAX_ITERATIONS: usize = 200;

@@ -510,3 +510,32 @@ fn stocktons_critical_crowd_is_dynsyss() {
         assert!(compared >= 2, "{file}: {compared} rows compared");
     }
 }
+
+#[test]
+fn poles_are_followed_as_the_crowd_grows_and_do_not_swap() {
+    // Stockton with its TMDs and the walker's own curves: the pole near 1.03 Hz loses its
+    // damping between 3000 and 5000 walkers. Iterated from the bridge's own poles at once, it
+    // was lost at 5000 (two poles ended on the one at 0.914 Hz) and the onset read 73 232.
+    let smeared = Smeared::new(&stockton(true), None).unwrap();
+    let curve = Curve::Walker {
+        body: LateralPedestrian::MACDONALD_2009,
+        lateral_frequency_hz: 0.9,
+        gravity_m_s2: 9.80665,
+    };
+    let at = |n: f64| smeared.poles(n, &curve).unwrap();
+    assert!(at(3000.0).iter().all(|p| p.damping_ratio > 0.0));
+    let unstable: Vec<_> = at(5000.0)
+        .into_iter()
+        .filter(|p| p.damping_ratio < 0.0)
+        .collect();
+    assert_eq!(unstable.len(), 1, "{unstable:?}");
+    assert!(
+        (unstable[0].frequency_hz - 1.036).abs() < 0.005,
+        "{unstable:?}"
+    );
+    let (n, pole) = smeared.critical_number(&curve, 1e5).unwrap().unwrap();
+    assert!(
+        n > 3000.0 && n < 5000.0 && (pole.frequency_hz - 1.03).abs() < 0.01,
+        "{n} {pole:?}"
+    );
+}

@@ -220,14 +220,34 @@ pub struct CheckReport {
     /// With `models`: per mode the guideline loads, the models at resonance.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub interaction: Vec<Interaction>,
-    /// The overall verdict.
+    /// The lateral checks, when the scenario has lateral modes (`[lateral]`, or a bridge whose
+    /// modes are lateral) and the guideline has any (HiVoSS, Sétra, the UK NA).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralCheck>,
+    /// The overall verdict, of the vertical and the lateral checks.
     pub verdict: Verdict,
+}
+
+/// A guideline's lateral checks of a scenario's lateral modes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LateralCheck {
+    /// The lateral bridge's name.
+    pub bridge: String,
+    /// The lateral modes checked.
+    pub modes: Vec<Mode>,
+    /// The lateral report: per mode the acceleration and the stability.
+    pub report: Report,
 }
 
 /// The modes of a scenario's bridge as the guidelines see them (up to
 /// [`MAX_FREQUENCY_HZ`]), and how many lie above.
 pub fn modes_of(scenario: &Scenario) -> Result<(Vec<Mode>, usize), StudyError> {
-    let bridge = &scenario.bridge;
+    modes_of_bridge(&scenario.bridge)
+}
+
+/// The modes of a bridge as the guidelines see them (up to [`MAX_FREQUENCY_HZ`]), and how many
+/// lie above.
+pub fn modes_of_bridge(bridge: &fe_beam::Bridge) -> Result<(Vec<Mode>, usize), StudyError> {
     let line = &bridge.line;
     let frequencies = bridge.modes.frequencies_hz();
     let kept = frequencies
@@ -316,6 +336,36 @@ pub fn check(
     models: bool,
 ) -> Result<CheckReport, StudyError> {
     let guideline = guideline_of(settings)?;
+    let lateral = lateral_check(scenario, settings, guideline)?;
+    if scenario.bridge.direction == fe_beam::ModeDirection::Lateral {
+        // The scenario's bridge is its lateral modes: the lateral checks are the whole check.
+        let mut notes = vec![
+            "the scenario's bridge has lateral modes only: the lateral checks are all there is \
+             to check (a vertical check needs the vertical modes, a bridge of its own)"
+                .to_string(),
+        ];
+        notes.extend(settings.unused_by(guideline));
+        let verdict = lateral
+            .as_ref()
+            .map_or(Verdict::NotRequired, |l| l.report.verdict());
+        return Ok(CheckReport {
+            scenario: scenario.name.clone(),
+            bridge: scenario.bridge.name.clone(),
+            modes: Vec::new(),
+            modes_above_range: 0,
+            report: Report {
+                guideline,
+                title: guideline.title().into(),
+                inputs: Vec::new(),
+                settings: Vec::new(),
+                checks: Vec::new(),
+                notes,
+            },
+            interaction: Vec::new(),
+            lateral,
+            verdict,
+        });
+    }
     let (modes, above) = modes_of(scenario)?;
     let unused = settings.unused_by(guideline);
     if modes.is_empty() {
@@ -340,7 +390,10 @@ pub fn check(
                 notes,
             },
             interaction: Vec::new(),
-            verdict: Verdict::NotRequired,
+            verdict: lateral
+                .as_ref()
+                .map_or(Verdict::NotRequired, |l| l.report.verdict()),
+            lateral,
         });
     }
     let (mut report, iso) = guideline_report(scenario, settings, guideline, &modes, models)?;
@@ -367,7 +420,12 @@ pub fn check(
     if models && guideline == Guideline::Iso10137 {
         interaction = iso;
     }
-    let verdict = report.verdict();
+    let verdict = worse(
+        report.verdict(),
+        lateral
+            .as_ref()
+            .map_or(Verdict::NotRequired, |l| l.report.verdict()),
+    );
     Ok(CheckReport {
         scenario: scenario.name.clone(),
         bridge: scenario.bridge.name.clone(),
@@ -375,8 +433,122 @@ pub fn check(
         modes_above_range: above,
         report,
         interaction,
+        lateral,
         verdict,
     })
+}
+
+/// The worse of two verdicts: a failure over a pass over nothing required.
+fn worse(a: Verdict, b: Verdict) -> Verdict {
+    match (a, b) {
+        (Verdict::Fail, _) | (_, Verdict::Fail) => Verdict::Fail,
+        (Verdict::Pass, _) | (_, Verdict::Pass) => Verdict::Pass,
+        _ => Verdict::NotRequired,
+    }
+}
+
+/// The guideline's lateral checks of the scenario's lateral modes (none for a guideline
+/// without them, or a scenario without lateral modes).
+fn lateral_check(
+    scenario: &Scenario,
+    settings: &CheckSettings,
+    guideline: Guideline,
+) -> Result<Option<LateralCheck>, StudyError> {
+    let Some(lateral) = &scenario.lateral else {
+        return Ok(None);
+    };
+    if !matches!(
+        guideline,
+        Guideline::Hivoss | Guideline::Setra | Guideline::UkNa
+    ) {
+        return Ok(None);
+    }
+    let (all, _) = modes_of_bridge(&lateral.bridge)?;
+    // A damper's own modes barely move the deck (as `pbi lateral stability` leaves them out).
+    let lightest = all
+        .iter()
+        .map(|m| m.modal_mass_kg)
+        .fold(f64::INFINITY, f64::min);
+    let modes: Vec<Mode> = all
+        .into_iter()
+        .filter(|m| m.modal_mass_kg <= crate::lateral::stability::DECK_MODE_MASS_RATIO * lightest)
+        .collect();
+    if modes.is_empty() {
+        return Ok(None);
+    }
+    let width = required(
+        settings.width_m,
+        "width_m",
+        guideline,
+        "the deck width carrying pedestrians [m]",
+    )
+    .and_then(|w| positive("width_m", w).map_err(StudyError::from))?;
+    let comfort = settings.comfort_level.unwrap_or(ComfortLevel::CL2);
+    let report = match guideline {
+        Guideline::Hivoss => pbi_guidelines::lateral::hivoss(
+            &modes,
+            width,
+            required(
+                settings.traffic_class,
+                "traffic_class",
+                guideline,
+                "TC1, TC2, TC3, TC4 or TC5",
+            )?,
+            comfort,
+        )?,
+        Guideline::Setra => pbi_guidelines::lateral::setra(
+            &modes,
+            width,
+            required(
+                settings.setra_class,
+                "setra_class",
+                guideline,
+                "I, II, III or IV",
+            )?,
+            comfort,
+        )?,
+        _ => pbi_guidelines::lateral::uk_na(
+            &modes,
+            width,
+            required(
+                settings.bridge_class,
+                "bridge_class",
+                guideline,
+                "A, B, C or D (Table NA.7)",
+            )?,
+            None,
+        )?,
+    };
+    let mut report = report;
+    // The critical crowd of all the modes and dampers together, by the complex eigenvalues.
+    let request = crate::lateral::stability::Request {
+        curve: crate::lateral::stability::CurveChoice::Arup,
+        gravity_m_s2: scenario.options.output.gravity_m_s2,
+        ..Default::default()
+    };
+    let arup = crate::lateral::stability::run(&lateral.bridge, &request)?;
+    let own = crate::lateral::stability::run(
+        &lateral.bridge,
+        &crate::lateral::stability::Request {
+            curve: crate::lateral::stability::CurveChoice::Walker,
+            pace_frequency_hz: scenario.gait().pace_frequency_hz,
+            ..request
+        },
+    )?;
+    let count = |n: Option<f64>| n.map_or("none up to 100 000".into(), |n| format!("{n:.0}"));
+    report.notes.push(format!(
+        "the critical crowd of all the lateral modes and dampers together, by the complex \
+         eigenvalues (`pbi lateral stability`): {} walkers with Arup's k = 300 N s/m, {} with the \
+         walker's own c_p and ΔM at {} Hz",
+        count(arup.critical_walkers),
+        count(own.critical_walkers),
+        scenario.gait().pace_frequency_hz
+    ));
+    Ok(Some(LateralCheck {
+        bridge: lateral.bridge.name.clone(),
+        modes,
+        report,
+    }))
 }
 
 /// The guideline's report on `modes` with `settings`, and for ISO 10137 its resonant runs

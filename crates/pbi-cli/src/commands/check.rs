@@ -224,8 +224,18 @@ fn print(c: &CheckReport) {
         println!("inputs: {}", inputs.join(", "));
     }
     println!();
-    print_checks(c);
+    print_checks(r, &c.modes);
     print_interaction(c);
+    if let Some(l) = &c.lateral {
+        println!();
+        println!("lateral modes: {}", l.bridge);
+        println!("guideline: {}", l.report.title);
+        for s in &l.report.settings {
+            println!("settings: {s}");
+        }
+        println!();
+        print_checks(&l.report, &l.modes);
+    }
     println!();
     let iso_worst = r
         .checks
@@ -260,8 +270,7 @@ fn print(c: &CheckReport) {
 }
 
 /// Each mode and load case: its quantities, peak, limit and verdict; then the notes.
-fn print_checks(c: &CheckReport) {
-    let r = &c.report;
+fn print_checks(r: &pbi_guidelines::Report, modes: &[pbi_guidelines::Mode]) {
     let limit_head = if r.guideline == Guideline::Iso10137 {
         "R limit"
     } else {
@@ -274,7 +283,7 @@ fn print_checks(c: &CheckReport) {
         );
     }
     for check in &r.checks {
-        let mode = c.modes.iter().find(|m| m.number == check.mode);
+        let mode = modes.iter().find(|m| m.number == check.mode);
         println!(
             "{:>4} {:>8.4} {:>7.3} {:>10.1}  {:<34} {:>12} {:>12}  {}",
             check.mode,
