@@ -71,6 +71,14 @@ pub fn request_kinds() -> Vec<FileKind> {
             "export",
             "`export` (`pbi_study::export`): a bridge for other programs",
         ),
+        kind::<crate::lateral::coefficients::Request>(
+            "lateral-coefficients",
+            "`lateral coefficients` (`pbi_study::lateral::coefficients`): a lateral walker's c_p(f), ΔM(f)",
+        ),
+        kind::<crate::lateral::stability::Request>(
+            "lateral-stability",
+            "`lateral stability` (`pbi_study::lateral::stability`): the critical crowds of the lateral modes",
+        ),
     ]
 }
 
