@@ -55,6 +55,8 @@ __all__ = [
     "compare",
     "check",
     "tmd",
+    "lateral_coefficients",
+    "lateral_stability",
     "spectrogram",
     "comfort_class",
     "errors",
@@ -87,6 +89,8 @@ _pedestrian = _checked(_pbi.pedestrian)
 _simulate = _checked(_pbi.simulate)
 _sweep = _checked(_pbi.sweep)
 _tmd = _checked(_pbi.tmd)
+_lateral_coefficients = _checked(_pbi.lateral_coefficients)
+_lateral_stability = _checked(_pbi.lateral_stability)
 comfort_class = _checked(_pbi.comfort_class)
 merge = _checked(_pbi.merge)
 spectrogram = _checked(_pbi.spectrogram)
@@ -358,6 +362,65 @@ def check(
     report as a dict: ``modes``, ``report`` (``inputs``, ``checks`` per mode and load case with
     their quantities, peak, limit and verdict, ``notes``), ``interaction`` and ``verdict``."""
     return _check(scenario, models=models, **settings)
+
+
+def lateral_coefficients(
+    frequencies_hz: Optional[Sequence[float]] = None,
+    *,
+    pedestrian: Union[str, Mapping[str, Any], None] = None,
+    pace_frequency_hz: float = 1.8,
+    cycles: Optional[int] = None,
+    gravity_m_s2: float = 9.80665,
+) -> "pandas.DataFrame":
+    """A lateral walker's equivalent damping c_p [N s/m] and added mass ΔM [kg] on a deck
+    moving harmonically at each of ``frequencies_hz`` (default 0.05 to 3.5 Hz), as ``pbi lateral
+    coefficients``: Macdonald's (2009) inverted pendulum with Hof's foot placement at the
+    lateral gait ``pace_frequency_hz / 2``; ``pedestrian`` a preset (``"macdonald2009"``,
+    ``"hof2007"``) or a dict of the keys of a scenario's ``[lateral] pedestrian``. In closed
+    form, or averaged over ``cycles`` deck cycles as Macdonald did. One row per frequency
+    (``frequency_hz``, ``damping_n_s_per_m``, ``added_mass_kg``); the walker, the method and the
+    frequencies in ``frame.attrs``."""
+    report = _lateral_coefficients(
+        frequencies_hz,
+        pedestrian=pedestrian,
+        pace_frequency_hz=pace_frequency_hz,
+        cycles=cycles,
+        gravity_m_s2=gravity_m_s2,
+    )
+    frame = _frame(report.pop("rows"))
+    frame.attrs.update(report)
+    return frame
+
+
+def lateral_stability(
+    bridge: Optional["PathLike"] = None,
+    *,
+    scenario: Union[Scenario, Mapping[str, Any], "PathLike", None] = None,
+    k_n_s_per_m: float = 300.0,
+    curve: str = "walker",
+    pedestrian: Union[str, Mapping[str, Any], None] = None,
+    pace_frequency_hz: float = 1.8,
+    modes: Optional[int] = None,
+    max_walkers: float = 100000.0,
+    gravity_m_s2: float = 9.80665,
+) -> Dict[str, Any]:
+    """The critical crowds of a bridge's lateral modes, as ``pbi lateral stability``: of a
+    bridge file of lateral modes, or of ``scenario``'s lateral bridge with its lateral dampers.
+    Per mode Arup's critical number (``k_n_s_per_m``); for the bridge, the smallest crowd spread
+    over the deck at which a pole of the complex eigenvalues loses its damping, with the
+    walker's own c_p and ΔM (``curve="walker"``), Arup's constant k (``"arup"``) or DynSys's
+    curves (``"dynsys"``). The report as a dict: ``modes``, ``critical_walkers``, ``onset``, …"""
+    return _lateral_stability(
+        bridge,
+        scenario=scenario,
+        k_n_s_per_m=k_n_s_per_m,
+        curve=curve,
+        pedestrian=pedestrian,
+        pace_frequency_hz=pace_frequency_hz,
+        modes=modes,
+        max_walkers=max_walkers,
+        gravity_m_s2=gravity_m_s2,
+    )
 
 
 def tmd(

@@ -181,6 +181,28 @@ def check(
     **settings: Any,
 ) -> Dict[str, Any]:
     """A scenario's bridge to a guideline; the report as a dict."""
+def lateral_coefficients(
+    frequencies_hz: Optional[Sequence[float]] = None,
+    *,
+    pedestrian: Union[str, Mapping[str, Any], None] = None,
+    pace_frequency_hz: float = 1.8,
+    cycles: Optional[int] = None,
+    gravity_m_s2: float = 9.80665,
+) -> Dict[str, Any]:
+    """A lateral walker's equivalent coefficients, as `pbi lateral coefficients`."""
+def lateral_stability(
+    bridge: Optional[_Path] = None,
+    *,
+    scenario: _ScenarioLike = None,
+    k_n_s_per_m: float = 300.0,
+    curve: str = "walker",
+    pedestrian: Union[str, Mapping[str, Any], None] = None,
+    pace_frequency_hz: float = 1.8,
+    modes: Optional[int] = None,
+    max_walkers: float = 100000.0,
+    gravity_m_s2: float = 9.80665,
+) -> Dict[str, Any]:
+    """The critical crowds of the lateral modes, as `pbi lateral stability`."""
 def tmd(
     scenario: _ScenarioLike = None,
     *,

@@ -8,6 +8,7 @@
 mod bridge;
 mod data;
 mod errors;
+mod lateral;
 mod run;
 mod scenario;
 mod study;
@@ -28,5 +29,6 @@ fn _pbi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bridge::_bridge, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::_scenario, m)?)?;
     study::register(m)?;
+    lateral::register(m)?;
     Ok(())
 }

@@ -56,6 +56,7 @@ pub use fe_beam;
 pub use pbi_baselines as baselines;
 pub use pbi_core as core;
 pub use pbi_guidelines as guidelines;
+pub use pbi_lateral as lateral;
 pub use pbi_metrics as metrics;
 pub use pbi_param as param;
 pub use pbi_study as study;
