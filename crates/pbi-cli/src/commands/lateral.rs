@@ -47,22 +47,22 @@ struct WalkerArgs {
     #[arg(long, default_value = "macdonald2009")]
     pedestrian: String,
     /// Its body mass [kg] (over the preset's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     mass_kg: Option<f64>,
     /// Its pendulum length, foot to centre of mass [m].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pendulum_length_m: Option<f64>,
     /// Its margin of stability b_min [m].
-    #[arg(long, conflicts_with = "step_width_m")]
+    #[arg(long, conflicts_with = "step_width_m", allow_negative_numbers = true)]
     margin_m: Option<f64>,
     /// Or its step width on a rigid floor [m], which sets b_min at the pace.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     step_width_m: Option<f64>,
     /// The foot-placement law: relative (to the deck, default) or absolute.
     #[arg(long, value_enum)]
     placement: Option<PlacementArg>,
     /// The pace frequency [Hz]; the lateral gait is at half of it.
-    #[arg(long, default_value_t = 1.8)]
+    #[arg(long, default_value_t = 1.8, allow_negative_numbers = true)]
     pace: f64,
     /// g [m/s²].
     #[arg(long, default_value_t = 9.80665)]
@@ -117,7 +117,7 @@ struct StabilityArgs {
     #[arg(long)]
     scenario: Option<PathBuf>,
     /// Arup's coefficient k [N s/m].
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     k: f64,
     /// The curves of the eigenvalue route: the walker's own, Arup's constant k, or DynSys's.
     #[arg(long, value_enum, default_value = "walker")]
@@ -128,7 +128,7 @@ struct StabilityArgs {
     #[arg(long)]
     modes: Option<usize>,
     /// The largest crowd searched.
-    #[arg(long, default_value_t = 1e5)]
+    #[arg(long, default_value_t = 1e5, allow_negative_numbers = true)]
     max_walkers: f64,
     /// Print JSON.
     #[arg(long)]

@@ -240,7 +240,7 @@ fn setting_error(e: pbi_study::sweep::SettingError, args: &Args) -> anyhow::Erro
         },
         Setting::Shard => "--shard",
         Setting::Out => "--out",
-        Setting::Models => return e.error.into(),
+        Setting::Models => "--models",
     };
     anyhow!("`{flag}` = {}: {}", p.value, p.allowed)
 }

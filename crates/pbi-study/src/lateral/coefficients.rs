@@ -134,6 +134,7 @@ pub fn run(request: &Request) -> Result<Report, StudyError> {
                     p.key = key.into();
                     StudyError::from(p)
                 }
+                biodyn::PedestrianError::Parameter(p) => StudyError::from(p),
                 other => StudyError::from(other),
             })
         })
