@@ -4,7 +4,10 @@
 use crate::error::{ModelError, ParameterError};
 use serde::Serialize;
 
-/// An output channel of the simulation.
+/// An output channel of the simulation. The lateral model (`pbi-lateral`) records the same
+/// channels in the lateral direction: the deck's lateral motion, each walker's lateral force on
+/// the deck (`ContactForce`) and its centre of mass's absolute lateral acceleration
+/// (`BodyAccel`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Channel {
     /// Vertical acceleration of the deck at the response point \[m/s²\], up positive.
