@@ -107,7 +107,7 @@ fn lateral(c: &mut Criterion) {
     };
     spec.lateral = Some(fe_beam::LateralBeam {
         flexural_rigidity_n_m2: 8e9,
-        damping: None,
+        damping: fe_beam::Damping::Modal { ratios: vec![0.01] },
     });
     let deck = spec.build_lateral().expect("a lateral beam");
     let fe = LateralSolver::new(&deck, options(Some(20))).expect("a solver");

@@ -149,7 +149,15 @@ impl LateralPedestrian {
         gravity_m_s2: f64,
     ) -> Result<LateralPedestrian, PedestrianError> {
         positive("step_width_m", step_width_m)?;
-        positive("lateral_frequency_hz", lateral_frequency_hz)?;
+        if step_width_m > 1.0 {
+            return Err(ParameterError::new(
+                "step_width_m",
+                Num(step_width_m),
+                "is the distance between the feet: at most 1 m (a person's is about 0.09 m)",
+            )
+            .into());
+        }
+        check_gait(lateral_frequency_hz, gravity_m_s2)?;
         self.margin_m = 0.5
             * step_width_m
             * (1.0 - (self.omega_rad_s(gravity_m_s2) / (4.0 * lateral_frequency_hz)).tanh());
@@ -160,6 +168,17 @@ impl LateralPedestrian {
     pub fn validate(&self) -> Result<(), PedestrianError> {
         positive("mass_kg", self.mass_kg)?;
         positive("pendulum_length_m", self.pendulum_length_m)?;
+        if !(self.pendulum_length_m >= MIN_PENDULUM_LENGTH_M) {
+            return Err(ParameterError::new(
+                "pendulum_length_m",
+                Num(self.pendulum_length_m),
+                format!(
+                    "is the distance from the foot to the centre of mass: at least \
+                     {MIN_PENDULUM_LENGTH_M} m (a person's is about 1.2 m)"
+                ),
+            )
+            .into());
+        }
         if self.pendulum_length_m > MAX_PENDULUM_LENGTH_M {
             return Err(ParameterError::new(
                 "pendulum_length_m",
@@ -212,6 +231,39 @@ impl LateralPedestrian {
 
 /// The longest pendulum a walker may have \[m\].
 pub const MAX_PENDULUM_LENGTH_M: f64 = 3.0;
+/// The shortest \[m\] (a small child's is about 0.6 m).
+pub const MIN_PENDULUM_LENGTH_M: f64 = 0.1;
+/// The slowest lateral gait \[Hz\] (half a pace of 0.5 Hz): at slower gaits a step lasts so
+/// many pendulum time constants that the closed forms lose their digits.
+pub const MIN_LATERAL_FREQUENCY_HZ: f64 = 0.25;
+/// The fastest lateral gait \[Hz\] (half the fastest pace, 5 Hz).
+pub const MAX_LATERAL_FREQUENCY_HZ: f64 = 2.5;
+
+/// Checks a lateral gait frequency [Hz] (half the pace) and g [m/s²] for the closed forms.
+pub fn check_gait(lateral_frequency_hz: f64, gravity_m_s2: f64) -> Result<(), PedestrianError> {
+    positive("lateral_frequency_hz", lateral_frequency_hz)?;
+    if !(MIN_LATERAL_FREQUENCY_HZ..=MAX_LATERAL_FREQUENCY_HZ).contains(&lateral_frequency_hz) {
+        return Err(ParameterError::new(
+            "lateral_frequency_hz",
+            Num(lateral_frequency_hz),
+            format!(
+                "the lateral gait (half the pace) must lie in [{MIN_LATERAL_FREQUENCY_HZ}, \
+                 {MAX_LATERAL_FREQUENCY_HZ}] Hz: paces of 0.5 to 5 Hz (walking 1.6–2.4)"
+            ),
+        )
+        .into());
+    }
+    positive("gravity_m_s2", gravity_m_s2)?;
+    if gravity_m_s2 > 100.0 {
+        return Err(ParameterError::new(
+            "gravity_m_s2",
+            Num(gravity_m_s2),
+            "must be at most 100 m/s² (9.81 on Earth)",
+        )
+        .into());
+    }
+    Ok(())
+}
 /// The largest margin of stability \[m\] (a foot placed half a metre beyond the extrapolated
 /// CoM is no longer walking).
 pub const MAX_MARGIN_M: f64 = 0.5;
@@ -242,8 +294,7 @@ pub fn steady_gait(
     gravity_m_s2: f64,
 ) -> Result<SteadyGait, PedestrianError> {
     walker.validate()?;
-    positive("lateral_frequency_hz", lateral_frequency_hz)?;
-    positive("gravity_m_s2", gravity_m_s2)?;
+    check_gait(lateral_frequency_hz, gravity_m_s2)?;
     let omega = walker.omega_rad_s(gravity_m_s2);
     let half_step = omega / (4.0 * lateral_frequency_hz);
     let t = half_step.tanh();
@@ -356,15 +407,15 @@ pub fn equivalent_coefficients(
     averaging: &Averaging,
 ) -> Result<EquivalentCoefficients, PedestrianError> {
     walker.validate()?;
-    positive("lateral_frequency_hz", lateral_frequency_hz)?;
+    check_gait(lateral_frequency_hz, gravity_m_s2)?;
     positive("frequency_hz", deck_frequency_hz)?;
-    positive("gravity_m_s2", gravity_m_s2)?;
     positive("amplitude_m", averaging.amplitude_m)?;
     positive("cycles", averaging.cycles as f64)?;
     positive("lags", averaging.lags as f64)?;
     let deck_cycle = 1.0 / deck_frequency_hz;
     let step = 0.5 / lateral_frequency_hz;
-    let end_s = (averaging.warm_up_cycles + averaging.cycles) as f64 * deck_cycle + deck_cycle;
+    // In floating point: the counts' sum may not fit a usize.
+    let end_s = (averaging.warm_up_cycles as f64 + averaging.cycles as f64 + 1.0) * deck_cycle;
     let steps = end_s / step * averaging.lags as f64;
     if steps > MAX_AVERAGING_STEPS {
         return Err(ParameterError::new(
@@ -453,9 +504,8 @@ pub fn steady_state_coefficients(
     gravity_m_s2: f64,
 ) -> Result<EquivalentCoefficients, PedestrianError> {
     walker.validate()?;
-    positive("lateral_frequency_hz", lateral_frequency_hz)?;
+    check_gait(lateral_frequency_hz, gravity_m_s2)?;
     positive("frequency_hz", deck_frequency_hz)?;
-    positive("gravity_m_s2", gravity_m_s2)?;
     let omega = walker.omega_rad_s(gravity_m_s2);
     let w_b = 2.0 * PI * deck_frequency_hz;
     let step = 0.5 / lateral_frequency_hz;

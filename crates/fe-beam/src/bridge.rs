@@ -73,9 +73,10 @@ pub struct LateralBeam {
     /// Flexural rigidity about the vertical axis, EI_z [N·m²], uniform over the deck (the
     /// vertical `[[beam.segments]]` stiffnesses are not carried over; their masses are).
     pub flexural_rigidity_n_m2: f64,
-    /// The lateral modes' damping (default: the bridge's `[damping]`).
-    #[serde(default)]
-    pub damping: Option<Damping>,
+    /// The lateral modes' damping, required: the vertical `[damping]` does not carry over (a
+    /// Rayleigh fit at vertical frequencies or ratios by vertical mode number would give the
+    /// lateral modes damping they do not have).
+    pub damping: Damping,
 }
 
 /// Which way a bridge's modes move the walking line.
@@ -251,16 +252,10 @@ impl BridgeSpec {
         for s in &mut spec.beam.segments {
             s.flexural_rigidity_n_m2 = None;
         }
-        spec.damping = lateral
-            .damping
-            .clone()
-            .unwrap_or_else(|| self.damping.clone());
+        spec.damping = lateral.damping.clone();
         spec.damping
             .validate()
-            .map_err(|e| match &lateral.damping {
-                Some(_) => e.within("lateral.damping"),
-                None => e,
-            })?;
+            .map_err(|e| e.within("lateral.damping"))?;
         spec.tuning = Tuning::default();
         spec.measured = Measured::default();
         spec.lateral = None;

@@ -520,10 +520,13 @@ fn lateral_check(
         )?,
     };
     let mut report = report;
-    // The critical crowd of all the modes and dampers together, by the complex eigenvalues.
+    // The critical crowd of all the modes and dampers together, by the complex eigenvalues,
+    // of the scenario's lateral walker and modes.
     let request = crate::lateral::stability::Request {
         curve: crate::lateral::stability::CurveChoice::Arup,
         gravity_m_s2: scenario.options.output.gravity_m_s2,
+        pedestrian: crate::lateral::Body::of(&lateral.body),
+        modes: lateral.modes,
         ..Default::default()
     };
     let arup = crate::lateral::stability::run(&lateral.bridge, &request)?;
@@ -535,6 +538,36 @@ fn lateral_check(
             ..request
         },
     )?;
+    // With dampers each mode's Arup number reads the coupled mode's D_jj/2ω, not its damping:
+    // the lock-in verdicts are then against the eigenvalues' number where that is smaller.
+    if let (false, Some(n_eig)) = (lateral.bridge.attachments.is_empty(), arup.critical_walkers) {
+        for check in &mut report.checks {
+            let Some(n_mode) = check
+                .quantities
+                .iter()
+                .find(|q| q.symbol == "N_crit")
+                .map(|q| q.value)
+            else {
+                continue;
+            };
+            let n = check.quantities[0].value;
+            check.quantities.push(pbi_guidelines::Quantity::new(
+                "N_crit,eig",
+                n_eig,
+                "-",
+                "critical walkers of all the modes and dampers together (complex eigenvalues, \
+                 Arup's k)",
+            ));
+            if n_eig < n_mode {
+                check.verdict = Verdict::of(n, n_eig);
+                check.note = Some(format!(
+                    "{n:.0} walkers against a critical {n_eig:.0} by the eigenvalues (the \
+                     mode's own {n_mode:.0} reads the coupled mode's ratio, not its damping): {}",
+                    if n <= n_eig { "stable" } else { "unstable" }
+                ));
+            }
+        }
+    }
     let count = |n: Option<f64>| n.map_or("none up to 100 000".into(), |n| format!("{n:.0}"));
     report.notes.push(format!(
         "the critical crowd of all the lateral modes and dampers together, by the complex \

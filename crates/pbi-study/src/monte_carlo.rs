@@ -296,8 +296,14 @@ pub fn realise_shard(
 /// The part with the statistics of its realisations (`None` when there are none, or one is
 /// not finite).
 fn with_statistics(part: ModelPart) -> Option<ModelRealisations> {
+    let mut statistics = Statistics::of(&part.realisations)?;
+    if part.model == crate::Model::Lateral.name() {
+        // The lateral model's peaks are lateral: Sétra's lateral classes.
+        statistics.comfort_class_p95 =
+            pbi_metrics::ComfortClass::of_lateral(statistics.peak_accel_m_s2.p95);
+    }
     Some(ModelRealisations {
-        statistics: Statistics::of(&part.realisations)?,
+        statistics,
         model: part.model,
         realisations: part.realisations,
     })

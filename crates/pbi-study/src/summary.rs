@@ -302,8 +302,9 @@ pub fn warnings<'a>(
         out.push(format!(
             "LATERAL: {what} {peak:.3} m/s² passes {LOCK_IN_M_S2} m/s², above which Sétra \
              (2006) expects walkers to synchronise with the deck (lock-in): the balancing \
-             walker here keeps its own pace and grows linearly without bound above its critical \
-             crowd, so the response beyond is of the model, not of a crowd \
+             walker here keeps its own pace, and the linear model grows without bound \
+             (exponentially) above its critical crowd, so the response beyond is of the model, \
+             not of a crowd \
              (`pbi lateral stability`; docs/lateral.md)"
         ));
     }

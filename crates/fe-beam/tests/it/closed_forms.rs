@@ -262,7 +262,7 @@ fn a_shape_with_two_equal_peaks_takes_the_sign_of_the_first() {
 #[test]
 fn a_beams_lateral_modes_are_those_of_its_lateral_stiffness() {
     // A simply supported span of EI_z = 4 EI_y: the lateral frequencies are n²π/(2L²)·√(EI_z/m),
-    // twice the vertical ones; the lateral damping as given, the vertical when not.
+    // twice the vertical ones; the lateral damping its own.
     use fe_beam::{BridgeSpec, Damping, LateralBeam, Measured, ModeDirection, Tuning};
     let (l, ei, m) = (30.0, 2.0e9, 1500.0);
     let mut spec = BridgeSpec {
@@ -273,9 +273,9 @@ fn a_beams_lateral_modes_are_those_of_its_lateral_stiffness() {
         measured: Measured::default(),
         lateral: Some(LateralBeam {
             flexural_rigidity_n_m2: 4.0 * ei,
-            damping: Some(Damping::Modal {
+            damping: Damping::Modal {
                 ratios: vec![0.007],
-            }),
+            },
         }),
     };
     let lateral = spec.build_lateral().unwrap();
@@ -291,8 +291,6 @@ fn a_beams_lateral_modes_are_those_of_its_lateral_stiffness() {
         );
     }
     assert!((lateral.damping_ratio(0) - 0.007).abs() < 1e-12);
-    spec.lateral.as_mut().unwrap().damping = None;
-    assert!((spec.build_lateral().unwrap().damping_ratio(0) - 0.01).abs() < 1e-12);
     spec.lateral = None;
     let e = spec.build_lateral().unwrap_err().to_string();
     assert!(

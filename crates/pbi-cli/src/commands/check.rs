@@ -262,10 +262,19 @@ fn print(c: &CheckReport) {
             w.limit
                 .map_or(String::new(), |l| format!(" against {l:.3}")),
         ),
+        None if c.lateral.is_some() => println!(
+            "verdict: {} (of the lateral checks: no vertical mode to check)",
+            c.verdict.word()
+        ),
         None => println!(
             "verdict: {} (no mode in the ranges the guideline checks)",
             c.verdict.word()
         ),
+    }
+    if let Some(l) = &c.lateral
+        && r.worst().is_some()
+    {
+        println!("lateral: {}", l.report.verdict().word());
     }
 }
 

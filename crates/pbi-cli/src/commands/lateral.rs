@@ -43,9 +43,10 @@ struct CoefficientsArgs {
 /// The lateral walker, as flags.
 #[derive(clap::Args, Debug)]
 struct WalkerArgs {
-    /// The walker: macdonald2009 (Table 1: 70 kg, 1.2 m, 15.7 mm) or hof2007.
-    #[arg(long, default_value = "macdonald2009")]
-    pedestrian: String,
+    /// The walker: macdonald2009 (Table 1: 70 kg, 1.2 m, 15.7 mm; the default) or hof2007
+    /// (with `--scenario`, the default is the scenario's `[lateral] pedestrian`).
+    #[arg(long)]
+    pedestrian: Option<String>,
     /// Its body mass [kg] (over the preset's).
     #[arg(long, allow_negative_numbers = true)]
     mass_kg: Option<f64>,
@@ -61,9 +62,10 @@ struct WalkerArgs {
     /// The foot-placement law: relative (to the deck, default) or absolute.
     #[arg(long, value_enum)]
     placement: Option<PlacementArg>,
-    /// The pace frequency [Hz]; the lateral gait is at half of it.
-    #[arg(long, default_value_t = 1.8, allow_negative_numbers = true)]
-    pace: f64,
+    /// The pace frequency [Hz]; the lateral gait is at half of it (default 1.8; with
+    /// `--scenario`, its first walker's).
+    #[arg(long, allow_negative_numbers = true)]
+    pace: Option<f64>,
     /// g [m/s²].
     #[arg(long, default_value_t = 9.80665)]
     gravity_m_s2: f64,
@@ -76,18 +78,33 @@ enum PlacementArg {
 }
 
 impl WalkerArgs {
-    fn body(&self) -> Body {
-        Body {
-            preset: Some(self.pedestrian.clone()),
-            mass_kg: self.mass_kg,
-            pendulum_length_m: self.pendulum_length_m,
-            margin_m: self.margin_m,
-            step_width_m: self.step_width_m,
-            placement: self.placement.map(|p| match p {
+    /// The walker of the flags over `base` (a scenario's; a preset's by default).
+    fn body(&self, base: Option<&biodyn::lateral::LateralPedestrian>) -> Body {
+        let mut body = match (&self.pedestrian, base) {
+            (Some(name), _) => Body {
+                preset: Some(name.clone()),
+                ..Body::default()
+            },
+            (None, Some(b)) => Body::of(b),
+            (None, None) => Body::default(),
+        };
+        if self.mass_kg.is_some() {
+            body.mass_kg = self.mass_kg;
+        }
+        if self.pendulum_length_m.is_some() {
+            body.pendulum_length_m = self.pendulum_length_m;
+        }
+        if self.margin_m.is_some() || self.step_width_m.is_some() {
+            body.margin_m = self.margin_m;
+            body.step_width_m = self.step_width_m;
+        }
+        if let Some(p) = self.placement {
+            body.placement = Some(match p {
                 PlacementArg::Relative => FootPlacement::Relative,
                 PlacementArg::Absolute => FootPlacement::Absolute,
-            }),
+            });
         }
+        body
     }
 }
 
@@ -156,8 +173,8 @@ fn run_coefficients(args: CoefficientsArgs) -> Result<()> {
         None => coefficients::default_frequencies(),
     };
     let request = coefficients::Request {
-        pedestrian: args.walker.body(),
-        pace_frequency_hz: args.walker.pace,
+        pedestrian: args.walker.body(None),
+        pace_frequency_hz: args.walker.pace.unwrap_or(1.8),
         frequencies_hz,
         cycles: args.cycles,
         gravity_m_s2: args.walker.gravity_m_s2,
@@ -201,10 +218,11 @@ fn run_coefficients(args: CoefficientsArgs) -> Result<()> {
 }
 
 fn run_stability(args: StabilityArgs) -> Result<()> {
-    let (bridge, file) = match (&args.bridge, &args.scenario) {
-        (Some(b), _) => (pbi_study::load_lateral_bridge(b)?, b),
+    let (bridge, file, walker) = match (&args.bridge, &args.scenario) {
+        (Some(b), _) => (pbi_study::load_lateral_bridge(b)?, b, None),
         (None, Some(s)) => {
             let scenario = pbi_study::load_scenario(Some(s))?;
+            let pace = scenario.gait().pace_frequency_hz;
             let Some(lateral) = scenario.lateral else {
                 anyhow::bail!(
                     "`{}` has no lateral modes: give it a `[lateral]` table naming a bridge of \
@@ -212,7 +230,7 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
                     s.display()
                 );
             };
-            (lateral.bridge, s)
+            (lateral.bridge, s, Some((lateral.body, pace, lateral.modes)))
         }
         (None, None) => anyhow::bail!("give a bridge file of lateral modes, or `--scenario`"),
     };
@@ -223,9 +241,9 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
             CurveArg::Arup => stability::CurveChoice::Arup,
             CurveArg::Dynsys => stability::CurveChoice::Dynsys,
         },
-        pedestrian: args.walker.body(),
-        pace_frequency_hz: args.walker.pace,
-        modes: args.modes,
+        pedestrian: args.walker.body(walker.as_ref().map(|w| &w.0)),
+        pace_frequency_hz: args.walker.pace.or(walker.map(|w| w.1)).unwrap_or(1.8),
+        modes: args.modes.or(walker.and_then(|w| w.2)),
         max_walkers: args.max_walkers,
         gravity_m_s2: args.walker.gravity_m_s2,
     };
@@ -266,6 +284,9 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
             m.arup_critical_walkers
                 .map_or("—".into(), |n| format!("{n:.1}"))
         );
+    }
+    for n in &report.notes {
+        println!("note: {n}");
     }
     if report.damper_modes > 0 {
         println!(

@@ -9,7 +9,7 @@ use biodyn::lateral::{
     Averaging, EquivalentCoefficients, LateralPedestrian, equivalent_coefficients,
     steady_state_coefficients,
 };
-use pbi_param::{Num, ParameterError};
+use pbi_param::ParameterError;
 use serde::{Deserialize, Serialize};
 
 /// The coefficients to compute.
@@ -79,18 +79,7 @@ pub const MAX_FREQUENCIES: usize = 100_000;
 
 /// The coefficients at every frequency of the request.
 pub fn run(request: &Request) -> Result<Report, StudyError> {
-    let pace = pbi_param::positive("pace_frequency_hz", request.pace_frequency_hz)?;
-    if pace > biodyn::MAX_PACE_FREQUENCY_HZ {
-        return Err(ParameterError::new(
-            "pace_frequency_hz",
-            Num(pace),
-            format!(
-                "a person's pace is at most {} Hz",
-                biodyn::MAX_PACE_FREQUENCY_HZ
-            ),
-        )
-        .into());
-    }
+    let pace = super::pace("pace_frequency_hz", request.pace_frequency_hz)?;
     let g = pbi_param::positive("gravity_m_s2", request.gravity_m_s2)?;
     let body = request
         .pedestrian

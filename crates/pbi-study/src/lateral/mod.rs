@@ -40,7 +40,34 @@ pub struct Body {
     pub placement: Option<FootPlacement>,
 }
 
+/// A lateral walker's pace \[Hz\] under `key`: 0.5 to 5 Hz (the lateral gait is half).
+pub fn pace(key: &str, pace_frequency_hz: f64) -> Result<f64, ParameterError> {
+    if !(0.5..=biodyn::MAX_PACE_FREQUENCY_HZ).contains(&pace_frequency_hz) {
+        return Err(ParameterError::new(
+            key,
+            Num(pace_frequency_hz),
+            format!(
+                "a pace must lie in [0.5, {}] Hz (walking 1.6–2.4; the lateral gait is half)",
+                biodyn::MAX_PACE_FREQUENCY_HZ
+            ),
+        ));
+    }
+    Ok(pace_frequency_hz)
+}
+
 impl Body {
+    /// The body as a request writes it, every value given (no preset).
+    pub fn of(walker: &LateralPedestrian) -> Body {
+        Body {
+            preset: None,
+            mass_kg: Some(walker.mass_kg),
+            pendulum_length_m: Some(walker.pendulum_length_m),
+            margin_m: Some(walker.margin_m),
+            step_width_m: None,
+            placement: Some(walker.placement),
+        }
+    }
+
     /// The walker, checked, for walkers at `pace_frequency_hz` (read only with
     /// `step_width_m`); errors keyed by the fields.
     pub fn build(

@@ -119,6 +119,8 @@ pub struct Report {
     pub onset: Option<Pole>,
     /// The largest crowd searched.
     pub max_walkers: f64,
+    /// Remarks on reading the report.
+    pub notes: Vec<String>,
 }
 
 /// A mode whose unit-peak modal mass exceeds the lightest mode's this many times is a
@@ -138,7 +140,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
     }
     let k = pbi_param::finite("k_n_s_per_m", request.k_n_s_per_m)?;
     let g = pbi_param::positive("gravity_m_s2", request.gravity_m_s2)?;
-    let pace = pbi_param::positive("pace_frequency_hz", request.pace_frequency_hz)?;
+    let pace = super::pace("pace_frequency_hz", request.pace_frequency_hz)?;
     let max = pbi_param::positive("max_walkers", request.max_walkers)?;
     if max > 1e7 {
         return Err(ParameterError::new("max_walkers", Num(max), "at most 1e7").into());
@@ -220,6 +222,17 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
         critical_walkers: critical.map(|c| c.0),
         onset: critical.map(|c| c.1),
         max_walkers: max,
+        notes: if bridge.attachments.is_empty() {
+            Vec::new()
+        } else {
+            vec![
+                "with dampers on the deck, each mode's Arup number reads the coupled mode's \
+                 damping ratio D_jj/2ω, which is not its damping (the dampers' dashpots couple \
+                 the modes): it can be far from, and above, the critical crowd of the complex \
+                 eigenvalues, which is the one to read"
+                    .into(),
+            ]
+        },
     })
 }
 
