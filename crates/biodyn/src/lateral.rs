@@ -239,7 +239,7 @@ pub const MIN_LATERAL_FREQUENCY_HZ: f64 = 0.25;
 /// The fastest lateral gait \[Hz\] (half the fastest pace, 5 Hz).
 pub const MAX_LATERAL_FREQUENCY_HZ: f64 = 2.5;
 
-/// Checks a lateral gait frequency [Hz] (half the pace) and g [m/s²] for the closed forms.
+/// Checks a lateral gait frequency \[Hz\] (half the pace) and g \[m/s²\] for the closed forms.
 pub fn check_gait(lateral_frequency_hz: f64, gravity_m_s2: f64) -> Result<(), PedestrianError> {
     positive("lateral_frequency_hz", lateral_frequency_hz)?;
     if !(MIN_LATERAL_FREQUENCY_HZ..=MAX_LATERAL_FREQUENCY_HZ).contains(&lateral_frequency_hz) {
