@@ -24,7 +24,9 @@ fn body(pedestrian: Option<&Bound<'_, PyAny>>) -> PyResult<Body> {
             ..Body::default()
         });
     }
-    Ok(crate::value::from_dict::<Body>(p, "pedestrian").or_raise()?.0)
+    Ok(crate::value::from_dict::<Body>(p, "pedestrian")
+        .or_raise()?
+        .0)
 }
 
 /// A lateral walker's equivalent damping and added mass on a deck moving harmonically at each
