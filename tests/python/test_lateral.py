@@ -77,3 +77,18 @@ def test_a_vertical_model_on_lateral_modes_is_refused_by_key():
     with pytest.raises(pbi.InputError) as e:
         pbi.simulate(STOCKTON_TMDS, models=["pbi", "lateral"])
     assert e.value.key == "models"
+
+
+def test_a_lateral_monte_carlo_is_the_same_on_any_number_of_threads(tmp_path):
+    # The lateral model goes through the Monte Carlo's jobs like the others: the same files,
+    # byte for byte, on one thread and on two, and the lateral class of its 95th percentile.
+    ramp = ROOT / "docs/examples/lateral/ramp.toml"
+    frames = [
+        pbi.monte_carlo(ramp, realisations=2, seed=5, models="lateral", threads=t, out=tmp_path / str(t))
+        for t in (1, 2)
+    ]
+    assert frames[0].equals(frames[1])
+    one, two = ({p.name: p.read_bytes() for p in (tmp_path / str(t)).iterdir()} for t in (1, 2))
+    assert one == two
+    report = frames[0].attrs["report"]["models"][0]
+    assert report["model"] == "lateral"

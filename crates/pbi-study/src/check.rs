@@ -345,26 +345,13 @@ pub fn check(
                 .to_string(),
         ];
         notes.extend(settings.unused_by(guideline));
-        let verdict = lateral
-            .as_ref()
-            .map_or(Verdict::NotRequired, |l| l.report.verdict());
-        return Ok(CheckReport {
-            scenario: scenario.name.clone(),
-            bridge: scenario.bridge.name.clone(),
-            modes: Vec::new(),
-            modes_above_range: 0,
-            report: Report {
-                guideline,
-                title: guideline.title().into(),
-                inputs: Vec::new(),
-                settings: Vec::new(),
-                checks: Vec::new(),
-                notes,
-            },
-            interaction: Vec::new(),
+        return Ok(without_vertical_checks(
+            scenario,
+            guideline,
+            (Vec::new(), 0),
+            notes,
             lateral,
-            verdict,
-        });
+        ));
     }
     let (modes, above) = modes_of(scenario)?;
     let unused = settings.unused_by(guideline);
@@ -376,25 +363,13 @@ pub fn check(
             first.unwrap_or(f64::NAN)
         )];
         notes.extend(unused);
-        return Ok(CheckReport {
-            scenario: scenario.name.clone(),
-            bridge: scenario.bridge.name.clone(),
-            modes,
-            modes_above_range: above,
-            report: Report {
-                guideline,
-                title: guideline.title().into(),
-                inputs: Vec::new(),
-                settings: Vec::new(),
-                checks: Vec::new(),
-                notes,
-            },
-            interaction: Vec::new(),
-            verdict: lateral
-                .as_ref()
-                .map_or(Verdict::NotRequired, |l| l.report.verdict()),
+        return Ok(without_vertical_checks(
+            scenario,
+            guideline,
+            (modes, above),
+            notes,
             lateral,
-        });
+        ));
     }
     let (mut report, iso) = guideline_report(scenario, settings, guideline, &modes, models)?;
     report.notes.extend(unused);
@@ -438,6 +413,77 @@ pub fn check(
     })
 }
 
+/// A report with no vertical check (no vertical mode in range, or a bridge of lateral modes):
+/// `notes` say why; the verdict is the lateral checks'.
+fn without_vertical_checks(
+    scenario: &Scenario,
+    guideline: Guideline,
+    (modes, modes_above_range): (Vec<Mode>, usize),
+    notes: Vec<String>,
+    lateral: Option<LateralCheck>,
+) -> CheckReport {
+    CheckReport {
+        scenario: scenario.name.clone(),
+        bridge: scenario.bridge.name.clone(),
+        modes,
+        modes_above_range,
+        report: Report {
+            guideline,
+            title: guideline.title().into(),
+            inputs: Vec::new(),
+            settings: Vec::new(),
+            checks: Vec::new(),
+            notes,
+        },
+        interaction: Vec::new(),
+        verdict: lateral
+            .as_ref()
+            .map_or(Verdict::NotRequired, |l| l.report.verdict()),
+        lateral,
+    }
+}
+
+/// The deck width carrying pedestrians, which HiVoSS, Sétra and the UK NA need.
+fn width_of(settings: &CheckSettings, guideline: Guideline) -> Result<f64, StudyError> {
+    let w = required(
+        settings.width_m,
+        "width_m",
+        guideline,
+        "the deck width carrying pedestrians [m]",
+    )?;
+    Ok(positive("width_m", w)?)
+}
+
+fn traffic_class(
+    settings: &CheckSettings,
+    guideline: Guideline,
+) -> Result<TrafficClass, StudyError> {
+    required(
+        settings.traffic_class,
+        "traffic_class",
+        guideline,
+        "TC1, TC2, TC3, TC4 or TC5",
+    )
+}
+
+fn setra_class(settings: &CheckSettings, guideline: Guideline) -> Result<SetraClass, StudyError> {
+    required(
+        settings.setra_class,
+        "setra_class",
+        guideline,
+        "I, II, III or IV",
+    )
+}
+
+fn bridge_class(settings: &CheckSettings, guideline: Guideline) -> Result<BridgeClass, StudyError> {
+    required(
+        settings.bridge_class,
+        "bridge_class",
+        guideline,
+        "A, B, C or D (Table NA.7)",
+    )
+}
+
 /// The worse of two verdicts: a failure over a pass over nothing required.
 fn worse(a: Verdict, b: Verdict) -> Verdict {
     match (a, b) {
@@ -476,48 +522,24 @@ fn lateral_check(
     if modes.is_empty() {
         return Ok(None);
     }
-    let width = required(
-        settings.width_m,
-        "width_m",
-        guideline,
-        "the deck width carrying pedestrians [m]",
-    )
-    .and_then(|w| positive("width_m", w).map_err(StudyError::from))?;
+    let width = width_of(settings, guideline)?;
     let comfort = settings.comfort_level.unwrap_or(ComfortLevel::CL2);
     let report = match guideline {
         Guideline::Hivoss => pbi_guidelines::lateral::hivoss(
             &modes,
             width,
-            required(
-                settings.traffic_class,
-                "traffic_class",
-                guideline,
-                "TC1, TC2, TC3, TC4 or TC5",
-            )?,
+            traffic_class(settings, guideline)?,
             comfort,
         )?,
         Guideline::Setra => pbi_guidelines::lateral::setra(
             &modes,
             width,
-            required(
-                settings.setra_class,
-                "setra_class",
-                guideline,
-                "I, II, III or IV",
-            )?,
+            setra_class(settings, guideline)?,
             comfort,
         )?,
-        _ => pbi_guidelines::lateral::uk_na(
-            &modes,
-            width,
-            required(
-                settings.bridge_class,
-                "bridge_class",
-                guideline,
-                "A, B, C or D (Table NA.7)",
-            )?,
-            None,
-        )?,
+        _ => {
+            pbi_guidelines::lateral::uk_na(&modes, width, bridge_class(settings, guideline)?, None)?
+        }
     };
     let mut report = report;
     // The critical crowd of all the modes and dampers together, by the complex eigenvalues,
@@ -593,15 +615,7 @@ fn guideline_report(
     modes: &[Mode],
     models: bool,
 ) -> Result<(Report, Vec<Interaction>), StudyError> {
-    let width = || {
-        required(
-            settings.width_m,
-            "width_m",
-            guideline,
-            "the deck width carrying pedestrians [m]",
-        )
-        .and_then(|w| positive("width_m", w).map_err(StudyError::from))
-    };
+    let width = || width_of(settings, guideline);
     let comfort = settings.comfort_level.unwrap_or(ComfortLevel::CL2);
     let all = [Model::Pbi, Model::Mo, Model::Mf];
     let iso_models: &[Model] = if models { &all } else { &[Model::Mf] };
@@ -613,12 +627,7 @@ fn guideline_report(
                 width_m: width()?,
                 comfort,
             },
-            required(
-                settings.traffic_class,
-                "traffic_class",
-                guideline,
-                "TC1, TC2, TC3, TC4 or TC5",
-            )?,
+            traffic_class(settings, guideline)?,
         )?,
         Guideline::Setra => hivoss::setra(
             modes,
@@ -626,12 +635,7 @@ fn guideline_report(
                 width_m: width()?,
                 comfort,
             },
-            required(
-                settings.setra_class,
-                "setra_class",
-                guideline,
-                "I, II, III or IV",
-            )?,
+            setra_class(settings, guideline)?,
         )?,
         Guideline::UkNa => {
             let d = LimitFactors::default();
@@ -639,12 +643,7 @@ fn guideline_report(
                 modes,
                 &uk_na::Request {
                     width_m: width()?,
-                    class: required(
-                        settings.bridge_class,
-                        "bridge_class",
-                        guideline,
-                        "A, B, C or D (Table NA.7)",
-                    )?,
+                    class: bridge_class(settings, guideline)?,
                     factors: LimitFactors {
                         k1: settings.k1.unwrap_or(d.k1),
                         k2: settings.k2.unwrap_or(d.k2),
