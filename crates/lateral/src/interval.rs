@@ -1,15 +1,27 @@
-//! One interval between events: the closed linear system of the deck, the groups' aggregates
-//! and their walker filters, propagated by its matrix exponential (see the crate's docs).
+//! One interval between events: the closed linear system of the deck and the groups' walker
+//! filters, propagated by its matrix exponential (see the crate's docs).
 //!
 //! Layout of the state `z` (n modes, `G` groups with walkers on the deck):
-//! `[q, q̇, (S_g, Ṡ_g, w_g, ẇ_g) for each group, 1]`, size `2n + 4nG + 1`; the last entry is the
-//! constant that carries the feet's loads `U_g`.
+//! `[q, q̇, (w_g, ẇ_g, e⁺_g, e⁻_g) for each group]`, size `2n + (2n + 2)G`. `w_g` is the
+//! response of `ẅ = Ω_g² (w − q)` from rest, and `e^±_g = e^{±Ω_g t}` carry the free part of
+//! the group's walkers (their centres of mass relative to their feet at the interval's start).
+//!
+//! Why this is the deck's whole forcing: walker i of group g follows
+//! `Yᵢ(t) = uᵢ + (Yᵢ₀ − uᵢ) cosh Ω t + (Ẏᵢ₀/Ω) sinh Ω t + ψᵢᵀ w_g(t)`, so the group's
+//! `S_g = Σ mᵢ ψᵢ Yᵢ` is `U_g + a_g e^{Ωt} + b_g e^{−Ωt} + P_g w_g` with
+//! `a_g, b_g = ½ (Σ mᵢ ψᵢ (Yᵢ₀ − uᵢ) ± Σ mᵢ ψᵢ Ẏᵢ₀ / Ω)`, and the deck's load
+//! `Ω² (U_g + P_g q − S_g)` is `Ω² (P_g (q − w_g) − a_g e⁺ − b_g e⁻)`. The feet's `U_g` cancel.
+//!
+//! The exponential is taken of the balanced matrix (Parlett–Reinsch, powers of two, so exact):
+//! the deck's high modes make the plain matrix's norm `ω²·dt`, the balanced one's `ω·dt`, which
+//! saves the scaling and squaring most of its squarings.
 
+use nalgebra::linalg::balancing::{balance_parlett_reinsch, unbalance};
 use nalgebra::{DMatrix, DVector, DVectorView};
 use pbi_types::BridgeOperators;
 use std::cell::RefCell;
 
-/// The walkers of one pendulum frequency on the deck during the interval.
+/// The walkers of one pendulum frequency on the deck at the interval's start.
 #[derive(Debug, Clone)]
 pub(crate) struct Group {
     /// Ω_g = √(g/L) [rad/s].
@@ -18,15 +30,21 @@ pub(crate) struct Group {
     pub walkers: usize,
     /// `P_g = Σ mᵢ ψᵢ ψᵢᵀ` \[kg\].
     pub stiffness: DMatrix<f64>,
-    /// `U_g = Σ mᵢ ψᵢ uᵢ` \[kg·m\].
-    pub load: DVector<f64>,
+    /// `Σ mᵢ ψᵢ (Yᵢ₀ − uᵢ)`, the centres of mass relative to the feet \[kg·m\].
+    pub offset: DVector<f64>,
+    /// `Σ mᵢ ψᵢ Ẏᵢ₀` \[kg·m/s\].
+    pub rate: DVector<f64>,
 }
 
 pub(crate) struct Interval {
     n: usize,
     /// Where each group's block starts in `z`, for the groups with walkers.
     slots: Vec<Option<usize>>,
+    /// The system matrix, for the accelerations.
     system: DMatrix<f64>,
+    /// The balanced system `B⁻¹ A B` and the diagonal of `B`.
+    balanced: DMatrix<f64>,
+    scaling: DVector<f64>,
     /// The last exponential taken and its time step (samples repeat one step).
     last: RefCell<Option<(f64, DMatrix<f64>)>>,
 }
@@ -39,13 +57,12 @@ impl Interval {
         for g in groups {
             if g.walkers > 0 {
                 slots.push(Some(next));
-                next += 4 * n;
+                next += 2 * n + 2;
             } else {
                 slots.push(None);
             }
         }
-        let size = next + 1;
-        let one = next;
+        let size = next;
         let mut a = DMatrix::zeros(size, size);
         for i in 0..n {
             a[(i, n + i)] = 1.0;
@@ -55,55 +72,48 @@ impl Interval {
             }
         }
         for (g, slot) in groups.iter().zip(&slots) {
-            let Some(s) = *slot else { continue };
+            let Some(w) = *slot else { continue };
             let o2 = g.omega * g.omega;
-            let (sd, w, wd) = (s + n, s + 2 * n, s + 3 * n);
+            let (wd, up, down) = (w + n, w + 2 * n, w + 2 * n + 1);
             for i in 0..n {
-                // q̈ += Ω²(P q − S + U)
+                // q̈ += Ω² (P (q − w) − a e⁺ − b e⁻)
                 for j in 0..n {
                     a[(n + i, j)] += o2 * g.stiffness[(i, j)];
-                    // S̈ = Ω²(S − P q − U)
-                    a[(sd + i, j)] = -o2 * g.stiffness[(i, j)];
+                    a[(n + i, w + j)] = -o2 * g.stiffness[(i, j)];
                 }
-                a[(n + i, s + i)] = -o2;
-                a[(n + i, one)] += o2 * g.load[i];
-                a[(s + i, sd + i)] = 1.0;
-                a[(sd + i, s + i)] = o2;
-                a[(sd + i, one)] = -o2 * g.load[i];
-                // ẅ = Ω²(w − q)
+                let rate = g.rate[i] / g.omega;
+                a[(n + i, up)] = -o2 * 0.5 * (g.offset[i] + rate);
+                a[(n + i, down)] = -o2 * 0.5 * (g.offset[i] - rate);
+                // ẅ = Ω² (w − q)
                 a[(w + i, wd + i)] = 1.0;
                 a[(wd + i, w + i)] = o2;
                 a[(wd + i, i)] = -o2;
             }
+            a[(up, up)] = g.omega;
+            a[(down, down)] = -g.omega;
         }
+        let mut balanced = a.clone();
+        let scaling = balance_parlett_reinsch(&mut balanced);
         Interval {
             n,
             slots,
             system: a,
+            balanced,
+            scaling,
             last: RefCell::new(None),
         }
     }
 
-    /// The state at the interval's start: the deck's, the aggregates `(S_g, Ṡ_g)` summed from
-    /// the walkers (by group, all groups), the filters at rest.
-    pub(crate) fn start(
-        &self,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
-        sums: &[(DVector<f64>, DVector<f64>)],
-    ) -> DVector<f64> {
+    /// The state at the interval's start: the deck's, the filters at rest, `e^± = 1`.
+    pub(crate) fn start(&self, q: &DVector<f64>, qd: &DVector<f64>) -> DVector<f64> {
         let n = self.n;
         let mut z = DVector::zeros(self.system.nrows());
         z.rows_mut(0, n).copy_from(q);
         z.rows_mut(n, n).copy_from(qd);
-        for (slot, (s, sd)) in self.slots.iter().zip(sums) {
-            if let Some(at) = *slot {
-                z.rows_mut(at, n).copy_from(s);
-                z.rows_mut(at + n, n).copy_from(sd);
-            }
+        for at in self.slots.iter().flatten() {
+            z[at + 2 * n] = 1.0;
+            z[at + 2 * n + 1] = 1.0;
         }
-        let one = z.len() - 1;
-        z[one] = 1.0;
         z
     }
 
@@ -117,7 +127,9 @@ impl Interval {
             .as_ref()
             .is_none_or(|(h, _)| h.to_bits() != dt.to_bits())
         {
-            *last = Some((dt, (&self.system * dt).exp()));
+            let mut e = (&self.balanced * dt).exp();
+            unbalance(&mut e, &self.scaling);
+            *last = Some((dt, e));
         }
         let (_, e) = last.as_ref().expect("set above");
         e * z
@@ -140,10 +152,7 @@ impl Interval {
     pub(crate) fn filters(&self, z: &DVector<f64>, group: usize) -> (DVector<f64>, DVector<f64>) {
         let n = self.n;
         match self.slots[group] {
-            Some(s) => (
-                z.rows(s + 2 * n, n).into_owned(),
-                z.rows(s + 3 * n, n).into_owned(),
-            ),
+            Some(s) => (z.rows(s, n).into_owned(), z.rows(s + n, n).into_owned()),
             None => (DVector::zeros(n), DVector::zeros(n)),
         }
     }

@@ -20,19 +20,20 @@
 //! (`ψᵢ` to the new position), its centre of mass keeps its absolute state, and the new foot is
 //! placed by Hof's law (`biodyn::lateral::LateralPedestrian::foot_position_m`).
 //!
-//! **Exact propagation, in a size that does not grow with the crowd.** For the walkers of one
-//! pendulum frequency `Ω_g` (a group), `P_g = Σ mᵢ ψᵢ ψᵢᵀ`, `U_g = Σ mᵢ ψᵢ uᵢ` and
-//! `S_g = Σ mᵢ ψᵢ Yᵢ` give `q̈ + D q̇ + Ω_b² q = Σ_g Ω_g² (U_g + P_g q − S_g)` and
-//! `S̈_g = Ω_g² (S_g − P_g q − U_g)`: a closed system in `(q, q̇, S_g, Ṡ_g)`. Each walker
-//! follows in closed form, `Yᵢ = uᵢ + (Yᵢ₀ − uᵢ) cosh Ω_g t + (Ẏᵢ₀/Ω_g) sinh Ω_g t + ψᵢᵀ w_g(t)`,
-//! with `w_g` the response of `ẅ = Ω_g² (w − q)` from rest, carried as further states. So each
-//! interval is one matrix exponential of size `2n + 4n·groups + 1` (n modes), whatever the
-//! number of walkers, and O(walkers × n) to update them.
+//! **Exact propagation, in a size that does not grow with the crowd.** Each walker follows
+//! in closed form, `Yᵢ = uᵢ + (Yᵢ₀ − uᵢ) cosh Ω_g t + (Ẏᵢ₀/Ω_g) sinh Ω_g t + ψᵢᵀ w_g(t)`,
+//! with `w_g` the response of `ẅ = Ω_g² (w − q)` from rest, shared by the walkers of one
+//! pendulum frequency `Ω_g` (a group). Summed over the group, with `P_g = Σ mᵢ ψᵢ ψᵢᵀ`, the
+//! deck's load is `Σ_g Ω_g² (P_g (q − w_g) − a_g e^{Ω_g t} − b_g e^{−Ω_g t})`, where
+//! `a_g, b_g = ½ Σ mᵢ ψᵢ ((Yᵢ₀ − uᵢ) ± Ẏᵢ₀/Ω_g)` are fixed at the interval's start. So
+//! `(q, q̇, w_g, ẇ_g, e^{±Ω_g t})` is a closed linear system, and each interval is one matrix
+//! exponential of size `2n + (2n + 2)·groups` (n modes), whatever the number of walkers, and
+//! O(walkers × n) to update them.
 //!
 //! **The pitfall of the unstable pendulum** (`../shared/research-lateral.md` §7): every walker
-//! has an eigenvalue `+Ω_g` that only its own foot placement controls. The aggregates `S_g` are
-//! therefore never carried from one interval to the next: they are summed afresh from the
-//! walkers' own states at the start of every interval, and each walker's state is corrected by
+//! has an eigenvalue `+Ω_g` that only its own foot placement controls. No sum over walkers is
+//! therefore carried from one interval to the next: `P_g`, `a_g` and `b_g` are summed afresh
+//! from the walkers' own states at the start of every interval, and each walker's state is corrected by
 //! its own foot placement at each of its footfalls, so round-off cannot grow as `e^{Ω t}`.
 
 mod interval;
@@ -188,8 +189,7 @@ impl LateralSolver {
             let interval =
                 Interval::new(&self.operators, &groups_of(&states, &on_deck, &groups, n));
             let upto = next.map_or(samples, |te| samples_before(te, fs).min(samples));
-            let sums = states_sums(&states, &on_deck, groups.len(), n);
-            let mut z = interval.start(&q, &qd, &sums);
+            let mut z = interval.start(&q, &qd);
             let mut at = t;
             while sample < upto {
                 let ts = sample as f64 / fs;
@@ -326,7 +326,9 @@ impl WalkerState {
     }
 }
 
-/// The walkers on the deck summed by group: `P_g`, `U_g`.
+/// The walkers on the deck summed by group: `P_g`, and the free part of their centres of
+/// mass, `Σ mᵢ ψᵢ (Yᵢ − uᵢ)` and `Σ mᵢ ψᵢ Ẏᵢ`, summed afresh from the walkers' own states at
+/// every interval (never carried: see the crate's docs on the unstable pendulum).
 fn groups_of(states: &[WalkerState], on_deck: &[usize], omegas: &[f64], n: usize) -> Vec<Group> {
     let mut groups: Vec<Group> = omegas
         .iter()
@@ -334,7 +336,8 @@ fn groups_of(states: &[WalkerState], on_deck: &[usize], omegas: &[f64], n: usize
             omega,
             walkers: 0,
             stiffness: DMatrix::zeros(n, n),
-            load: DVector::zeros(n),
+            offset: DVector::zeros(n),
+            rate: DVector::zeros(n),
         })
         .collect();
     for &i in on_deck {
@@ -342,25 +345,10 @@ fn groups_of(states: &[WalkerState], on_deck: &[usize], omegas: &[f64], n: usize
         let g = &mut groups[s.group];
         g.walkers += 1;
         g.stiffness.ger(s.mass_kg, &s.row, &s.row, 1.0);
-        g.load.axpy(s.mass_kg * s.cop_m, &s.row, 1.0);
+        g.offset.axpy(s.mass_kg * (s.com_m - s.cop_m), &s.row, 1.0);
+        g.rate.axpy(s.mass_kg * s.com_m_per_s, &s.row, 1.0);
     }
     groups
-}
-
-/// `S_g = Σ mᵢ ψᵢ Yᵢ` and `Ṡ_g`, summed afresh from the walkers.
-fn states_sums(
-    states: &[WalkerState],
-    on_deck: &[usize],
-    groups: usize,
-    n: usize,
-) -> Vec<(DVector<f64>, DVector<f64>)> {
-    let mut sums = vec![(DVector::zeros(n), DVector::zeros(n)); groups];
-    for &i in on_deck {
-        let s = &states[i];
-        sums[s.group].0.axpy(s.mass_kg * s.com_m, &s.row, 1.0);
-        sums[s.group].1.axpy(s.mass_kg * s.com_m_per_s, &s.row, 1.0);
-    }
-    sums
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -224,6 +224,24 @@ fn identical_walkers_in_even_phases_stay_as_bounded_as_the_integration() {
     agree_with_the_reference(&bridge, &walkers, &bodies, 0.0);
 }
 
+#[test]
+fn a_deck_of_ten_modes_to_90_hz_agrees_with_the_integration() {
+    // A beam's spread of frequencies (f_j = 0.9 j² Hz, up to 90 Hz): the exponential is taken
+    // of the balanced system, whose norm is ω·dt where the plain one's is ω²·dt.
+    let length = 50.0;
+    let modes: Vec<(f64, f64, f64)> = (1..=10)
+        .map(|j| (0.9 * (j * j) as f64, 0.01, 3.75e4))
+        .collect();
+    let bridge = modal_bridge(length, &modes, |j, x| {
+        ((j + 1) as f64 * PI * x / length).sin()
+    });
+    let walkers: Vec<Walker> = (0..6)
+        .map(|i| walker(&bridge, 1.75 + 0.03 * i as f64, 0.7, 0.45 * i as f64))
+        .collect();
+    let bodies = vec![LateralPedestrian::MACDONALD_2009; walkers.len()];
+    agree_with_the_reference(&bridge, &walkers, &bodies, 1.0);
+}
+
 /// The model's record (the deck's displacement at midspan, every walker's force) equal to the
 /// reference's within 1e-7 of each channel's peak.
 fn agree_with_the_reference(
