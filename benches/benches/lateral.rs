@@ -1,7 +1,7 @@
 //! The lateral model: the crowd ramp of the issue (100 walkers joining over 840 s on one lateral
 //! mode, every one on the deck until the end), the same 100 in one phase (identical walkers
-//! stepping together, the worst case for a solver that decomposes), Stockton's two modes with
-//! its three TMDs under 100 walkers, and a 50 m beam's 20 lateral modes under a TC3 crowd.
+//! stepping together, the worst case for a solver that decomposes), a 50 m beam's 20 lateral
+//! modes under a TC3 crowd, and one trial of the time-domain critical-crowd search.
 
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -120,6 +120,12 @@ fn lateral(c: &mut Criterion) {
                     .unwrap(),
             )
         })
+    });
+    // One trial of the time-domain critical-crowd search: 62 walkers in 64 groups stepping in
+    // place on the platform for 300 s.
+    let onset = pbi_lateral::onset::Onset::new(&platform, Default::default()).expect("an onset");
+    g.bench_function("onset_trial_platform_64_groups_300_s", |b| {
+        b.iter(|| black_box(onset.growth_rate(black_box(61.7)).unwrap()))
     });
     g.finish();
 }

@@ -403,13 +403,17 @@ def lateral_stability(
     modes: Optional[int] = None,
     max_walkers: float = 100000.0,
     gravity_m_s2: float = 9.80665,
+    time_domain: Union[bool, Mapping[str, Any], None] = None,
 ) -> Dict[str, Any]:
     """The critical crowds of a bridge's lateral modes, as ``pbi lateral stability``: of a
     bridge file of lateral modes, or of ``scenario``'s lateral bridge with its lateral dampers.
     Per mode Arup's critical number (``k_n_s_per_m``); for the bridge, the smallest crowd spread
     over the deck at which a pole of the complex eigenvalues loses its damping, with the
     walker's own c_p and ΔM (``curve="walker"``), Arup's constant k (``"arup"``) or DynSys's
-    curves (``"dynsys"``). The report as a dict: ``modes``, ``critical_walkers``, ``onset``, …"""
+    curves (``"dynsys"``). With ``time_domain`` (``True``, or a dict of ``clusters``,
+    ``duration_s``, ``settle_s``), also the crowd at which the deck's free vibration under the
+    walker stepping in time turns from decaying to growing, and every crowd tried. The report
+    as a dict: ``modes``, ``critical_walkers``, ``onset``, ``time_domain``, …"""
     return _lateral_stability(
         bridge,
         scenario=scenario,
@@ -420,6 +424,7 @@ def lateral_stability(
         modes=modes,
         max_walkers=max_walkers,
         gravity_m_s2=gravity_m_s2,
+        time_domain=time_domain,
     )
 
 

@@ -201,6 +201,7 @@ def lateral_stability(
     modes: Optional[int] = None,
     max_walkers: float = 100000.0,
     gravity_m_s2: float = 9.80665,
+    time_domain: Union[bool, Mapping[str, Any], None] = None,
 ) -> Dict[str, Any]:
     """The critical crowds of the lateral modes, as `pbi lateral stability`."""
 def tmd(

@@ -44,6 +44,19 @@ def test_stability_is_the_clis_and_dynsyss():
     assert abs(bare["critical_walkers"] - 333.4) < 0.5
 
 
+def test_the_time_domain_onset_is_the_clis():
+    ours = pbi.lateral_stability(STOCKTON, time_domain=True)
+    theirs = json.loads(
+        cli("lateral", "stability", str(STOCKTON), "--time-domain", "--json").stdout
+    )
+    assert ours == theirs
+    onset = ours["time_domain"]
+    # The time domain against the eigenvalues, two computations of the same physics.
+    assert abs(onset["critical_walkers"] / ours["critical_walkers"] - 1) < 0.02
+    assert [t["growth_rate_per_s"] < 0 for t in onset["trials"][:2]] == [True, False]
+    assert pbi.lateral_stability(STOCKTON, time_domain=False)["time_domain"] is None
+
+
 def test_a_lateral_run_is_the_clis():
     run = pbi.simulate(STOCKTON_TMDS, models="lateral")
     printed = json.loads(cli("run", str(STOCKTON_TMDS), "--model", "lateral", "--json").stdout)
@@ -58,10 +71,16 @@ def test_a_lateral_run_is_the_clis():
         (lambda: pbi.lateral_coefficients([0.9, -1.0]), "frequencies_hz[1]"),
         (lambda: pbi.lateral_coefficients(pedestrian={"mass_kg": -70.0}), "pedestrian.mass_kg"),
         (lambda: pbi.lateral_coefficients(pedestrian="SA"), "pedestrian.preset"),
+        (lambda: pbi.lateral_coefficients(pedestrian={"mass": 70.0}), "pedestrian.mass"),
         (lambda: pbi.lateral_coefficients(cycles=0), "cycles"),
         (lambda: pbi.lateral_stability(STOCKTON, curve="bogus"), "curve"),
         (lambda: pbi.lateral_stability(STOCKTON, max_walkers=0.0), "max_walkers"),
         (lambda: pbi.lateral_stability(scenario=None), "scenario"),
+        (lambda: pbi.lateral_stability(STOCKTON, time_domain={"clusters": 0}),
+         "time_domain.clusters"),
+        (lambda: pbi.lateral_stability(STOCKTON, time_domain={"duration_s": 30.0}),
+         "time_domain.duration_s"),
+        (lambda: pbi.lateral_stability(STOCKTON, time_domain={"trial": 30.0}), "time_domain.trial"),
     ],
 )
 def test_bad_input_is_refused_with_its_key(call, key):

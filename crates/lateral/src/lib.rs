@@ -37,6 +37,7 @@
 //! its own foot placement at each of its footfalls, so round-off cannot grow as `e^{Ω t}`.
 
 mod interval;
+pub mod onset;
 pub mod stability;
 
 use biodyn::lateral::{Foot, LateralPedestrian, steady_gait};
@@ -47,6 +48,10 @@ use pbi_types::{
     BridgeOperators, Channel, ModelError, OutputOptions, ParameterError, Response, Simulate,
     SolveStats, Track, Walker, record_buffers, samples_before,
 };
+
+/// The deck's modal coordinates `q` (mass-normalised modes) and their rates `q̇` at one
+/// instant.
+pub type ModalState = (DVector<f64>, DVector<f64>);
 
 /// What the lateral model reads besides the output options.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,6 +117,97 @@ impl LateralSolver {
         walkers: &[Walker],
         bodies: &[LateralPedestrian],
     ) -> Result<Response, ModelError> {
+        let out = &self.options.output;
+        let fs = out.sample_rate_hz;
+        let last_exit = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max);
+        let end_s = last_exit + out.free_vibration_s;
+        let channels = out.channels(walkers.len(), true);
+        let (samples, mut data) = record_buffers(end_s, fs, channels.len())?;
+        let points: Vec<DVector<f64>> = out
+            .response_positions_m
+            .iter()
+            .map(|&x| self.row(x))
+            .collect::<Result<_, _>>()?;
+        let response_row = self.row(self.response_position_m)?;
+        let mut tracks = vec![Track::default(); walkers.len()];
+        let recorder = Recorder {
+            channels: &channels,
+            response_row: &response_row,
+            points: &points,
+        };
+        let at_rest = DVector::zeros(self.operators.modes);
+        let stats = self.propagate(walkers, bodies, &at_rest, samples, |moment| {
+            recorder.record(&moment, &mut data);
+            for &i in moment.on_deck {
+                let x = walkers[i].footfalls[moment.states[i].next_footfall - 1].position_m;
+                tracks[i].set(moment.sample, x);
+            }
+        })?;
+        let response = Response {
+            sample_rate_hz: fs,
+            samples,
+            channels,
+            data,
+            contact_tracks: tracks,
+            on_deck_s: walkers
+                .iter()
+                .map(|w| (w.entry_time_s(), w.exit_time_s))
+                .collect(),
+            response_position_m: self.response_position_m,
+            response_positions_m: out.response_positions_m.clone(),
+            events: Vec::new(),
+            stats,
+        };
+        response.check_finite()?;
+        Ok(response)
+    }
+
+    /// The deck's modal coordinates `(q, q̇)` at `samples` samples of the output rate, the deck
+    /// released at t = 0 with the modal velocities `modal_velocity` (one per kept mode and
+    /// attachment DOF) under `walkers` with their `bodies`.
+    pub fn free_response(
+        &self,
+        walkers: &[Walker],
+        bodies: &[LateralPedestrian],
+        modal_velocity: &[f64],
+        samples: usize,
+    ) -> Result<Vec<ModalState>, ModelError> {
+        let n = self.operators.modes;
+        if modal_velocity.len() != n {
+            return Err(ParameterError::new(
+                "modal_velocity",
+                modal_velocity.len(),
+                format!("give one per kept mode and attachment DOF ({n})"),
+            )
+            .into());
+        }
+        for (i, v) in modal_velocity.iter().enumerate() {
+            pbi_param::finite(format!("modal_velocity[{i}]"), *v)?;
+        }
+        let mut states = Vec::with_capacity(samples);
+        self.propagate(
+            walkers,
+            bodies,
+            &DVector::from_column_slice(modal_velocity),
+            samples,
+            |moment| {
+                let (q, qd) = (moment.interval.q(moment.z), moment.interval.qd(moment.z));
+                states.push((q.into_owned(), qd.into_owned()));
+            },
+        )?;
+        Ok(states)
+    }
+
+    /// Propagates the deck from rest at t = 0 with the modal velocities `qd0`, and every
+    /// walker through its footfalls, calling `visit` at each of the `samples` samples.
+    fn propagate(
+        &self,
+        walkers: &[Walker],
+        bodies: &[LateralPedestrian],
+        qd0: &DVector<f64>,
+        samples: usize,
+        mut visit: impl FnMut(Moment<'_>),
+    ) -> Result<SolveStats, ModelError> {
         pbi_types::require_walkers(walkers)?;
         if bodies.len() != walkers.len() {
             return Err(ParameterError::new(
@@ -157,33 +253,16 @@ impl LateralSolver {
             });
         }
         let events = Events::of(walkers);
-        let out = &self.options.output;
-        let fs = out.sample_rate_hz;
-        let last_exit = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max);
-        let end_s = last_exit + out.free_vibration_s;
-        let channels = out.channels(walkers.len(), true);
-        let (samples, mut data) = record_buffers(end_s, fs, channels.len())?;
-        let points: Vec<DVector<f64>> = out
-            .response_positions_m
-            .iter()
-            .map(|&x| self.row(x))
-            .collect::<Result<_, _>>()?;
-        let response_row = self.row(self.response_position_m)?;
-        let mut tracks = vec![Track::default(); walkers.len()];
-        let recorder = Recorder {
-            channels: &channels,
-            response_row: &response_row,
-            points: &points,
-        };
+        let fs = self.options.output.sample_rate_hz;
         let mut q = DVector::zeros(n);
-        let mut qd = DVector::zeros(n);
+        let mut qd = qd0.clone();
         let mut t = 0.0;
         let mut sample = 0usize;
         let mut stats = SolveStats::default();
         let mut k = 0;
         loop {
             let next = events.times.get(k).map(|e| e.0);
-            // Propagate from t to the next event, recording the samples in [t, next) (all the
+            // Propagate from t to the next event, visiting the samples in [t, next) (all the
             // rest after the last event).
             let on_deck: Vec<usize> = (0..states.len()).filter(|&i| states[i].on_deck).collect();
             let interval =
@@ -195,22 +274,14 @@ impl LateralSolver {
                 let ts = sample as f64 / fs;
                 z = interval.advance(&z, ts - at);
                 at = ts;
-                let walker = |i: usize| -> Option<(f64, f64)> {
-                    let s = &states[i];
-                    s.on_deck.then(|| {
-                        let (y, _) = s.com_at(&interval, &z, ts - t);
-                        let force = s.mass_kg
-                            * s.omega
-                            * s.omega
-                            * (s.cop_m + s.row.dot(&interval.q(&z)) - y);
-                        (force, -force / s.mass_kg)
-                    })
-                };
-                recorder.record(&interval, &z, sample, &mut data, walker);
-                for &i in &on_deck {
-                    let x = walkers[i].footfalls[states[i].next_footfall - 1].position_m;
-                    tracks[i].set(sample, x);
-                }
+                visit(Moment {
+                    sample,
+                    elapsed_s: ts - t,
+                    interval: &interval,
+                    z: &z,
+                    states: &states,
+                    on_deck: &on_deck,
+                });
                 sample += 1;
             }
             let Some(te) = next else { break };
@@ -237,23 +308,32 @@ impl LateralSolver {
                 k += 1;
             }
         }
-        let response = Response {
-            sample_rate_hz: fs,
-            samples,
-            channels,
-            data,
-            contact_tracks: tracks,
-            on_deck_s: walkers
-                .iter()
-                .map(|w| (w.entry_time_s(), w.exit_time_s))
-                .collect(),
-            response_position_m: self.response_position_m,
-            response_positions_m: out.response_positions_m.clone(),
-            events: Vec::new(),
-            stats,
-        };
-        response.check_finite()?;
-        Ok(response)
+        Ok(stats)
+    }
+}
+
+/// The state at one sample: the interval it falls in, the coupled state `z` there,
+/// `elapsed_s` after the interval's start, and the walkers (as at the interval's start).
+struct Moment<'a> {
+    sample: usize,
+    elapsed_s: f64,
+    interval: &'a Interval,
+    z: &'a DVector<f64>,
+    states: &'a [WalkerState],
+    on_deck: &'a [usize],
+}
+
+impl Moment<'_> {
+    /// Walker i's force on the deck [N] and its centre of mass's acceleration [m/s²] (`None`
+    /// off the deck).
+    fn walker(&self, i: usize) -> Option<(f64, f64)> {
+        let s = &self.states[i];
+        s.on_deck.then(|| {
+            let (y, _) = s.com_at(self.interval, self.z, self.elapsed_s);
+            let force =
+                s.mass_kg * s.omega * s.omega * (s.cop_m + s.row.dot(&self.interval.q(self.z)) - y);
+            (force, -force / s.mass_kg)
+        })
     }
 }
 
@@ -392,26 +472,20 @@ struct Recorder<'a> {
 }
 
 impl Recorder<'_> {
-    fn record(
-        &self,
-        interval: &Interval,
-        z: &DVector<f64>,
-        sample: usize,
-        data: &mut [Vec<f64>],
-        walker: impl Fn(usize) -> Option<(f64, f64)>,
-    ) {
+    fn record(&self, moment: &Moment<'_>, data: &mut [Vec<f64>]) {
+        let (interval, z) = (moment.interval, moment.z);
         let (q, qd) = (interval.q(z), interval.qd(z));
         let qdd = interval.qdd(z);
         for (c, out) in self.channels.iter().zip(data.iter_mut()) {
-            out[sample] = match *c {
+            out[moment.sample] = match *c {
                 Channel::ResponseDisplacement => self.response_row.dot(&q),
                 Channel::ResponseVelocity => self.response_row.dot(&qd),
                 Channel::ResponseAccel => self.response_row.dot(&qdd),
                 Channel::PointDisplacement(p) => self.points[p].dot(&q),
                 Channel::PointVelocity(p) => self.points[p].dot(&qd),
                 Channel::PointAccel(p) => self.points[p].dot(&qdd),
-                Channel::ContactForce(i) => walker(i).map_or(0.0, |w| w.0),
-                Channel::BodyAccel(i) => walker(i).map_or(f64::NAN, |w| w.1),
+                Channel::ContactForce(i) => moment.walker(i).map_or(0.0, |w| w.0),
+                Channel::BodyAccel(i) => moment.walker(i).map_or(f64::NAN, |w| w.1),
             };
         }
     }

@@ -557,3 +557,68 @@ fn poles_are_followed_as_the_crowd_grows_and_do_not_swap() {
         "{n} {pole:?}"
     );
 }
+
+/// The time-domain critical crowd (`onset`) against the eigenvalue route's, which is an
+/// independent computation of the same linearised physics (the walker's own closed-form c_p,
+/// ΔM against walkers stepping in time with the deck).
+fn onset_against_eigenvalues(bridge: &Bridge, pace_hz: f64, tolerance: f64) -> (f64, f64) {
+    use pbi_lateral::onset::{Onset, OnsetOptions};
+    let body = LateralPedestrian::MACDONALD_2009;
+    let smeared = Smeared::new(bridge, None).unwrap();
+    let curve = Curve::Walker {
+        body,
+        lateral_frequency_hz: 0.5 * pace_hz,
+        gravity_m_s2: G,
+    };
+    let (eigen, _) = smeared.critical_number(&curve, 1e5).unwrap().unwrap();
+    let onset = Onset::new(
+        bridge,
+        OnsetOptions {
+            body,
+            pace_frequency_hz: pace_hz,
+            gravity_m_s2: G,
+            ..OnsetOptions::default()
+        },
+    )
+    .unwrap();
+    let (time, trials) = onset.critical_number(eigen, 1e5).unwrap();
+    let time = time.unwrap();
+    println!("eigenvalues {eigen:.2}, time domain {time:.2}: {trials:?}");
+    // With no walkers, the growth rate is the least damped pole's real part, or between it
+    // and the next one's where the two are too close to part within the trial.
+    let mut real: Vec<f64> = smeared
+        .poles(0.0, &curve)
+        .unwrap()
+        .iter()
+        .map(|p| {
+            -p.damping_ratio * 2.0 * PI * p.frequency_hz / (1.0 - p.damping_ratio.powi(2)).sqrt()
+        })
+        .collect();
+    real.sort_by(|a, b| b.total_cmp(a));
+    let alone = trials[0].growth_rate_per_s;
+    let next = real.get(1).copied().unwrap_or(real[0]);
+    assert!(
+        alone <= real[0] * (1.0 - 1e-3) + 1e-6 && alone >= next.min(real[0] * 1.01),
+        "alone: {alone} 1/s against the least damped poles' {real:?} 1/s"
+    );
+    assert!(
+        (time - eigen).abs() < tolerance * eigen,
+        "time domain {time} against eigenvalues {eigen}: {trials:?}"
+    );
+    (eigen, time)
+}
+
+#[test]
+fn the_time_domain_onset_on_a_platform_is_the_eigenvalue_onset() {
+    // One uniform lateral mode at 1.2 Hz (the platform above): 14.9 walkers.
+    let bridge = modal_bridge(1000.0, &[(1.2, 0.01, 2.0e4)], |_, _| 1.0);
+    let (eigen, _) = onset_against_eigenvalues(&bridge, 1.8, 0.02);
+    assert!((eigen - 14.9).abs() < 0.2, "{eigen}");
+}
+
+#[test]
+fn the_time_domain_onset_on_stockton_is_the_eigenvalue_onset() {
+    // Two modes of real shapes, and the same with three TMDs (non-proportional damping).
+    onset_against_eigenvalues(&stockton(false), 1.8, 0.03);
+    onset_against_eigenvalues(&stockton(true), 1.8, 0.03);
+}

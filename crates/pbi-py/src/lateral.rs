@@ -24,9 +24,24 @@ fn body(pedestrian: Option<&Bound<'_, PyAny>>) -> PyResult<Body> {
             ..Body::default()
         });
     }
-    Ok(crate::value::from_dict::<Body>(p, "pedestrian")
-        .or_raise()?
-        .0)
+    crate::value::from_argument::<Body>(p, "pedestrian").or_raise()
+}
+
+/// The time-domain search asked for: `True` (its defaults), a dict of its fields, or nothing.
+fn time_domain_of(
+    value: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<stability::TimeDomainRequest>> {
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Ok(v
+            .extract::<bool>()?
+            .then(stability::TimeDomainRequest::default));
+    }
+    Ok(Some(
+        crate::value::from_argument::<stability::TimeDomainRequest>(v, "time_domain").or_raise()?,
+    ))
 }
 
 /// A lateral walker's equivalent damping and added mass on a deck moving harmonically at each
@@ -66,7 +81,7 @@ fn lateral_coefficients<'py>(
 /// `pbi lateral stability`): of a bridge file of lateral modes, or of a scenario's lateral
 /// bridge with its lateral dampers. The report as a dict.
 #[pyfunction]
-#[pyo3(signature = (bridge=None, *, scenario=None, k_n_s_per_m=300.0, curve="walker", pedestrian=None, pace_frequency_hz=1.8, modes=None, max_walkers=1e5, gravity_m_s2=9.80665))]
+#[pyo3(signature = (bridge=None, *, scenario=None, k_n_s_per_m=300.0, curve="walker", pedestrian=None, pace_frequency_hz=1.8, modes=None, max_walkers=1e5, gravity_m_s2=9.80665, time_domain=None))]
 #[allow(clippy::too_many_arguments)]
 fn lateral_stability<'py>(
     py: Python<'py>,
@@ -79,6 +94,7 @@ fn lateral_stability<'py>(
     modes: Option<usize>,
     max_walkers: f64,
     gravity_m_s2: f64,
+    time_domain: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let lateral_bridge = match (bridge, scenario.filter(|s| !s.is_none())) {
         (Some(_), Some(_)) => {
@@ -127,6 +143,7 @@ fn lateral_stability<'py>(
         modes,
         max_walkers,
         gravity_m_s2,
+        time_domain: time_domain_of(time_domain)?,
     };
     let report = py
         .detach(|| stability::run(&lateral_bridge, &request))

@@ -92,6 +92,33 @@ pub fn from_dict<T: serde::de::DeserializeOwned>(
     Ok((deserialize(value.clone(), what)?, value))
 }
 
+/// A dict given for one keyword argument that stands for a table of a request (`pedestrian`,
+/// `time_domain`) read into `T`, an error naming the key path under the argument
+/// (`pedestrian.mass_kg`).
+pub fn from_argument<T: serde::de::DeserializeOwned>(
+    object: &Bound<'_, PyAny>,
+    argument: &str,
+) -> Result<T, Failure> {
+    if object.cast::<PyDict>().is_err() {
+        return Err(Failure::input(
+            argument,
+            format!("a {}", type_name(object)),
+            "give a dict with the keys of the table",
+        ));
+    }
+    let value = to_toml(object, argument)?;
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let message = e.into_inner().message().trim_end().to_string();
+        let key = if path == "." || path.is_empty() {
+            argument.to_string()
+        } else {
+            format!("{argument}.{path}")
+        };
+        Failure::at(&key, &message)
+    })
+}
+
 /// A TOML value read into `T` (a scenario or bridge file's type), an error naming the key
 /// path (`what` when it is the whole value).
 pub fn deserialize<T: serde::de::DeserializeOwned>(

@@ -52,5 +52,7 @@ pub mod tmd;
 
 pub use error::{FileError, ScenarioProblem, StudyError};
 pub use model::{MODELS, Model, parse_models};
+/// The models' error, which [`StudyError::Bridge`] carries.
+pub use pbi_types::ModelError;
 pub use scenario::{Scenario, ScenarioFile, load_bridge, load_lateral_bridge, load_scenario};
 pub use summary::{RunReport, RunSummary};

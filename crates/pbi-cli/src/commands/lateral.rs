@@ -147,6 +147,16 @@ struct StabilityArgs {
     /// The largest crowd searched.
     #[arg(long, default_value_t = 1e5, allow_negative_numbers = true)]
     max_walkers: f64,
+    /// The critical crowd in the time domain too: the walker stepping in time, in groups
+    /// spread over the deck, the deck's free vibration growing or decaying (several seconds).
+    #[arg(long)]
+    time_domain: bool,
+    /// Groups of walkers of the time-domain crowd (default 64).
+    #[arg(long, requires = "time_domain")]
+    clusters: Option<usize>,
+    /// Simulated time of each time-domain trial [s] (default 300; the fit starts at 60 s).
+    #[arg(long, requires = "time_domain", allow_negative_numbers = true)]
+    trial_s: Option<f64>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -246,6 +256,14 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
         modes: args.modes.or(walker.and_then(|w| w.2)),
         max_walkers: args.max_walkers,
         gravity_m_s2: args.walker.gravity_m_s2,
+        time_domain: args.time_domain.then(|| {
+            let d = stability::TimeDomainRequest::default();
+            stability::TimeDomainRequest {
+                clusters: args.clusters.unwrap_or(d.clusters),
+                duration_s: args.trial_s.unwrap_or(d.duration_s),
+                ..d
+            }
+        }),
     };
     let flags: Vec<(&str, &str)> = WALKER_FLAGS
         .iter()
@@ -254,6 +272,8 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
             ("k_n_s_per_m", "--k"),
             ("modes", "--modes"),
             ("max_walkers", "--max-walkers"),
+            ("time_domain.clusters", "--clusters"),
+            ("time_domain.duration_s", "--trial-s"),
         ])
         .collect();
     let report = stability::run(&bridge, &request)
@@ -304,6 +324,20 @@ fn run_stability(args: StabilityArgs) -> Result<()> {
             "complex eigenvalues with {}: stable up to {} walkers",
             report.curve, report.max_walkers
         ),
+    }
+    if let Some(t) = &report.time_domain {
+        let how = format!(
+            "in the time domain ({} groups stepping in place, {} s each, fitted from {} s)",
+            t.clusters, t.duration_s, t.settle_s
+        );
+        match t.critical_walkers {
+            Some(n) => println!("{how}: unstable from {n:.1} walkers"),
+            None => println!("{how}: stable up to {} walkers", report.max_walkers),
+        }
+        println!("{:>14} {:>20}", "walkers", "growth rate [1/s]");
+        for trial in &t.trials {
+            println!("{:>14.2} {:>20.3e}", trial.walkers, trial.growth_rate_per_s);
+        }
     }
     Ok(())
 }

@@ -166,6 +166,13 @@ pub fn flagged(e: pbi_study::StudyError, flags: &[(&str, &str)]) -> anyhow::Erro
                 return anyhow::anyhow!("`{f}` = {}: {}", p.value, text(&p.allowed));
             }
         }
+        StudyError::Bridge(b) => {
+            if let pbi_study::ModelError::Parameter(p) = &**b
+                && let Some(f) = flag(&p.key)
+            {
+                return anyhow::anyhow!("`{f}` = {}: {}", p.value, text(&p.allowed));
+            }
+        }
         StudyError::Scenario { problem, .. } => match &**problem {
             ScenarioProblem::Conflict { key, message } => {
                 if let Some(f) = flag(key) {

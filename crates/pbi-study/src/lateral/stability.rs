@@ -5,6 +5,7 @@
 use super::Body;
 use crate::StudyError;
 use fe_beam::{Bridge, ModeDirection};
+use pbi_lateral::onset::{Onset, OnsetOptions, Trial};
 use pbi_lateral::stability::{
     ARUP_K_N_S_PER_M, Curve, ModeFacts, Pole, Smeared, arup_critical_number,
 };
@@ -59,6 +60,61 @@ pub struct Request {
     /// g \[m/s²\] (default 9.80665).
     #[serde(default = "default_gravity")]
     pub gravity_m_s2: f64,
+    /// The critical crowd in the time domain too, the walker (`pedestrian`) stepping in time
+    /// (default: not).
+    #[serde(default)]
+    pub time_domain: Option<TimeDomainRequest>,
+}
+
+/// How the time-domain search steps and watches its crowds (`pbi_lateral::onset`).
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeDomainRequest {
+    /// Groups of walkers spread over the deck (default 64).
+    #[serde(default = "default_clusters")]
+    pub clusters: usize,
+    /// Simulated time of each trial \[s\] (default 300).
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// Start of the fit window \[s\] (default 60).
+    #[serde(default = "default_settle")]
+    pub settle_s: f64,
+}
+
+impl Default for TimeDomainRequest {
+    fn default() -> TimeDomainRequest {
+        TimeDomainRequest {
+            clusters: default_clusters(),
+            duration_s: default_duration(),
+            settle_s: default_settle(),
+        }
+    }
+}
+
+fn default_clusters() -> usize {
+    OnsetOptions::default().clusters
+}
+fn default_duration() -> f64 {
+    OnsetOptions::default().duration_s
+}
+fn default_settle() -> f64 {
+    OnsetOptions::default().settle_s
+}
+
+/// The critical crowd in the time domain.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize)]
+pub struct TimeDomainReport {
+    /// Groups of walkers spread over the deck.
+    pub clusters: usize,
+    /// Simulated time of each trial \[s\].
+    pub duration_s: f64,
+    /// Start of the fit window \[s\].
+    pub settle_s: f64,
+    /// The crowd size where the deck's free vibration turns from decaying to growing (`None`:
+    /// decaying up to `max_walkers`).
+    pub critical_walkers: Option<f64>,
+    /// Every crowd tried and the growth rate of the deck's energy envelope under it.
+    pub trials: Vec<Trial>,
 }
 
 fn default_k() -> f64 {
@@ -84,6 +140,7 @@ impl Default for Request {
             modes: None,
             max_walkers: default_max_walkers(),
             gravity_m_s2: default_gravity(),
+            time_domain: None,
         }
     }
 }
@@ -119,6 +176,8 @@ pub struct Report {
     pub onset: Option<Pole>,
     /// The largest crowd searched.
     pub max_walkers: f64,
+    /// The critical crowd in the time domain, when asked for.
+    pub time_domain: Option<TimeDomainReport>,
     /// Remarks on reading the report.
     pub notes: Vec<String>,
 }
@@ -145,28 +204,27 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
     if max > 1e7 {
         return Err(ParameterError::new("max_walkers", Num(max), "at most 1e7").into());
     }
+    let body = request
+        .pedestrian
+        .build(pace, g)
+        .map_err(|e| e.within("pedestrian"))?;
+    let walker_curve = Curve::Walker {
+        body,
+        lateral_frequency_hz: 0.5 * pace,
+        gravity_m_s2: g,
+    };
     let (curve, described) = match &request.curve {
-        CurveChoice::Walker => {
-            let body = request
-                .pedestrian
-                .build(pace, g)
-                .map_err(|e| e.within("pedestrian"))?;
-            (
-                Curve::Walker {
-                    body,
-                    lateral_frequency_hz: 0.5 * pace,
-                    gravity_m_s2: g,
-                },
-                format!(
-                    "the walker's own curves ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
-                    Num(body.mass_kg),
-                    Num(body.pendulum_length_m),
-                    Num(body.margin_m),
-                    body.placement.name(),
-                    Num(pace)
-                ),
-            )
-        }
+        CurveChoice::Walker => (
+            walker_curve.clone(),
+            format!(
+                "the walker's own curves ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
+                Num(body.mass_kg),
+                Num(body.pendulum_length_m),
+                Num(body.margin_m),
+                body.placement.name(),
+                Num(pace)
+            ),
+        ),
         CurveChoice::Arup => (
             Curve::arup(k),
             format!("Arup's constant c_p = −{} N s/m", Num(k)),
@@ -213,6 +271,40 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
         })
         .collect();
     let critical = smeared.critical_number(&curve, max)?;
+    let time_domain = match &request.time_domain {
+        None => None,
+        Some(t) => {
+            // The eigenvalue route's number with the walker's own curves is the first guess.
+            let guess = match (&request.curve, critical) {
+                (CurveChoice::Walker, Some((n, _))) => Some(n),
+                (CurveChoice::Walker, None) => None,
+                _ => smeared.critical_number(&walker_curve, max)?.map(|c| c.0),
+            };
+            let onset = Onset::new(
+                bridge,
+                OnsetOptions {
+                    body,
+                    pace_frequency_hz: pace,
+                    clusters: t.clusters,
+                    duration_s: t.duration_s,
+                    settle_s: t.settle_s,
+                    modes: request.modes,
+                    gravity_m_s2: g,
+                    ..OnsetOptions::default()
+                },
+            )
+            .map_err(|e| e.within("time_domain"))?;
+            let guess = guess.filter(|&n| n > 0.0).unwrap_or(max / 1.25);
+            let (critical_walkers, trials) = onset.critical_number(guess, max)?;
+            Some(TimeDomainReport {
+                clusters: t.clusters,
+                duration_s: t.duration_s,
+                settle_s: t.settle_s,
+                critical_walkers,
+                trials,
+            })
+        }
+    };
     Ok(Report {
         bridge: bridge.name.clone(),
         k_n_s_per_m: k,
@@ -222,6 +314,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
         critical_walkers: critical.map(|c| c.0),
         onset: critical.map(|c| c.1),
         max_walkers: max,
+        time_domain,
         notes: if bridge.attachments.is_empty() {
             Vec::new()
         } else {
