@@ -358,9 +358,11 @@ def check(
     """The scenario's bridge checked to a footbridge guideline, as ``pbi check``: ``settings``
     are the keys of a scenario's ``[check]`` table (``guideline="hivoss"``, ``width_m=2.5``,
     ``traffic_class="TC3"``, ``bridge_class="C"``, ``k1=0.8``, …) and win over the scenario's
-    own; ``models=True`` adds each loaded mode's resonant crossing through PBI, MO and MF. The
-    report as a dict: ``modes``, ``report`` (``inputs``, ``checks`` per mode and load case with
-    their quantities, peak, limit and verdict, ``notes``), ``interaction`` and ``verdict``."""
+    own; ``models=True`` adds each loaded mode's resonant crossing through PBI, MO and MF, and
+    with lateral modes each lateral crowd walking in time. The report as a dict: ``modes``,
+    ``report`` (``inputs``, ``checks`` per mode and load case with their quantities, peak,
+    limit and verdict, ``notes``), ``interaction``, ``lateral`` (its ``report`` and ``crowds``)
+    and ``verdict``."""
     return _check(scenario, models=models, **settings)
 
 

@@ -57,6 +57,20 @@ def test_the_time_domain_onset_is_the_clis():
     assert pbi.lateral_stability(STOCKTON, time_domain=False)["time_domain"] is None
 
 
+def test_a_lateral_check_with_models_is_the_clis():
+    ramp = ROOT / "docs/examples/lateral/ramp.toml"
+    ours = pbi.check(ramp, models=True, guideline="hivoss", width_m=4, traffic_class="TC1")
+    theirs = json.loads(
+        cli(
+            "check", str(ramp), "--guideline", "hivoss", "--width-m", "4", "--traffic-class",
+            "TC1", "--models", "--json",
+        ).stdout
+    )
+    assert ours == theirs
+    [crowd] = ours["lateral"]["crowds"]
+    assert (crowd["walkers"], crowd["stream"]) == (15, 30)
+
+
 def test_a_lateral_run_is_the_clis():
     run = pbi.simulate(STOCKTON_TMDS, models="lateral")
     printed = json.loads(cli("run", str(STOCKTON_TMDS), "--model", "lateral", "--json").stdout)

@@ -124,7 +124,10 @@ CASES = [
     ("run-lateral-ramp", ["run", "--model", "lateral", "docs/examples/lateral/ramp.toml",
                           "--json"]),
     ("check-lateral-tmds", ["check", "docs/examples/lateral/stockton-tmds.toml", "--guideline",
-                            "hivoss", "--width-m", "3", "--traffic-class", "TC3", "--models"]),
+                            "hivoss", "--width-m", "3", "--traffic-class", "TC3"]),
+    ("check-lateral-ramp-models", ["check", "docs/examples/lateral/ramp.toml", "--guideline",
+                                   "hivoss", "--width-m", "4", "--traffic-class", "TC1",
+                                   "--models", "--json"]),
     # Refusals: the message, the exit code, nothing written.
     ("error-model", ["run", "--model", "pbi,xx"]),
     ("error-missing-file", ["run", "no/such/scenario.toml"]),

@@ -200,6 +200,27 @@ fn stability(mode: &Mode, walkers: f64, load_case: String) -> Check {
     }
 }
 
+/// The peak against EN 1990 A2.4.3.2's recommended horizontal limits (0.2 m/s² in normal use,
+/// 0.4 m/s² in exceptional crowds; recalled, `pbi_metrics::EN1990_LATERAL_LIMIT_M_S2`), as
+/// words: informative, outside the guideline's verdict.
+fn en1990_lateral(peak_m_s2: f64) -> String {
+    let normal = pbi_metrics::EN1990_LATERAL_LIMIT_M_S2;
+    let crowd = pbi_metrics::EN1990_LATERAL_CROWD_LIMIT_M_S2;
+    let within = |limit: f64| {
+        if peak_m_s2 <= limit {
+            "within"
+        } else {
+            "above"
+        }
+    };
+    format!(
+        "EN 1990 A2.4.3.2 (informative here): {} its {normal} m/s² for normal use and {} its \
+         {crowd} m/s² for exceptional crowds",
+        within(normal),
+        within(crowd)
+    )
+}
+
 /// The acceleration row: the vertical method's crowd with 35 N and the lateral ψ.
 fn acceleration(
     mode: &Mode,
@@ -248,8 +269,10 @@ fn acceleration(
     ];
     let mut check = Check::computed(mode, load_case, quantities, peak, limit.limit_m_s2);
     check.note = Some(format!(
-        "lateral comfort {} (≤ {} m/s²)",
-        limit.name, limit.limit_m_s2
+        "lateral comfort {} (≤ {} m/s²); {}",
+        limit.name,
+        limit.limit_m_s2,
+        en1990_lateral(peak)
     ));
     check
 }

@@ -204,6 +204,10 @@ pub const EN1990_VERTICAL_LIMIT_M_S2: f64 = 0.7;
 /// `../shared/research-lateral.md` §3.4 gives it: the Annex was not read.
 pub const EN1990_LATERAL_LIMIT_M_S2: f64 = 0.2;
 
+/// EN 1990 Annex A2 (A2.4.3.2): recommended maximum horizontal deck acceleration in
+/// exceptional crowd conditions [m/s²]. Recalled, as [`EN1990_LATERAL_LIMIT_M_S2`].
+pub const EN1990_LATERAL_CROWD_LIMIT_M_S2: f64 = 0.4;
+
 /// Comfort class of a vertical acceleration by the Sétra footbridge guide (2006, Table 2):
 /// maximum < 0.5, mean 0.5–1.0, minimum 1.0–2.5, unacceptable > 2.5 m/s². A value on a
 /// boundary takes the lower comfort (0.5 is "mean", 1.0 "minimum"); 2.5 is still "minimum".

@@ -237,6 +237,34 @@ pub struct LateralCheck {
     pub modes: Vec<Mode>,
     /// The lateral report: per mode the acceleration and the stability.
     pub report: Report,
+    /// With `models`: per mode with a crowd load, that crowd walking in time.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub crowds: Vec<LateralCrowd>,
+}
+
+/// A lateral mode's guideline crowd walking in time (the lateral model, `pbi run --model
+/// lateral`): the scenario's lateral walker at the pace that puts its lateral gait on the
+/// mode, as many on the deck at once as the guideline's crowd.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LateralCrowd {
+    /// The mode.
+    pub mode: usize,
+    /// The pace \[Hz\]: twice the mode's frequency.
+    pub pace_hz: f64,
+    /// Walkers on the deck at once (the guideline's n, rounded).
+    pub walkers: usize,
+    /// Walkers in the stream (twice as many: the deck fills, stays full one crossing, and
+    /// empties).
+    pub stream: usize,
+    /// Where the mode moves most \[m\].
+    pub response_position_m: f64,
+    /// The peak lateral acceleration there \[m/s²\].
+    pub peak_m_s2: f64,
+    /// The guideline's hand result \[m/s²\].
+    pub guideline_m_s2: f64,
+    /// What to read into it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 /// The modes of a scenario's bridge as the guidelines see them (up to
@@ -336,7 +364,7 @@ pub fn check(
     models: bool,
 ) -> Result<CheckReport, StudyError> {
     let guideline = guideline_of(settings)?;
-    let lateral = lateral_check(scenario, settings, guideline)?;
+    let lateral = lateral_check(scenario, settings, guideline, models)?;
     if scenario.bridge.direction == fe_beam::ModeDirection::Lateral {
         // The scenario's bridge is its lateral modes: the lateral checks are the whole check.
         let mut notes = vec![
@@ -499,6 +527,7 @@ fn lateral_check(
     scenario: &Scenario,
     settings: &CheckSettings,
     guideline: Guideline,
+    models: bool,
 ) -> Result<Option<LateralCheck>, StudyError> {
     let Some(lateral) = &scenario.lateral else {
         return Ok(None);
@@ -599,11 +628,104 @@ fn lateral_check(
         count(own.critical_walkers),
         scenario.gait().pace_frequency_hz
     ));
+    let crowds = if models {
+        let critical = own.critical_walkers;
+        report
+            .checks
+            .iter()
+            .filter_map(|c| {
+                let peak = c.peak_accel_m_s2?;
+                let n = c.quantities.iter().find(|q| q.symbol == "n")?.value;
+                let mode = modes.iter().find(|m| m.number == c.mode)?;
+                Some(lateral_crowd(scenario, lateral, mode, n, peak, critical))
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        Vec::new()
+    };
     Ok(Some(LateralCheck {
         bridge: lateral.bridge.name.clone(),
         modes,
         report,
+        crowds,
     }))
+}
+
+/// `n` of the scenario's lateral walkers on the deck at once, at the pace that puts their
+/// lateral gait on `mode` (twice its frequency), in a stream of `2n` one headway apart
+/// (a crossing's time over n, each start moved within one step by a golden-ratio fraction so
+/// that the walkers' phases spread); the peak where the mode moves most.
+fn lateral_crowd(
+    scenario: &Scenario,
+    lateral: &crate::scenario::Lateral,
+    mode: &Mode,
+    n: f64,
+    guideline_m_s2: f64,
+    critical: Option<f64>,
+) -> Result<LateralCrowd, StudyError> {
+    let pace = 2.0 * mode.frequency_hz;
+    let walkers = (n.round() as usize).max(1);
+    let step_m = scenario.gait().step_length_m;
+    let length = lateral.bridge.line.deck_length_m();
+    let crossing_s = length / (step_m * pace);
+    let headway_s = crossing_s / walkers as f64;
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    let gait = biodyn::Gait {
+        pace_frequency_hz: pace,
+        step_length_m: step_m,
+    };
+    let stream = 2 * walkers;
+    let crowd = (0..stream)
+        .map(|i| {
+            let start = i as f64 * headway_s + (i as f64 * golden).fract() / pace;
+            pbi_types::Walker::crossing(
+                &lateral.bridge,
+                biodyn::Pedestrian::SA,
+                gait,
+                &pbi_types::Placement::StepLength,
+                start,
+                biodyn::HeelStrikeRule::Set,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| StudyError::Walkers {
+            walkers: format!("the guideline's crowd on lateral mode {}", mode.number),
+            pace_frequency_hz: pace,
+            error: Box::new(e),
+        })?;
+    let x = mode.shape.peak_position_m();
+    let solver = pbi_lateral::LateralSolver::new(
+        &lateral.bridge,
+        pbi_lateral::LateralOptions {
+            output: pbi_types::OutputOptions {
+                response_position_m: Some(x),
+                channels: Some(vec![pbi_types::Channel::ResponseAccel]),
+                free_vibration_s: 0.0,
+                ..scenario.options.output.clone()
+            },
+            body: lateral.body,
+            modes: lateral.modes,
+        },
+    )?;
+    let bodies = vec![lateral.body; crowd.len()];
+    let response = solver.simulate_bodies(&crowd, &bodies)?;
+    let peak_m_s2 = response.data[0].iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    let note = critical.filter(|&c| n > c).map(|c| {
+        format!(
+            "{n:.0} walkers exceed the critical {c:.0} of the eigenvalues: the linear model's \
+             response grows while they are on the deck, and its peak is no prediction"
+        )
+    });
+    Ok(LateralCrowd {
+        mode: mode.number,
+        pace_hz: pace,
+        walkers,
+        stream,
+        response_position_m: x,
+        peak_m_s2,
+        guideline_m_s2,
+        note,
+    })
 }
 
 /// The guideline's report on `modes` with `settings`, and for ISO 10137 its resonant runs

@@ -235,6 +235,7 @@ fn print(c: &CheckReport) {
         }
         println!();
         print_checks(&l.report, &l.modes);
+        print_lateral_crowds(l);
     }
     println!();
     let iso_worst = r
@@ -326,6 +327,36 @@ fn print_checks(r: &pbi_guidelines::Report, modes: &[pbi_guidelines::Mode]) {
     }
     for n in &r.notes {
         println!("note: {n}");
+    }
+}
+
+/// The guideline's lateral crowds walking in time, when asked for.
+fn print_lateral_crowds(l: &pbi_study::check::LateralCheck) {
+    if l.crowds.is_empty() {
+        return;
+    }
+    println!(
+        "\nthe guideline's crowd of the scenario's lateral walker, in time (`--model lateral`), its \
+         lateral gait on each mode:"
+    );
+    println!(
+        "{:>4} {:>9} {:>8} {:>8} {:>8} {:>14} {:>14}",
+        "mode", "pace [Hz]", "on deck", "stream", "x [m]", "peak [m/s²]", "guideline"
+    );
+    for c in &l.crowds {
+        println!(
+            "{:>4} {:>9.4} {:>8} {:>8} {:>8.3} {:>14.4} {:>14.4}",
+            c.mode,
+            c.pace_hz,
+            c.walkers,
+            c.stream,
+            c.response_position_m,
+            c.peak_m_s2,
+            c.guideline_m_s2
+        );
+        if let Some(n) = &c.note {
+            println!("{:>6}{n}", "");
+        }
     }
 }
 

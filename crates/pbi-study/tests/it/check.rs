@@ -283,3 +283,30 @@ fn the_settings_keys_are_the_tables() {
 fn a_nan_setting_is_given() {
     assert!(settings("width_m = nan").gives("width_m"));
 }
+
+#[test]
+fn the_lateral_crowd_walks_in_time_with_models() {
+    // HiVoSS TC1 (15 walkers) on the LMB-like platform: far below its critical 61.7, so the
+    // walkers' own sway drives the mode at resonance (their lateral gait on its 1.03 Hz). The
+    // hand result reads 10.8·√(ζ·n) synchronised walkers of 35 N for the crowd's random
+    // phases; walking in time, the same crowd's peak is of that order.
+    let s = load_scenario(Some(&docs("examples/lateral/ramp.toml"))).unwrap();
+    let settings = settings("guideline = \"hivoss\"\nwidth_m = 4\ntraffic_class = \"TC1\"\n");
+    let without = check(&s, &settings, false).unwrap();
+    assert!(without.lateral.as_ref().unwrap().crowds.is_empty());
+    let with = check(&s, &settings, true).unwrap();
+    let lateral = with.lateral.unwrap();
+    assert_eq!(lateral.crowds.len(), 1);
+    let crowd = &lateral.crowds[0];
+    assert_eq!((crowd.walkers, crowd.stream), (15, 30));
+    assert!(close(crowd.pace_hz, 2.0 * 1.03, 1e-9));
+    assert!(crowd.note.is_none(), "{crowd:?}");
+    let ratio = crowd.peak_m_s2 / crowd.guideline_m_s2;
+    assert!((0.4..2.5).contains(&ratio), "{crowd:?}");
+    // The EN 1990 comparison rides in the acceleration row's note, outside the verdict.
+    let row = &lateral.report.checks[0];
+    assert!(
+        row.note.as_ref().unwrap().contains("EN 1990 A2.4.3.2"),
+        "{row:?}"
+    );
+}
