@@ -18,7 +18,7 @@
 
 use nalgebra::linalg::balancing::{balance_parlett_reinsch, unbalance};
 use nalgebra::{DMatrix, DVector, DVectorView};
-use pbi_types::BridgeOperators;
+use pbi_types::{BridgeOperators, ModelError, ParameterError};
 use std::cell::RefCell;
 
 /// The walkers of one pendulum frequency on the deck at the interval's start.
@@ -36,6 +36,10 @@ pub(crate) struct Group {
     pub rate: DVector<f64>,
 }
 
+/// The largest entry of a system the exponential is taken of: beyond it the squares in the
+/// balancing overflow (nalgebra's Parlett–Reinsch loop would not end on an infinite norm).
+const MAX_ENTRY: f64 = 1e100;
+
 pub(crate) struct Interval {
     n: usize,
     /// Where each group's block starts in `z`, for the groups with walkers.
@@ -50,7 +54,10 @@ pub(crate) struct Interval {
 }
 
 impl Interval {
-    pub(crate) fn new(bridge: &BridgeOperators, groups: &[Group]) -> Interval {
+    /// The interval's system, refused when its entries have left the range where balancing
+    /// and the exponential mean anything (a crowd far above its critical size makes the
+    /// walkers' free motion, and so the weights of `e^{±Ωt}`, grow without bound).
+    pub(crate) fn new(bridge: &BridgeOperators, groups: &[Group]) -> Result<Interval, ModelError> {
         let n = bridge.modes;
         let mut slots = Vec::with_capacity(groups.len());
         let mut next = 2 * n;
@@ -92,16 +99,29 @@ impl Interval {
             a[(up, up)] = g.omega;
             a[(down, down)] = -g.omega;
         }
+        let largest = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(largest <= MAX_ENTRY) {
+            return Err(ParameterError::new(
+                "walkers",
+                format!("a response of {largest:e} in the coupled system"),
+                format!(
+                    "the walkers' motion has grown beyond {MAX_ENTRY:e}: the crowd is above its \
+                     critical size (`pbi lateral stability`), where the linear model's response \
+                     grows without bound; shorten the run or thin the crowd"
+                ),
+            )
+            .into());
+        }
         let mut balanced = a.clone();
         let scaling = balance_parlett_reinsch(&mut balanced);
-        Interval {
+        Ok(Interval {
             n,
             slots,
             system: a,
             balanced,
             scaling,
             last: RefCell::new(None),
-        }
+        })
     }
 
     /// The state at the interval's start: the deck's, the filters at rest, `e^± = 1`.

@@ -28,7 +28,7 @@
 //! `a_g, b_g = ½ Σ mᵢ ψᵢ ((Yᵢ₀ − uᵢ) ± Ẏᵢ₀/Ω_g)` are fixed at the interval's start. So
 //! `(q, q̇, w_g, ẇ_g, e^{±Ω_g t})` is a closed linear system, and each interval is one matrix
 //! exponential of size `2n + (2n + 2)·groups` (n modes), whatever the number of walkers, and
-//! O(walkers × n) to update them.
+//! O(walkers × n²) at each event to sum the groups afresh.
 //!
 //! **The pitfall of the unstable pendulum** (`../shared/research-lateral.md` §7): every walker
 //! has an eigenvalue `+Ω_g` that only its own foot placement controls. No sum over walkers is
@@ -48,10 +48,7 @@ use pbi_types::{
     BridgeOperators, Channel, ModelError, OutputOptions, ParameterError, Response, Simulate,
     SolveStats, Track, Walker, record_buffers, samples_before,
 };
-
-/// The deck's modal coordinates `q` (mass-normalised modes) and their rates `q̇` at one
-/// instant.
-pub type ModalState = (DVector<f64>, DVector<f64>);
+use std::ops::ControlFlow;
 
 /// What the lateral model reads besides the output options.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,6 +139,7 @@ impl LateralSolver {
                 let x = walkers[i].footfalls[moment.states[i].next_footfall - 1].position_m;
                 tracks[i].set(moment.sample, x);
             }
+            ControlFlow::Continue(())
         })?;
         let response = Response {
             sample_rate_hz: fs,
@@ -162,16 +160,20 @@ impl LateralSolver {
         Ok(response)
     }
 
-    /// The deck's modal coordinates `(q, q̇)` at `samples` samples of the output rate, the deck
-    /// released at t = 0 with the modal velocities `modal_velocity` (one per kept mode and
-    /// attachment DOF) under `walkers` with their `bodies`.
-    pub fn free_response(
+    /// The deck's energy `Σ q̇² + ω² q²` (mass-normalised modal coordinates, attachment DOFs
+    /// included) at up to `samples` samples of the output rate, the deck released at t = 0
+    /// with the modal velocities `modal_velocity` (one per kept mode and attachment DOF) under
+    /// `walkers` with their `bodies`. The record stops early, at the first sample whose energy
+    /// leaves `[1e-24, 1e150]` times the first's: whether it grows or decays is known by then,
+    /// and a decay is stopped while its amplitude (1e-12 of the first) is far above the
+    /// round-off of the walkers' own states, which would hold it on a floor.
+    pub fn free_energy(
         &self,
         walkers: &[Walker],
         bodies: &[LateralPedestrian],
         modal_velocity: &[f64],
         samples: usize,
-    ) -> Result<Vec<ModalState>, ModelError> {
+    ) -> Result<Vec<f64>, ModelError> {
         let n = self.operators.modes;
         if modal_velocity.len() != n {
             return Err(ParameterError::new(
@@ -184,7 +186,8 @@ impl LateralSolver {
         for (i, v) in modal_velocity.iter().enumerate() {
             pbi_param::finite(format!("modal_velocity[{i}]"), *v)?;
         }
-        let mut states = Vec::with_capacity(samples);
+        let omega = &self.operators.omega;
+        let mut energy = Vec::with_capacity(samples.min(1 << 20));
         self.propagate(
             walkers,
             bodies,
@@ -192,21 +195,32 @@ impl LateralSolver {
             samples,
             |moment| {
                 let (q, qd) = (moment.interval.q(moment.z), moment.interval.qd(moment.z));
-                states.push((q.into_owned(), qd.into_owned()));
+                let e: f64 = (0..n)
+                    .map(|k| qd[k] * qd[k] + (omega[k] * q[k]).powi(2))
+                    .sum();
+                let first = energy.first().copied().unwrap_or(e);
+                energy.push(e);
+                let ratio = e / first;
+                if !(1e-24..=1e150).contains(&ratio) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
             },
         )?;
-        Ok(states)
+        Ok(energy)
     }
 
     /// Propagates the deck from rest at t = 0 with the modal velocities `qd0`, and every
-    /// walker through its footfalls, calling `visit` at each of the `samples` samples.
+    /// walker through its footfalls, calling `visit` at each of the `samples` samples until it
+    /// breaks.
     fn propagate(
         &self,
         walkers: &[Walker],
         bodies: &[LateralPedestrian],
         qd0: &DVector<f64>,
         samples: usize,
-        mut visit: impl FnMut(Moment<'_>),
+        mut visit: impl FnMut(Moment<'_>) -> ControlFlow<()>,
     ) -> Result<SolveStats, ModelError> {
         pbi_types::require_walkers(walkers)?;
         if bodies.len() != walkers.len() {
@@ -266,7 +280,7 @@ impl LateralSolver {
             // rest after the last event).
             let on_deck: Vec<usize> = (0..states.len()).filter(|&i| states[i].on_deck).collect();
             let interval =
-                Interval::new(&self.operators, &groups_of(&states, &on_deck, &groups, n));
+                Interval::new(&self.operators, &groups_of(&states, &on_deck, &groups, n))?;
             let upto = next.map_or(samples, |te| samples_before(te, fs).min(samples));
             let mut z = interval.start(&q, &qd);
             let mut at = t;
@@ -274,7 +288,7 @@ impl LateralSolver {
                 let ts = sample as f64 / fs;
                 z = interval.advance(&z, ts - at);
                 at = ts;
-                visit(Moment {
+                let flow = visit(Moment {
                     sample,
                     elapsed_s: ts - t,
                     interval: &interval,
@@ -283,6 +297,9 @@ impl LateralSolver {
                     on_deck: &on_deck,
                 });
                 sample += 1;
+                if flow.is_break() {
+                    return Ok(stats);
+                }
             }
             let Some(te) = next else { break };
             z = interval.advance(&z, te - at);

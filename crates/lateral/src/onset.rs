@@ -76,10 +76,21 @@ pub struct Trial {
     pub growth_rate_per_s: f64,
 }
 
+/// Groups of walkers at least and at most.
+pub const MIN_CLUSTERS: usize = 8;
+/// See [`MIN_CLUSTERS`].
+pub const MAX_CLUSTERS: usize = 512;
+
+/// The shortest fit window \[s\].
+pub const MIN_FIT_S: f64 = 120.0;
+
+/// The largest crowd a trial takes.
+pub const MAX_WALKERS: f64 = 1e7;
+
 /// The samples per second of the energy record.
 const SAMPLE_RATE_HZ: f64 = 20.0;
 
-/// Trials of the search at most.
+/// Trials of the search at most, the bracketing's included.
 pub const MAX_TRIALS: usize = 24;
 
 /// The search stops when the bracket is this narrow, relative to its upper end.
@@ -96,25 +107,42 @@ impl Onset {
     /// Checks the options against `bridge`.
     pub fn new(bridge: &Bridge, options: OnsetOptions) -> Result<Onset, ModelError> {
         let o = &options;
-        if !(1..=4096).contains(&o.clusters) {
-            return Err(ParameterError::new("clusters", o.clusters, "from 1 to 4096").into());
+        if !(MIN_CLUSTERS..=MAX_CLUSTERS).contains(&o.clusters) {
+            return Err(ParameterError::new(
+                "clusters",
+                o.clusters,
+                format!(
+                    "from {MIN_CLUSTERS} (fewer groups are a different crowd: 4 give 535 \
+                     walkers on Stockton where 8 and more give 565) to {MAX_CLUSTERS} (the cost \
+                     grows as their square)"
+                ),
+            )
+            .into());
         }
         pbi_param::positive("window_s", o.window_s)?;
         pbi_param::non_negative("settle_s", o.settle_s)?;
         pbi_param::positive("duration_s", o.duration_s)?;
-        if !(o.duration_s <= 1e5) {
-            return Err(
-                ParameterError::new("duration_s", Num(o.duration_s), "at most 1e5 s").into(),
-            );
-        }
-        if !(o.duration_s - o.settle_s >= 5.0 * o.window_s) {
+        let shortest = o.settle_s + MIN_FIT_S;
+        if !(o.duration_s >= shortest && o.duration_s <= 1e5) {
             return Err(ParameterError::new(
                 "duration_s",
                 Num(o.duration_s),
                 format!(
-                    "must leave at least five windows ({} s) to fit after the fit starts (settle_s = {} s)",
-                    Num(5.0 * o.window_s),
+                    "from {} s (the fit starts at {} s and needs {MIN_FIT_S} s: 70 s in all put \
+                     Stockton's onset 13 % off) to 1e5 s",
+                    Num(shortest),
                     Num(o.settle_s)
+                ),
+            )
+            .into());
+        }
+        if !(o.window_s * 20.0 <= MIN_FIT_S) {
+            return Err(ParameterError::new(
+                "window_s",
+                Num(o.window_s),
+                format!(
+                    "at most {} s (20 windows in the fit)",
+                    Num(MIN_FIT_S / 20.0)
                 ),
             )
             .into());
@@ -146,37 +174,35 @@ impl Onset {
         })
     }
 
-    /// The growth rate σ \[1/s\] of the deck's free vibration under `walkers` walkers.
+    /// The growth rate σ \[1/s\] of the deck's free vibration under `walkers` walkers (see
+    /// the module's docs). A record that grows 1e150 times its first energy or decays to 1e-24
+    /// of it stops there; σ is then fitted over the windows it has after `settle_s`, or, with
+    /// fewer than three, is half the mean slope of its logarithm from the release.
     pub fn growth_rate(&self, walkers: f64) -> Result<f64, ModelError> {
         let o = &self.options;
-        if !(walkers >= 0.0 && walkers.is_finite()) {
-            return Err(ParameterError::new("walkers", Num(walkers), "must be 0 or more").into());
+        if !(0.0..=MAX_WALKERS).contains(&walkers) {
+            return Err(ParameterError::new(
+                "walkers",
+                Num(walkers),
+                format!("from 0 to {MAX_WALKERS:e}"),
+            )
+            .into());
         }
         let samples = (o.duration_s * SAMPLE_RATE_HZ).round() as usize;
         let modes = self.solver.operators.modes;
         let velocity = vec![1e-3; modes];
-        let record = if walkers > 0.0 {
-            let (crowd, bodies) = self.crowd(walkers);
-            self.solver
-                .free_response(&crowd, &bodies, &velocity, samples)?
-        } else {
-            // The bridge alone: a walker of no weight standing by.
-            let (crowd, mut bodies) = self.crowd(1.0);
-            for b in &mut bodies {
-                b.mass_kg = f64::MIN_POSITIVE;
-            }
-            self.solver
-                .free_response(&crowd, &bodies, &velocity, samples)?
-        };
-        let omega = &self.solver.operators.omega;
-        let energy: Vec<f64> = record
-            .iter()
-            .map(|(q, qd)| {
-                (0..modes)
-                    .map(|k| qd[k] * qd[k] + (omega[k] * q[k]).powi(2))
-                    .sum()
-            })
-            .collect();
+        // The bridge alone: walkers of no weight standing by.
+        let (crowd, bodies) = self.crowd(walkers.max(f64::MIN_POSITIVE));
+        let energy = self
+            .solver
+            .free_energy(&crowd, &bodies, &velocity, samples)?;
+        let fitted = (energy.len() as f64 / SAMPLE_RATE_HZ - o.settle_s) / o.window_s;
+        if energy.len() < samples && fitted < 3.0 {
+            // Stopped before three windows of the fit: the mean slope from the release.
+            let last = energy.len() - 1;
+            let ratio = energy[last] / energy[0];
+            return Ok(0.5 * ratio.ln() * SAMPLE_RATE_HZ / last as f64);
+        }
         growth_of(&energy, SAMPLE_RATE_HZ, o.settle_s, o.window_s)
     }
 
@@ -213,15 +239,17 @@ impl Onset {
         (crowd, vec![body; o.clusters])
     }
 
-    /// The critical crowd: the trials, and the size where σ changes sign (`None`: the deck
-    /// still decays at `max_walkers`; `Some(0)`: it does not decay alone). `guess` is a first
-    /// estimate (the eigenvalue route's number).
-    pub fn critical_number(
-        &self,
-        guess: f64,
-        max_walkers: f64,
-    ) -> Result<(Option<f64>, Vec<Trial>), ModelError> {
-        pbi_param::positive("max_walkers", max_walkers)?;
+    /// The critical crowd (see [`Search`]), from a first estimate `guess` (the eigenvalue
+    /// route's number) and up to `max_walkers`.
+    pub fn critical_number(&self, guess: f64, max_walkers: f64) -> Result<Search, ModelError> {
+        if !(max_walkers > 0.0 && max_walkers <= MAX_WALKERS) {
+            return Err(ParameterError::new(
+                "max_walkers",
+                Num(max_walkers),
+                format!("from 0 (excluded) to {MAX_WALKERS:e}"),
+            )
+            .into());
+        }
         pbi_param::positive("guess", guess)?;
         let mut trials = Vec::new();
         let trial = |walkers: f64, trials: &mut Vec<Trial>| -> Result<f64, ModelError> {
@@ -232,42 +260,92 @@ impl Onset {
             });
             Ok(growth)
         };
-        let mut lo = (0.0, trial(0.0, &mut trials)?);
-        if lo.1 >= 0.0 {
-            return Ok((Some(0.0), trials));
+        let done = |critical: Option<f64>, converged: bool, trials: Vec<Trial>| Search {
+            critical_walkers: critical,
+            converged,
+            trials,
+        };
+        // The bridge alone: a deck that does not decay by more than round-off has no margin.
+        let slowest = self
+            .solver
+            .operators
+            .omega
+            .iter()
+            .fold(f64::INFINITY, |m, w| m.min(w.abs()));
+        let alone = trial(0.0, &mut trials)?;
+        if alone >= -MARGINAL * slowest {
+            return Ok(done(Some(0.0), true, trials));
         }
+        // Bracket [lo, hi]: σ(lo) < 0 ≤ σ(hi), doubling from the guess.
+        let mut lo = (0.0, alone);
         let mut n = (1.25 * guess).min(max_walkers);
         let mut hi = (n, trial(n, &mut trials)?);
         while hi.1 < 0.0 {
             if n >= max_walkers {
-                return Ok((None, trials));
+                return Ok(done(None, true, trials));
+            }
+            if trials.len() >= MAX_TRIALS {
+                return Ok(done(None, false, trials));
             }
             lo = hi;
             n = (2.0 * n).min(max_walkers);
             hi = (n, trial(n, &mut trials)?);
         }
-        // Regula falsi with the Illinois rule on the bracket [lo, hi].
+        if hi.1 == 0.0 {
+            return Ok(done(Some(hi.0), true, trials));
+        }
+        // Regula falsi with the Illinois rule: the weights halve on the side kept twice; the
+        // bracket keeps the measured rates, from which the last zero is drawn.
+        let (mut w_lo, mut w_hi) = (lo.1, hi.1);
         let mut side = 0i8;
-        while hi.0 - lo.0 > RELATIVE_TOLERANCE * hi.0 && trials.len() < MAX_TRIALS {
-            let n = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+        while hi.0 - lo.0 > RELATIVE_TOLERANCE * hi.0 {
+            if trials.len() >= MAX_TRIALS {
+                return Ok(done(Some(secant(lo, hi)), false, trials));
+            }
+            let n = (lo.0 * w_hi - hi.0 * w_lo) / (w_hi - w_lo);
             let s = trial(n, &mut trials)?;
+            if s == 0.0 {
+                return Ok(done(Some(n), true, trials));
+            }
             if s < 0.0 {
                 lo = (n, s);
+                w_lo = s;
                 if side == -1 {
-                    hi.1 *= 0.5;
+                    w_hi *= 0.5;
                 }
                 side = -1;
             } else {
                 hi = (n, s);
+                w_hi = s;
                 if side == 1 {
-                    lo.1 *= 0.5;
+                    w_lo *= 0.5;
                 }
                 side = 1;
             }
         }
-        let zero = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-        Ok((Some(zero), trials))
+        Ok(done(Some(secant(lo, hi)), true, trials))
     }
+}
+
+/// Where the line through two trials `(N, σ)` crosses zero.
+fn secant(lo: (f64, f64), hi: (f64, f64)) -> f64 {
+    (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1)
+}
+
+/// A deck alone whose growth rate is above `−MARGINAL × ω` of its slowest DOF does not decay
+/// (round-off gives ±1e-15 on an undamped one).
+const MARGINAL: f64 = 1e-9;
+
+/// What the search found.
+#[derive(schemars::JsonSchema, Debug, Clone, PartialEq, Serialize)]
+pub struct Search {
+    /// The crowd size where σ changes sign (`None`: the deck still decays at `max_walkers`;
+    /// `Some(0)`: it does not decay alone).
+    pub critical_walkers: Option<f64>,
+    /// Whether the bracket closed to [`RELATIVE_TOLERANCE`] within [`MAX_TRIALS`] trials.
+    pub converged: bool,
+    /// Every crowd tried, in order.
+    pub trials: Vec<Trial>,
 }
 
 /// Half the slope of the least-squares line through the logarithms of the peaks of `energy`

@@ -581,11 +581,13 @@ fn onset_against_eigenvalues(bridge: &Bridge, pace_hz: f64, tolerance: f64) -> (
         },
     )
     .unwrap();
-    let (time, trials) = onset.critical_number(eigen, 1e5).unwrap();
-    let time = time.unwrap();
+    let search = onset.critical_number(eigen, 1e5).unwrap();
+    assert!(search.converged, "{search:?}");
+    let (time, trials) = (search.critical_walkers.unwrap(), search.trials);
     println!("eigenvalues {eigen:.2}, time domain {time:.2}: {trials:?}");
     // With no walkers, the growth rate is the least damped pole's real part, or between it
-    // and the next one's where the two are too close to part within the trial.
+    // and the next one's where the two are too close to part within the trial (Stockton's
+    // two modes: −0.0391 and −0.0435 1/s).
     let mut real: Vec<f64> = smeared
         .poles(0.0, &curve)
         .unwrap()
@@ -621,4 +623,70 @@ fn the_time_domain_onset_on_stockton_is_the_eigenvalue_onset() {
     // Two modes of real shapes, and the same with three TMDs (non-proportional damping).
     onset_against_eigenvalues(&stockton(false), 1.8, 0.03);
     onset_against_eigenvalues(&stockton(true), 1.8, 0.03);
+}
+
+#[test]
+fn the_time_domain_search_ends_on_every_kind_of_deck() {
+    use pbi_lateral::onset::{Onset, OnsetOptions};
+    let options = OnsetOptions {
+        gravity_m_s2: G,
+        duration_s: 200.0,
+        ..OnsetOptions::default()
+    };
+    // An undamped deck does not decay alone (its σ is round-off): no margin.
+    let undamped = modal_bridge(1000.0, &[(1.0, 0.0, 2.0e4)], |_, _| 1.0);
+    let search = Onset::new(&undamped, options.clone())
+        .unwrap()
+        .critical_number(100.0, 1e5)
+        .unwrap();
+    assert_eq!(search.critical_walkers, Some(0.0), "{search:?}");
+    assert_eq!(search.trials.len(), 1);
+    // A crowd far above its critical size: the trial stops when the energy has grown 1e150
+    // times (an unguarded run would overflow), its σ positive.
+    let platform = modal_bridge(1000.0, &[(1.2, 0.01, 2.0e4)], |_, _| 1.0);
+    let onset = Onset::new(&platform, options.clone()).unwrap();
+    let sigma = onset.growth_rate(1e5).unwrap();
+    assert!(sigma > 1.0, "{sigma}");
+    // A deck no crowd destabilises below the largest searched: None, and the search says so
+    // after one trial beyond the bridge alone.
+    let stiff = modal_bridge(1000.0, &[(1.2, 0.2, 2.0e6)], |_, _| 1.0);
+    let search = Onset::new(&stiff, options.clone())
+        .unwrap()
+        .critical_number(50.0, 60.0)
+        .unwrap();
+    assert_eq!(search.critical_walkers, None, "{search:?}");
+    assert!(search.converged && search.trials.len() == 2, "{search:?}");
+    // A guess far off still brackets by doubling and converges.
+    let search = onset.critical_number(1.0, 1e5).unwrap();
+    let n = search.critical_walkers.unwrap();
+    assert!(search.converged && (n - 14.9).abs() < 0.3, "{search:?}");
+    // Settings outside their ranges are refused by key.
+    for (options, key) in [
+        (
+            OnsetOptions {
+                clusters: 4,
+                ..options.clone()
+            },
+            "clusters",
+        ),
+        (
+            OnsetOptions {
+                duration_s: 100.0,
+                ..options.clone()
+            },
+            "duration_s",
+        ),
+        (
+            OnsetOptions {
+                window_s: 30.0,
+                ..options.clone()
+            },
+            "window_s",
+        ),
+    ] {
+        let e = Onset::new(&platform, options).err().expect("refused");
+        assert!(e.to_string().contains(key), "{e}");
+    }
+    assert!(onset.growth_rate(1e300).is_err());
+    assert!(onset.critical_number(10.0, f64::INFINITY).is_err());
 }

@@ -39,6 +39,14 @@ fn time_domain_of(
             .extract::<bool>()?
             .then(stability::TimeDomainRequest::default));
     }
+    if v.cast::<pyo3::types::PyDict>().is_err() {
+        return Err(Failure::input(
+            "time_domain",
+            crate::value::a_type(v),
+            "give True (the defaults), or a dict of `clusters`, `duration_s`, `settle_s`",
+        )
+        .into());
+    }
     Ok(Some(
         crate::value::from_argument::<stability::TimeDomainRequest>(v, "time_domain").or_raise()?,
     ))

@@ -70,7 +70,7 @@ pub fn to_toml(object: &Bound<'_, PyAny>, key: &str) -> Result<toml::Value, Fail
     }
     Err(Failure::input(
         key,
-        format!("a {}", type_name(object)),
+        a_type(object),
         "give a dict, list, str, int, float or bool (what a TOML file can hold)",
     ))
 }
@@ -84,7 +84,7 @@ pub fn from_dict<T: serde::de::DeserializeOwned>(
     if object.cast::<PyDict>().is_err() {
         return Err(Failure::input(
             what,
-            format!("a {}", type_name(object)),
+            a_type(object),
             "give a dict with the keys of the TOML file",
         ));
     }
@@ -102,7 +102,7 @@ pub fn from_argument<T: serde::de::DeserializeOwned>(
     if object.cast::<PyDict>().is_err() {
         return Err(Failure::input(
             argument,
-            format!("a {}", type_name(object)),
+            a_type(object),
             "give a dict with the keys of the table",
         ));
     }
@@ -156,7 +156,7 @@ pub fn floats(object: &Bound<'_, PyAny>, key: &str) -> Result<Vec<f64>, Failure>
             object.extract().map_err(|_| {
                 Failure::input(
                     key,
-                    format!("a {}", type_name(object)),
+                    a_type(object),
                     "give a sequence of numbers (a list or a 1-D numpy array)",
                 )
             })?
@@ -191,7 +191,7 @@ pub fn rows(object: &Bound<'_, PyAny>, key: &str) -> Result<Vec<Vec<f64>>, Failu
     let items = object.try_iter().map_err(|_| {
         Failure::input(
             key,
-            format!("a {}", type_name(object)),
+            a_type(object),
             "give a 2-D array (stations × modes) or a list of rows",
         )
     })?;
@@ -205,16 +205,23 @@ pub fn rows(object: &Bound<'_, PyAny>, key: &str) -> Result<Vec<Vec<f64>>, Failu
 
 /// A path (str or os.PathLike).
 pub fn path(object: &Bound<'_, PyAny>, key: &str) -> Result<std::path::PathBuf, Failure> {
-    object.extract().map_err(|_| {
-        Failure::input(
-            key,
-            format!("a {}", type_name(object)),
-            "give a path (a str or a pathlib.Path)",
-        )
-    })
+    object
+        .extract()
+        .map_err(|_| Failure::input(key, a_type(object), "give a path (a str or a pathlib.Path)"))
 }
 
 /// The name of `object`'s type, for messages.
+/// The object's type with its article, for messages: "an int", "a str".
+pub fn a_type(object: &Bound<'_, PyAny>) -> String {
+    let name = type_name(object);
+    let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    };
+    format!("{article} {name}")
+}
+
 pub fn type_name(object: &Bound<'_, PyAny>) -> String {
     object
         .get_type()

@@ -242,6 +242,9 @@ pub struct LateralCheck {
     pub crowds: Vec<LateralCrowd>,
 }
 
+/// The most walkers on the deck at once a check walks in time laterally.
+pub const LATERAL_CROWD_WALKERS: usize = 500;
+
 /// A lateral mode's guideline crowd walking in time (the lateral model, `pbi run --model
 /// lateral`): the scenario's lateral walker at the pace that puts its lateral gait on the
 /// mode, as many on the deck at once as the guideline's crowd.
@@ -258,8 +261,8 @@ pub struct LateralCrowd {
     pub stream: usize,
     /// Where the mode moves most \[m\].
     pub response_position_m: f64,
-    /// The peak lateral acceleration there \[m/s²\].
-    pub peak_m_s2: f64,
+    /// The peak lateral acceleration there \[m/s²\] (`None`: not walked, `note` says why).
+    pub peak_m_s2: Option<f64>,
     /// The guideline's hand result \[m/s²\].
     pub guideline_m_s2: f64,
     /// What to read into it.
@@ -586,7 +589,7 @@ fn lateral_check(
         &crate::lateral::stability::Request {
             curve: crate::lateral::stability::CurveChoice::Walker,
             pace_frequency_hz: scenario.gait().pace_frequency_hz,
-            ..request
+            ..request.clone()
         },
     )?;
     // With dampers each mode's Arup number reads the coupled mode's D_jj/2ω, not its damping:
@@ -629,16 +632,28 @@ fn lateral_check(
         scenario.gait().pace_frequency_hz
     ));
     let crowds = if models {
-        let critical = own.critical_walkers;
-        report
-            .checks
-            .iter()
-            .filter_map(|c| {
-                let peak = c.peak_accel_m_s2?;
-                let n = c.quantities.iter().find(|q| q.symbol == "n")?.value;
-                let mode = modes.iter().find(|m| m.number == c.mode)?;
-                Some(lateral_crowd(scenario, lateral, mode, n, peak, critical))
-            })
+        // One crowd per mode and crowd size: Sétra's lock-in row repeats its acceleration row.
+        let mut cases: Vec<(&Mode, f64, f64)> = Vec::new();
+        for c in &report.checks {
+            let (Some(peak), Some(n)) = (
+                c.peak_accel_m_s2,
+                c.quantities
+                    .iter()
+                    .find(|q| q.symbol == "n")
+                    .map(|q| q.value),
+            ) else {
+                continue;
+            };
+            let Some(mode) = modes.iter().find(|m| m.number == c.mode) else {
+                continue;
+            };
+            if !cases.iter().any(|k| k.0.number == mode.number && k.1 == n) {
+                cases.push((mode, n, peak));
+            }
+        }
+        cases
+            .into_iter()
+            .map(|(mode, n, peak)| lateral_crowd(scenario, lateral, &request, mode, n, peak))
             .collect::<Result<Vec<_>, _>>()?
     } else {
         Vec::new()
@@ -654,17 +669,53 @@ fn lateral_check(
 /// `n` of the scenario's lateral walkers on the deck at once, at the pace that puts their
 /// lateral gait on `mode` (twice its frequency), in a stream of `2n` one headway apart
 /// (a crossing's time over n, each start moved within one step by a golden-ratio fraction so
-/// that the walkers' phases spread); the peak where the mode moves most.
+/// that the walkers' phases spread); the peak where the mode moves most. Not run above the
+/// critical crowd at that pace (the linear response grows without bound) or above
+/// [`LATERAL_CROWD_WALKERS`].
 fn lateral_crowd(
     scenario: &Scenario,
     lateral: &crate::scenario::Lateral,
+    stability: &crate::lateral::stability::Request,
     mode: &Mode,
     n: f64,
     guideline_m_s2: f64,
-    critical: Option<f64>,
 ) -> Result<LateralCrowd, StudyError> {
     let pace = 2.0 * mode.frequency_hz;
     let walkers = (n.round() as usize).max(1);
+    let x = mode.shape.peak_position_m();
+    let skipped = |note: String| LateralCrowd {
+        mode: mode.number,
+        pace_hz: pace,
+        walkers,
+        stream: 2 * walkers,
+        response_position_m: x,
+        peak_m_s2: None,
+        guideline_m_s2,
+        note: Some(note),
+    };
+    // The critical crowd of the walker's own curves at the crowd's pace.
+    let critical = crate::lateral::stability::run(
+        &lateral.bridge,
+        &crate::lateral::stability::Request {
+            curve: crate::lateral::stability::CurveChoice::Walker,
+            pace_frequency_hz: pace,
+            ..stability.clone()
+        },
+    )?
+    .critical_walkers;
+    if let Some(c) = critical.filter(|&c| n > c) {
+        return Ok(skipped(format!(
+            "not walked: {n:.0} walkers exceed the critical {c:.0} of the eigenvalues at this \
+             pace ({pace:.3} Hz): the linear model's response would grow without bound while \
+             they are on the deck"
+        )));
+    }
+    if walkers > LATERAL_CROWD_WALKERS {
+        return Ok(skipped(format!(
+            "not walked: {walkers} on the deck at once is above the {LATERAL_CROWD_WALKERS} a \
+             check runs in time (the lateral model's cost grows as the square of the crowd)"
+        )));
+    }
     let step_m = scenario.gait().step_length_m;
     let length = lateral.bridge.line.deck_length_m();
     let crossing_s = length / (step_m * pace);
@@ -693,7 +744,6 @@ fn lateral_crowd(
             pace_frequency_hz: pace,
             error: Box::new(e),
         })?;
-    let x = mode.shape.peak_position_m();
     let solver = pbi_lateral::LateralSolver::new(
         &lateral.bridge,
         pbi_lateral::LateralOptions {
@@ -709,22 +759,16 @@ fn lateral_crowd(
     )?;
     let bodies = vec![lateral.body; crowd.len()];
     let response = solver.simulate_bodies(&crowd, &bodies)?;
-    let peak_m_s2 = response.data[0].iter().fold(0.0f64, |m, a| m.max(a.abs()));
-    let note = critical.filter(|&c| n > c).map(|c| {
-        format!(
-            "{n:.0} walkers exceed the critical {c:.0} of the eigenvalues: the linear model's \
-             response grows while they are on the deck, and its peak is no prediction"
-        )
-    });
+    let peak = response.data[0].iter().fold(0.0f64, |m, a| m.max(a.abs()));
     Ok(LateralCrowd {
         mode: mode.number,
         pace_hz: pace,
         walkers,
         stream,
         response_position_m: x,
-        peak_m_s2,
+        peak_m_s2: Some(peak),
         guideline_m_s2,
-        note,
+        note: None,
     })
 }
 

@@ -345,13 +345,13 @@ fn print_lateral_crowds(l: &pbi_study::check::LateralCheck) {
     );
     for c in &l.crowds {
         println!(
-            "{:>4} {:>9.4} {:>8} {:>8} {:>8.3} {:>14.4} {:>14.4}",
+            "{:>4} {:>9.4} {:>8} {:>8} {:>8.3} {:>14} {:>14.4}",
             c.mode,
             c.pace_hz,
             c.walkers,
             c.stream,
             c.response_position_m,
-            c.peak_m_s2,
+            c.peak_m_s2.map_or("—".into(), |p| format!("{p:.4}")),
             c.guideline_m_s2
         );
         if let Some(n) = &c.note {

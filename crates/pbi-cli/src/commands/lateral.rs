@@ -148,13 +148,15 @@ struct StabilityArgs {
     #[arg(long, default_value_t = 1e5, allow_negative_numbers = true)]
     max_walkers: f64,
     /// The critical crowd in the time domain too: the walker stepping in time, in groups
-    /// spread over the deck, the deck's free vibration growing or decaying (several seconds).
+    /// spread over the deck, the deck's free vibration growing or decaying (seconds to
+    /// minutes: each trial simulates 300 s, and a search takes 5 or 6).
     #[arg(long)]
     time_domain: bool,
-    /// Groups of walkers of the time-domain crowd (default 64).
+    /// Groups of walkers of the time-domain crowd (default 64, from 8 to 512).
     #[arg(long, requires = "time_domain")]
     clusters: Option<usize>,
-    /// Simulated time of each time-domain trial [s] (default 300; the fit starts at 60 s).
+    /// Simulated time of each time-domain trial [s] (default 300, at least 180: the fit starts
+    /// at 60 s).
     #[arg(long, requires = "time_domain", allow_negative_numbers = true)]
     trial_s: Option<f64>,
     /// Print JSON.

@@ -4,6 +4,7 @@
 
 use super::Body;
 use crate::StudyError;
+use biodyn::lateral::LateralPedestrian;
 use fe_beam::{Bridge, ModeDirection};
 use pbi_lateral::onset::{Onset, OnsetOptions, Trial};
 use pbi_lateral::stability::{
@@ -113,6 +114,8 @@ pub struct TimeDomainReport {
     /// The crowd size where the deck's free vibration turns from decaying to growing (`None`:
     /// decaying up to `max_walkers`).
     pub critical_walkers: Option<f64>,
+    /// Whether the search closed its bracket (to 0.2 %) within its 24 trials.
+    pub converged: bool,
     /// Every crowd tried and the growth rate of the deck's energy envelope under it.
     pub trials: Vec<Trial>,
 }
@@ -204,27 +207,34 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
     if max > 1e7 {
         return Err(ParameterError::new("max_walkers", Num(max), "at most 1e7").into());
     }
-    let body = request
-        .pedestrian
-        .build(pace, g)
-        .map_err(|e| e.within("pedestrian"))?;
-    let walker_curve = Curve::Walker {
-        body,
-        lateral_frequency_hz: 0.5 * pace,
-        gravity_m_s2: g,
+    // The walker is read where it is used: by its own curves, or walking in time.
+    let walker = || -> Result<(LateralPedestrian, Curve), StudyError> {
+        let body = request
+            .pedestrian
+            .build(pace, g)
+            .map_err(|e| e.within("pedestrian"))?;
+        let curve = Curve::Walker {
+            body,
+            lateral_frequency_hz: 0.5 * pace,
+            gravity_m_s2: g,
+        };
+        Ok((body, curve))
     };
     let (curve, described) = match &request.curve {
-        CurveChoice::Walker => (
-            walker_curve.clone(),
-            format!(
-                "the walker's own curves ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
-                Num(body.mass_kg),
-                Num(body.pendulum_length_m),
-                Num(body.margin_m),
-                body.placement.name(),
-                Num(pace)
-            ),
-        ),
+        CurveChoice::Walker => {
+            let (body, curve) = walker()?;
+            (
+                curve,
+                format!(
+                    "the walker's own curves ({} kg, L = {} m, b_min = {} m, {} foot placement, pace {} Hz)",
+                    Num(body.mass_kg),
+                    Num(body.pendulum_length_m),
+                    Num(body.margin_m),
+                    body.placement.name(),
+                    Num(pace)
+                ),
+            )
+        }
         CurveChoice::Arup => (
             Curve::arup(k),
             format!("Arup's constant c_p = −{} N s/m", Num(k)),
@@ -275,6 +285,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
         None => None,
         Some(t) => {
             // The eigenvalue route's number with the walker's own curves is the first guess.
+            let (body, walker_curve) = walker()?;
             let guess = match (&request.curve, critical) {
                 (CurveChoice::Walker, Some((n, _))) => Some(n),
                 (CurveChoice::Walker, None) => None,
@@ -295,13 +306,16 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
             )
             .map_err(|e| e.within("time_domain"))?;
             let guess = guess.filter(|&n| n > 0.0).unwrap_or(max / 1.25);
-            let (critical_walkers, trials) = onset.critical_number(guess, max)?;
+            let search = onset
+                .critical_number(guess, max)
+                .map_err(|e| e.within("time_domain"))?;
             Some(TimeDomainReport {
                 clusters: t.clusters,
                 duration_s: t.duration_s,
                 settle_s: t.settle_s,
-                critical_walkers,
-                trials,
+                critical_walkers: search.critical_walkers,
+                converged: search.converged,
+                trials: search.trials,
             })
         }
     };

@@ -286,8 +286,9 @@ fn a_nan_setting_is_given() {
 
 #[test]
 fn the_lateral_crowd_walks_in_time_with_models() {
-    // HiVoSS TC1 (15 walkers) on the LMB-like platform: far below its critical 61.7, so the
-    // walkers' own sway drives the mode at resonance (their lateral gait on its 1.03 Hz). The
+    // HiVoSS TC1 (15 walkers) on the LMB-like platform: far below its critical 106.4 at the
+    // crowd's pace of 2.06 Hz, so the walkers' own sway drives the mode at resonance (their
+    // lateral gait on its 1.03 Hz). The
     // hand result reads 10.8·√(ζ·n) synchronised walkers of 35 N for the crowd's random
     // phases; walking in time, the same crowd's peak is of that order.
     let s = load_scenario(Some(&docs("examples/lateral/ramp.toml"))).unwrap();
@@ -301,7 +302,7 @@ fn the_lateral_crowd_walks_in_time_with_models() {
     assert_eq!((crowd.walkers, crowd.stream), (15, 30));
     assert!(close(crowd.pace_hz, 2.0 * 1.03, 1e-9));
     assert!(crowd.note.is_none(), "{crowd:?}");
-    let ratio = crowd.peak_m_s2 / crowd.guideline_m_s2;
+    let ratio = crowd.peak_m_s2.unwrap() / crowd.guideline_m_s2;
     assert!((0.4..2.5).contains(&ratio), "{crowd:?}");
     // The EN 1990 comparison rides in the acceleration row's note, outside the verdict.
     let row = &lateral.report.checks[0];
@@ -309,4 +310,31 @@ fn the_lateral_crowd_walks_in_time_with_models() {
         row.note.as_ref().unwrap().contains("EN 1990 A2.4.3.2"),
         "{row:?}"
     );
+}
+
+#[test]
+fn a_lateral_crowd_above_its_critical_size_or_the_budget_is_not_walked() {
+    // TC2 on the platform is 848 walkers: above both the critical 106.4 at the crowd's pace
+    // and the 500 a check walks; the critical size is the reason given. Sétra's lock-in row
+    // repeats its acceleration row's crowd, which is listed once.
+    let s = load_scenario(Some(&docs("examples/lateral/ramp.toml"))).unwrap();
+    let tc2 = settings("guideline = \"hivoss\"\nwidth_m = 4\ntraffic_class = \"TC2\"\n");
+    let lateral = check(&s, &tc2, true).unwrap().lateral.unwrap();
+    let crowd = &lateral.crowds[0];
+    assert_eq!((crowd.walkers, crowd.peak_m_s2), (848, None));
+    assert!(
+        crowd.note.as_ref().unwrap().contains("critical 106"),
+        "{crowd:?}"
+    );
+    let setra = settings("guideline = \"setra\"\nwidth_m = 0.01\nsetra_class = \"II\"\n");
+    let report = check(&s, &setra, true).unwrap();
+    let lateral = report.lateral.unwrap();
+    let rows = lateral
+        .report
+        .checks
+        .iter()
+        .filter(|c| c.peak_accel_m_s2.is_some())
+        .count();
+    assert!(rows >= 2, "{:?}", lateral.report.checks);
+    assert_eq!(lateral.crowds.len(), 1, "{:?}", lateral.crowds);
 }
