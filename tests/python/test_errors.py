@@ -156,3 +156,31 @@ def test_the_hierarchy():
     assert issubclass(InputError, ValueError) and issubclass(InputTypeError, TypeError)
     for name in ["InputError", "FileError", "ModelError", "ShardError", "OutputError"]:
         assert issubclass(getattr(pbi, name), PbiError)
+
+
+@pytest.mark.parametrize(
+    "call, kwargs, kind, key",
+    [
+        (pbi.sweep, dict(ratios="1:1:1", repetitions=-1), InputError, "repetitions"),
+        (pbi.sweep, dict(ratios="1:1:1", threads=-2), InputError, "threads"),
+        (pbi.sweep, dict(ratios="1:1:1", seed=-1), InputError, "seed"),
+        (pbi.sweep, dict(ratios="1:1:1", repetitions=2**70), InputError, "repetitions"),
+        (pbi.sweep, dict(ratios="1:1:1", repetitions=2.5), InputTypeError, "repetitions"),
+        (pbi.sweep, dict(ratios="1:1:1", threads=True), InputTypeError, "threads"),
+        (pbi.sweep, dict(ratios="1:1:1", repetitions="many"), InputTypeError, "repetitions"),
+        (pbi.monte_carlo, dict(realisations=-5), InputError, "realisations"),
+        (pbi.monte_carlo, dict(realisations=3, seed=-7), InputError, "seed"),
+    ],
+)
+def test_a_whole_number_argument_out_of_range_or_of_another_type_is_keyed(call, kwargs, kind, key):
+    # Where pyo3's own conversion raised a bare OverflowError (issue 36), a keyed PbiError.
+    e = raises(kind, call, **kwargs)
+    assert e.key == key, str(e)
+    assert "whole number" in e.allowed, str(e)
+
+
+def test_a_numpy_integer_is_a_whole_number():
+    kwargs = dict(ratios="1:1:1", subjects=["SA"], models="mf")
+    numpy = pbi.sweep(**kwargs, repetitions=np.int64(2), threads=np.int32(1))
+    plain = pbi.sweep(**kwargs, repetitions=2, threads=1)
+    assert numpy.equals(plain) and len(plain) > 0

@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 mod classes {
     pyo3::import_exception!(pbi.errors, PbiError);
     pyo3::import_exception!(pbi.errors, InputError);
+    pyo3::import_exception!(pbi.errors, InputTypeError);
     pyo3::import_exception!(pbi.errors, FileError);
     pyo3::import_exception!(pbi.errors, ModelError);
     pyo3::import_exception!(pbi.errors, ShardError);
@@ -25,6 +26,8 @@ enum Class {
     #[default]
     Pbi,
     Input,
+    /// An argument of the wrong Python type: `InputTypeError`, also a `TypeError`.
+    InputType,
     File,
     Model,
     Shard,
@@ -59,6 +62,13 @@ impl Failure {
         let mut f = Failure::new(Class::Input, format!("`{key}`: {message}"));
         f.0.key = Some(key.to_string());
         f.0.allowed = Some(message.to_string());
+        f
+    }
+
+    /// An argument of the wrong Python type, keyed (`InputTypeError`).
+    pub fn input_type(key: &str, value: impl std::fmt::Display, allowed: &str) -> Failure {
+        let mut f = Failure::input(key, value, allowed);
+        f.0.class = Class::InputType;
         f
     }
 
@@ -212,6 +222,7 @@ impl From<Failure> for PyErr {
             Class::Interrupt => return PyKeyboardInterrupt::new_err(message),
             Class::Pbi => classes::PbiError::new_err(message),
             Class::Input => classes::InputError::new_err(message),
+            Class::InputType => classes::InputTypeError::new_err(message),
             Class::File => classes::FileError::new_err(message),
             Class::Model => classes::ModelError::new_err(message),
             Class::Shard => classes::ShardError::new_err(message),

@@ -5,6 +5,7 @@
 use crate::errors::{Failure, OrRaise};
 use crate::run::models_of;
 use crate::scenario::scenario_of;
+use crate::value::whole;
 use numpy::{PyArray1, PyArray2};
 use pbi::study::StudyError;
 use pbi::study::sweep::Shard;
@@ -28,6 +29,11 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(tmd, m)?)?;
     Ok(())
+}
+
+/// A `threads` argument: a whole number (0 is refused by [`detached`]).
+fn threads_of(threads: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    Ok(whole(threads, "threads", 4096)?.map(|n| n as usize))
 }
 
 /// Runs `work` on a rayon pool of `threads` (all cores when `None`) with the GIL released,
@@ -125,16 +131,19 @@ fn sweep<'py>(
     metronome: Option<bool>,
     subjects: Option<Vec<String>>,
     models: Option<&Bound<'py, PyAny>>,
-    repetitions: Option<usize>,
-    seed: Option<u64>,
+    repetitions: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
     signal: Option<&str>,
     step_time_cv: Option<f64>,
     kick_cv: Option<f64>,
-    threads: Option<usize>,
+    threads: Option<&Bound<'py, PyAny>>,
     shard: Option<(usize, usize)>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     use pbi::study::sweep::{Request, SweepSettings};
+    let repetitions = whole(repetitions, "repetitions", usize::MAX as u64)?.map(|n| n as usize);
+    let seed = whole(seed, "seed", u64::MAX)?;
+    let threads = threads_of(threads)?;
     let mut request = match &sweep_file {
         Some(p) => Request::of_file(p).or_raise()?,
         None => Request::default(),
@@ -187,15 +196,18 @@ type MonteCarloResult<'py> = (Bound<'py, PyDict>, Bound<'py, PyAny>, Vec<String>
 fn monte_carlo<'py>(
     py: Python<'py>,
     scenario: Option<&Bound<'py, PyAny>>,
-    realisations: Option<usize>,
-    seed: Option<u64>,
+    realisations: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
     models: Option<&Bound<'py, PyAny>>,
     signal: Option<&str>,
-    threads: Option<usize>,
+    threads: Option<&Bound<'py, PyAny>>,
     shard: Option<(usize, usize)>,
     out: Option<PathBuf>,
 ) -> PyResult<Option<MonteCarloResult<'py>>> {
     use pbi::study::monte_carlo::{Report, Request};
+    let realisations = whole(realisations, "realisations", usize::MAX as u64)?.map(|n| n as usize);
+    let seed = whole(seed, "seed", u64::MAX)?;
+    let threads = threads_of(threads)?;
     let scenario = scenario_of(scenario)?.with_signal(signal)?;
     let request = Request {
         realisations,

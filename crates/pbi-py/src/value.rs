@@ -211,6 +211,34 @@ pub fn path(object: &Bound<'_, PyAny>, key: &str) -> Result<std::path::PathBuf, 
 }
 
 /// The name of `object`'s type, for messages.
+/// A whole-number argument (`repetitions`, `threads`, `seed`): an int (or anything with
+/// `__index__`, as numpy's) from 0 to `max`, refused by `key` otherwise: a bool, a float, a
+/// negative number or one too large (where pyo3's own conversion raised a bare OverflowError).
+pub fn whole(
+    value: Option<&Bound<'_, PyAny>>,
+    key: &str,
+    max: u64,
+) -> Result<Option<u64>, Failure> {
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let allowed = format!("a whole number from 0 to {max}");
+    if v.is_instance_of::<PyBool>() {
+        return Err(Failure::input_type(key, a_type(v), &allowed));
+    }
+    let Ok(n) = v.extract::<i64>() else {
+        return Err(if v.is_instance_of::<PyInt>() {
+            Failure::input(key, v.to_string(), &allowed)
+        } else {
+            Failure::input_type(key, a_type(v), &allowed)
+        });
+    };
+    match u64::try_from(n) {
+        Ok(n) if n <= max => Ok(Some(n)),
+        _ => Err(Failure::input(key, n, &allowed)),
+    }
+}
+
 /// The object's type with its article, for messages: "an int", "a str".
 pub fn a_type(object: &Bound<'_, PyAny>) -> String {
     let name = type_name(object);
