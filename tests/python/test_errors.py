@@ -170,6 +170,16 @@ def test_the_hierarchy():
         (pbi.sweep, dict(ratios="1:1:1", repetitions="many"), InputTypeError, "repetitions"),
         (pbi.monte_carlo, dict(realisations=-5), InputError, "realisations"),
         (pbi.monte_carlo, dict(realisations=3, seed=-7), InputError, "seed"),
+        (pbi.Bridge.paper_beam().modes, dict(n=-1), InputError, "n"),
+        (pbi.Bridge.paper_beam().mode_shapes, dict(positions_m=[1.0], n=-1), InputError, "n"),
+        (pbi.lateral_coefficients, dict(cycles=-1), InputError, "cycles"),
+        (pbi.lateral_coefficients, dict(cycles=1.5), InputTypeError, "cycles"),
+        (
+            pbi.lateral_stability,
+            dict(bridge=ROOT / "docs/examples/lateral/stockton.toml", modes=-1),
+            InputError,
+            "modes",
+        ),
     ],
 )
 def test_a_whole_number_argument_out_of_range_or_of_another_type_is_keyed(call, kwargs, kind, key):

@@ -242,7 +242,12 @@ impl Bridge {
     /// the mode there) and `modal_mass_unit_max_kg` (`pbi_study::modes`, the study
     /// `pbi modes` runs).
     #[pyo3(signature = (n=None))]
-    fn modes<'py>(&self, py: Python<'py>, n: Option<usize>) -> PyResult<Bound<'py, PyDict>> {
+    fn modes<'py>(
+        &self,
+        py: Python<'py>,
+        n: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = crate::value::whole(n, "n", u32::MAX as u64)?.map(|n| n as usize);
         let request = pbi::study::modes::Request {
             modes: Some(n.unwrap_or(self.inner.modes.len())),
             ..Default::default()
@@ -280,7 +285,13 @@ impl Bridge {
     /// the first `modes` modes (all when `None`), and for an fe-beam bridge `matrices.toml`
     /// with `M.mtx`, `K.mtx`, `line.csv`. Returns the names of the files written.
     #[pyo3(signature = (out, modes=None))]
-    fn export(&self, py: Python<'_>, out: PathBuf, modes: Option<usize>) -> PyResult<Vec<String>> {
+    fn export<'py>(
+        &self,
+        py: Python<'py>,
+        out: PathBuf,
+        modes: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Vec<String>> {
+        let modes = crate::value::whole(modes, "modes", u32::MAX as u64)?.map(|n| n as usize);
         let request = pbi::study::export::Request { modes, out };
         let report = py
             .detach(|| pbi::study::export::run(&self.inner, &request))
@@ -295,8 +306,9 @@ impl Bridge {
         &self,
         py: Python<'py>,
         positions_m: &Bound<'py, PyAny>,
-        n: Option<usize>,
+        n: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let n = crate::value::whole(n, "n", u32::MAX as u64)?.map(|n| n as usize);
         let xs = crate::value::floats(positions_m, "positions_m").or_raise()?;
         let b = &self.inner;
         let k = b.modes.len();

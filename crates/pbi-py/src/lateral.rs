@@ -62,9 +62,10 @@ fn lateral_coefficients<'py>(
     frequencies_hz: Option<&Bound<'py, PyAny>>,
     pedestrian: Option<&Bound<'py, PyAny>>,
     pace_frequency_hz: f64,
-    cycles: Option<usize>,
+    cycles: Option<&Bound<'py, PyAny>>,
     gravity_m_s2: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let cycles = crate::value::whole(cycles, "cycles", u32::MAX as u64)?.map(|n| n as usize);
     let request = coefficients::Request {
         pedestrian: body(pedestrian)?,
         pace_frequency_hz,
@@ -99,7 +100,7 @@ fn lateral_stability<'py>(
     curve: &str,
     pedestrian: Option<&Bound<'py, PyAny>>,
     pace_frequency_hz: f64,
-    modes: Option<usize>,
+    modes: Option<&Bound<'py, PyAny>>,
     max_walkers: f64,
     gravity_m_s2: f64,
     time_domain: Option<&Bound<'py, PyAny>>,
@@ -130,6 +131,7 @@ fn lateral_stability<'py>(
             }
         }
     };
+    let modes = crate::value::whole(modes, "modes", u32::MAX as u64)?.map(|n| n as usize);
     let curve = match curve {
         "walker" => stability::CurveChoice::Walker,
         "arup" => stability::CurveChoice::Arup,
