@@ -168,24 +168,19 @@ impl LateralPedestrian {
     pub fn validate(&self) -> Result<(), PedestrianError> {
         positive("mass_kg", self.mass_kg)?;
         positive("pendulum_length_m", self.pendulum_length_m)?;
-        if !(self.pendulum_length_m >= MIN_PENDULUM_LENGTH_M) {
+        let length = self.pendulum_length_m;
+        if !(MIN_PENDULUM_LENGTH_M..=MAX_PENDULUM_LENGTH_M).contains(&length) {
+            let bound = if length < MIN_PENDULUM_LENGTH_M {
+                format!("at least {MIN_PENDULUM_LENGTH_M}")
+            } else {
+                format!("at most {MAX_PENDULUM_LENGTH_M}")
+            };
             return Err(ParameterError::new(
                 "pendulum_length_m",
-                Num(self.pendulum_length_m),
+                Num(length),
                 format!(
-                    "is the distance from the foot to the centre of mass: at least \
-                     {MIN_PENDULUM_LENGTH_M} m (a person's is about 1.2 m)"
-                ),
-            )
-            .into());
-        }
-        if self.pendulum_length_m > MAX_PENDULUM_LENGTH_M {
-            return Err(ParameterError::new(
-                "pendulum_length_m",
-                Num(self.pendulum_length_m),
-                format!(
-                    "is the distance from the foot to the centre of mass: at most \
-                     {MAX_PENDULUM_LENGTH_M} m (a person's is about 1.2 m)"
+                    "is the distance from the foot to the centre of mass: {bound} m (a \
+                     person's is about 1.2 m)"
                 ),
             )
             .into());

@@ -543,14 +543,8 @@ fn lateral_check(
     }
     let (all, _) = modes_of_bridge(&lateral.bridge)?;
     // A damper's own modes barely move the deck (as `pbi lateral stability` leaves them out).
-    let lightest = all
-        .iter()
-        .map(|m| m.modal_mass_kg)
-        .fold(f64::INFINITY, f64::min);
-    let modes: Vec<Mode> = all
-        .into_iter()
-        .filter(|m| m.modal_mass_kg <= crate::lateral::stability::DECK_MODE_MASS_RATIO * lightest)
-        .collect();
+    let (modes, _) =
+        crate::lateral::stability::deck_and_damper_modes(all, |m: &Mode| m.modal_mass_kg);
     if modes.is_empty() {
         return Ok(None);
     }

@@ -189,6 +189,16 @@ pub struct Report {
 /// damper's own, not the deck's.
 pub const DECK_MODE_MASS_RATIO: f64 = 1e4;
 
+/// `modes` parted into the deck's and the dampers' own (whose unit-peak modal mass, read by
+/// `mass_kg`, exceeds the lightest mode's [`DECK_MODE_MASS_RATIO`] times: the deck barely
+/// moves in them), each in the order given.
+pub fn deck_and_damper_modes<T>(modes: Vec<T>, mass_kg: impl Fn(&T) -> f64) -> (Vec<T>, Vec<T>) {
+    let lightest = modes.iter().map(&mass_kg).fold(f64::INFINITY, f64::min);
+    modes
+        .into_iter()
+        .partition(|m| mass_kg(m) <= DECK_MODE_MASS_RATIO * lightest)
+}
+
 /// The lateral bridge's stability.
 pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
     if bridge.direction != ModeDirection::Lateral {
@@ -258,15 +268,7 @@ pub fn run(bridge: &Bridge, request: &Request) -> Result<Report, StudyError> {
     };
     let smeared = Smeared::new(bridge, request.modes)?;
     let all = smeared.modes();
-    // A damper's own modes barely move the deck: their unit-peak modal mass is orders of
-    // magnitude above the deck's modes'.
-    let lightest = all
-        .iter()
-        .map(|m| m.modal_mass_kg)
-        .fold(f64::INFINITY, f64::min);
-    let (deck, dampers): (Vec<ModeFacts>, Vec<ModeFacts>) = all
-        .into_iter()
-        .partition(|m| m.modal_mass_kg <= DECK_MODE_MASS_RATIO * lightest);
+    let (deck, dampers) = deck_and_damper_modes(all, |m: &ModeFacts| m.modal_mass_kg);
     let modes = deck
         .into_iter()
         .map(|m| ModeStability {
