@@ -29,7 +29,10 @@
 //! halves of a pair's columns folded in: four real products of N × N/2 by N/2 × N/2 each.
 //!
 //! Close eigenvalues (walkers alike) leave the closed-form left vectors less accurate than the
-//! right ones; one Newton–Schulz step then restores `V⁻¹`. Errors accumulate along a chain of
+//! right ones; Newton–Schulz steps then restore `V⁻¹`. Beside a cluster of such eigenvalues, a
+//! root the change barely moves can keep a right vector of residual up to 1e-7 (a cancellation
+//! in its closed form); when the check finds one, every vector above 1e-12 takes one step of
+//! inverse iteration (exact shift, so one step reaches rounding). Errors accumulate along a chain of
 //! updates, so each result is checked as a new decomposition is (`A'V z = VΛ z` and
 //! `V V⁻¹ x = x` for fixed pseudo-random vectors) and refused above [`UPDATE_TOLERANCE`],
 //! tighter than a fresh one's [`EIGEN_TOLERANCE`](super::EIGEN_TOLERANCE): the caller then
@@ -48,13 +51,20 @@ const MAX_SWEEPS: usize = 60;
 /// error is about its cube).
 const CONVERGED: f64 = 1e-8;
 
-/// Above this reconstruction error the inverse is refined (one Newton–Schulz step).
+/// Above this reconstruction error the inverse is refined (Newton–Schulz steps).
 const REFINE_ABOVE: f64 = 1e-12;
+
+/// Most Newton–Schulz steps on an updated V⁻¹.
+const MAX_REFINEMENTS: usize = 4;
 
 /// Largest accepted residual of an updated decomposition: tighter than a fresh one's
 /// [`EIGEN_TOLERANCE`](super::EIGEN_TOLERANCE), since errors accumulate along a chain of updates and each link must
 /// leave room for the next.
 const UPDATE_TOLERANCE: f64 = 1e-10;
+
+/// Above this residual an updated right eigenvector is refined by inverse iteration
+/// ([`Modal::refine_columns`]).
+const REFINE_COLUMN: f64 = 1e-12;
 
 /// A rank-two change `A' − A = u₁y₁ᵀ + u₂y₂ᵀ` of a state matrix.
 #[derive(Debug, Clone)]
@@ -263,10 +273,19 @@ impl Modal {
             residual: 0.0,
         };
         // Close eigenvalues (walkers alike) leave the closed-form left vectors less
-        // accurate than the right ones: one Newton–Schulz step restores V⁻¹ then.
-        if updated.reconstruction_error(scale) > REFINE_ABOVE {
-            updated.refine_inverse();
+        // accurate than the right ones: Newton–Schulz steps restore V⁻¹ then.
+        updated.refine_inverse_while_needed(scale);
+        let residual = updated.eigen_residual(a_new, scale)?;
+        if residual <= UPDATE_TOLERANCE {
+            return updated.finish_checked(scale, residual, UPDATE_TOLERANCE);
         }
+        // Beside a cluster of close eigenvalues (identical walkers), a root the change barely
+        // moves can keep an eigenvector of residual up to 1e-7: each such vector is refined
+        // by one step of inverse iteration, then V⁻¹ again.
+        if !updated.refine_columns(a_new, scale) {
+            return None;
+        }
+        updated.refine_inverse_while_needed(scale);
         updated.checked_against(a_new, scale)
     }
 
@@ -353,8 +372,9 @@ impl Modal {
 
     /// The decomposition without the two states at `at`, of a walker decoupled from the rest
     /// (after an update to ψ = 0): its own pair, the eigenvector concentrated there, leaves,
-    /// and the others lose those two entries. `None` unless exactly one pair lives there and
-    /// the others have (to rounding) nothing there.
+    /// and the others lose those two entries. `None` unless one pair lives there (to rounding)
+    /// and the others have little there (a share of their squared size below 1e-6); the caller
+    /// checks the result.
     pub fn without_states(&self, at: usize, scale: &DVector<f64>) -> Option<Modal> {
         let (n, kept) = (self.size, self.len());
         if at + 2 > n || kept == 0 {
@@ -379,7 +399,11 @@ impl Modal {
             .enumerate()
             .filter(|&(j, _)| j != leaving)
             .fold(0.0f64, |m, (_, s)| m.max(*s));
-        if !(shares[leaving] > 1.0 - 1e-12 && others < 1e-20) {
+        // The others' entries there are dropped: in the decoupled system they are zero, and
+        // what an update leaves there is the leaving pair's vector mixed in (identical
+        // walkers' eigenvalues lie close to its own), which dropping removes. The check of
+        // the result judges it.
+        if !(shares[leaving] > 1.0 - 1e-12 && others < 1e-6) {
             return None;
         }
         let m = n - 2;
@@ -414,6 +438,98 @@ impl Modal {
 }
 
 impl Modal {
+    /// One step of inverse iteration on each right eigenvector whose residual
+    /// `‖A v − λ v‖ / (‖A‖ ‖v‖)` (scaled coordinates, max norms) exceeds [`REFINE_COLUMN`]:
+    /// `v ← (A − λ)⁻¹ v` (one complex LU of size N each), scaled so that its row of V⁻¹ still
+    /// gives 1, and λ the two-sided Rayleigh quotient `wAv / wv`; V⁻¹ is then refined by the
+    /// caller. A root the update barely moves can keep an eigenvector of residual 1e-8 (a
+    /// cancellation in its closed form); one step takes it to rounding, as the shift is
+    /// accurate. `false` when no vector needs it or a solve fails.
+    fn refine_columns(&mut self, a: &DMatrix<f64>, scale: &DVector<f64>) -> bool {
+        use faer::linalg::matmul::matmul;
+        use faer::linalg::solvers::SolveCore;
+        use faer::{Accum, Conj, Mat, Par, c64};
+        let (n, k) = (self.size, self.len());
+        let sa = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale[i] / scale[j]);
+        let norm_a = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, j)))
+            .fold(0.0f64, |m, (i, j)| m.max(sa[(i, j)].abs()));
+        // The scaled right vectors, real and imaginary parts, and A times them.
+        let vr = Mat::from_fn(n, k, |i, j| self.v.re[j * n + i] * scale[i]);
+        let vi = Mat::from_fn(n, k, |i, j| self.v.im[j * n + i] * scale[i]);
+        let (mut avr, mut avi) = (Mat::<f64>::zeros(n, k), Mat::<f64>::zeros(n, k));
+        matmul(&mut avr, Accum::Replace, &sa, &vr, 1.0, Par::Seq);
+        matmul(&mut avi, Accum::Replace, &sa, &vi, 1.0, Par::Seq);
+        let mut refined = false;
+        for j in 0..k {
+            let lambda = self.lambda[j];
+            let (mut error, mut size) = (0.0f64, 0.0f64);
+            for i in 0..n {
+                let v = C64::new(vr[(i, j)], vi[(i, j)]);
+                let r = C64::new(avr[(i, j)], avi[(i, j)]) - lambda * v;
+                error = error.max(r.norm_sqr());
+                size = size.max(v.norm_sqr());
+            }
+            if error <= (REFINE_COLUMN * norm_a).powi(2) * size {
+                continue;
+            }
+            let shifted = Mat::from_fn(n, n, |r, q| {
+                let d = if r == q { lambda } else { C64::default() };
+                c64::new(sa[(r, q)] - d.re, -d.im)
+            });
+            let mut x = Mat::from_fn(n, 1, |i, _| c64::new(vr[(i, j)], vi[(i, j)]));
+            shifted
+                .partial_piv_lu()
+                .solve_in_place_with_conj(Conj::No, x.as_mut());
+            // Scaled so that its row of V⁻¹ (scaled: w/S) still gives 1.
+            let w = |i: usize| C64::new(self.w.re[j * n + i], self.w.im[j * n + i]) / scale[i];
+            let wx: C64 = (0..n)
+                .map(|i| w(i) * C64::new(x[(i, 0)].re, x[(i, 0)].im))
+                .sum();
+            let inverse = wx.inv();
+            if !(inverse.re.is_finite() && inverse.im.is_finite()) {
+                return false;
+            }
+            let x = Mat::from_fn(n, 2, |i, part| {
+                let e = C64::new(x[(i, 0)].re, x[(i, 0)].im) * inverse;
+                if part == 0 { e.re } else { e.im }
+            });
+            let mut ax = Mat::<f64>::zeros(n, 2);
+            matmul(&mut ax, Accum::Replace, &sa, &x, 1.0, Par::Seq);
+            // The two-sided Rayleigh quotient w A x / w x, with w x = 1.
+            let lambda: C64 = (0..n)
+                .map(|i| w(i) * C64::new(ax[(i, 0)], ax[(i, 1)]))
+                .sum();
+            if !(lambda.re.is_finite() && lambda.im > 0.0) {
+                return false;
+            }
+            self.lambda[j] = lambda;
+            for i in 0..n {
+                self.v.re[j * n + i] = x[(i, 0)] / scale[i];
+                self.v.im[j * n + i] = x[(i, 1)] / scale[i];
+            }
+            refined = true;
+        }
+        refined
+    }
+
+    /// Newton–Schulz steps on V⁻¹ while its reconstruction error exceeds [`REFINE_ABOVE`]
+    /// and falls (each step squares an error below 1), at most [`MAX_REFINEMENTS`].
+    fn refine_inverse_while_needed(&mut self, scale: &DVector<f64>) {
+        let mut error = self.reconstruction_error(scale);
+        for _ in 0..MAX_REFINEMENTS {
+            if !(error > REFINE_ABOVE && error < 0.5) {
+                return;
+            }
+            self.refine_inverse();
+            let next = self.reconstruction_error(scale);
+            if !(next < error) {
+                return;
+            }
+            error = next;
+        }
+    }
+
     /// One Newton–Schulz step on the rows of V⁻¹, `W ← W − (W V_all − I) W_all` over all N
     /// eigenvectors (`V_all = [V V̄]`, `W_all = [W; W̄]`): the kept rows become
     /// `W − (WV − I) W − (W V̄) W̄`. Squares the error of an inverse already close.

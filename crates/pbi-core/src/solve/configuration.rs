@@ -8,7 +8,7 @@ use crate::exact::{Dense, Modal};
 use crate::propagate::{AboutEquilibrium, Propagate};
 use crate::secular::{self, WalkerCoupling};
 use crate::stepping::{Newmark, Rk4, rk4_stability_limit};
-use crate::system::CoupledSystem;
+use crate::system::{Contact, CoupledSystem};
 use nalgebra::{Complex, DVector};
 use pbi_types::{Channel, ModelError, Walker};
 use rayon::prelude::*;
@@ -259,7 +259,9 @@ impl Solver {
                         secular = true;
                         Some(m)
                     }
-                    None => match carried_over(previous, &system, walkers) {
+                    None => match carried_over(previous, &system, walkers, |set| {
+                        self.system(walkers, set).ok()
+                    }) {
                         Some(m) => {
                             updated = true;
                             Some(m)
@@ -345,20 +347,88 @@ impl Solver {
     }
 }
 
+/// Most walkers changing at one instant whose configuration is carried over, one walker at
+/// a time. The updates of one chain run in sequence while fresh decompositions are built in
+/// parallel: 100 identical walkers at 2 Hz, 1 s apart (every walker on the deck steps at
+/// once, about 12), took 0.28 s carried in up to 16 steps against 0.10–0.13 s afresh; with 4,
+/// 0.12 s (`benches/examples/identical.rs`, 2 threads).
+const MOST_CHANGES_CARRIED: usize = 4;
+
 /// The decomposition of `system` carried over from the configuration before it, when that
-/// one has a modal decomposition and differs by one walker: its contact moved (a rank-two
-/// update), or it entered (its decoupled states added, then coupled by an update) or left
-/// (decoupled by an update, then its states removed).
+/// one has a modal decomposition: one walker at a time, its contact moved (a rank-two update),
+/// it entered (its decoupled states added, then coupled by an update) or it left (decoupled by
+/// an update, then its states removed). When several walkers changed at one instant (footfalls
+/// that coincide, an entry at another's footfall), through the configurations between, each
+/// walker's change in walker order, their systems built by `system_of`.
 fn carried_over(
     previous: Option<&Configuration>,
     system: &CoupledSystem,
     walkers: &[Walker],
+    system_of: impl Fn(&[(usize, f64)]) -> Option<CoupledSystem>,
 ) -> Option<Modal> {
     let previous = previous?;
     let Engine::Modal { modal, .. } = &previous.engine else {
         return None;
     };
-    let old = &previous.system;
+    let steps = steps_between(&previous.system.contacts, &system.contacts)?;
+    let Some((_, between)) = steps.split_last() else {
+        return carried_one(modal, &previous.system, system, walkers);
+    };
+    let mut from = system_of(&between[0])?;
+    let mut carried = carried_one(modal, &previous.system, &from, walkers)?;
+    for set in &between[1..] {
+        let to = system_of(set)?;
+        carried = carried_one(&carried, &from, &to, walkers)?;
+        from = to;
+    }
+    carried_one(&carried, &from, system, walkers)
+}
+
+/// The contact sets from `old` to `new` one walker's change at a time, in walker order, the
+/// last being `new`'s: empty when at most one walker changed, `None` above
+/// [`MOST_CHANGES_CARRIED`].
+fn steps_between(old: &[Contact], new: &[Contact]) -> Option<Vec<Vec<(usize, f64)>>> {
+    let position = |contacts: &[Contact], w: usize| {
+        contacts
+            .iter()
+            .find(|c| c.walker == w)
+            .map(|c| c.position_m.to_bits())
+    };
+    let mut changed: Vec<usize> = old
+        .iter()
+        .chain(new)
+        .map(|c| c.walker)
+        .filter(|&w| position(old, w) != position(new, w))
+        .collect();
+    changed.sort_unstable();
+    changed.dedup();
+    if changed.len() <= 1 {
+        return Some(Vec::new());
+    }
+    if changed.len() > MOST_CHANGES_CARRIED {
+        return None;
+    }
+    let mut set: Vec<(usize, f64)> = old.iter().map(|c| (c.walker, c.position_m)).collect();
+    let mut steps = Vec::with_capacity(changed.len());
+    for w in changed {
+        set.retain(|c| c.0 != w);
+        if let Some(c) = new.iter().find(|c| c.walker == w) {
+            set.push((w, c.position_m));
+            set.sort_by_key(|c| c.0);
+        }
+        steps.push(set.clone());
+    }
+    Some(steps)
+}
+
+/// The decomposition of `system` carried over from `modal`, that of `old`, when they differ by
+/// one walker (see [`carried_over`]).
+fn carried_one(
+    modal: &Modal,
+    old: &CoupledSystem,
+    system: &CoupledSystem,
+    walkers: &[Walker],
+) -> Option<Modal> {
     let scale = &system.state_scale;
     // The place of the one walker in `more` that `fewer` lacks, all others alike.
     let extra = |more: &CoupledSystem, fewer: &CoupledSystem| -> Option<usize> {

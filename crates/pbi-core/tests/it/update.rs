@@ -11,7 +11,7 @@ use nalgebra::DVector;
 use pbi_core::exact::{Dense, Modal};
 use pbi_core::{CoupledSystem, Solver, SolverOptions, Walker};
 
-use crate::support::{spectrum, walker};
+use crate::support::{max_abs_diff, peak, spectrum, walker};
 
 fn bridge() -> fe_beam::Bridge {
     let mut spec = BridgeSpec::paper_beam();
@@ -194,4 +194,49 @@ fn walkers_enter_and_leave_by_updates() {
     assert!(worst < 1e-9, "leaving: {worst:e}");
     // An over-damped walker (real eigenvalues) is not carried.
     assert!(modal.with_walker_inserted(0, 100.0, 50.0).is_none());
+}
+
+/// Groups of identical walkers, the guidelines' crowds: their eigenvalues cluster (1e-6 to
+/// 1e-5 apart), where the closed-form vectors lose digits, and at 2 Hz with 1 s headways
+/// every footfall coincides with the other walkers' (several change at one instant). The
+/// run carries almost every configuration over (refined vectors, entries and exits among
+/// identical walkers, coincident footfalls one walker at a time) and agrees with the matrix
+/// exponential's run.
+#[test]
+fn identical_walkers_are_carried_over() {
+    use pbi_core::{Channel, Integrator, OutputOptions};
+    let b = bridge();
+    // 16 at 1.9 Hz; 4 at 2 Hz, all stepping together (at most 4 walkers are carried over
+    // one at a time at one instant).
+    for (pace_hz, count) in [(1.9, 16), (2.0, 4)] {
+        let one = walker(&b, Pedestrian::SA, pace_hz);
+        let group: Vec<Walker> = (0..count).map(|i| one.delayed(i as f64)).collect();
+        let run = |integrator| {
+            let options = SolverOptions {
+                output: OutputOptions {
+                    channels: Some(vec![Channel::ResponseAccel]),
+                    free_vibration_s: 1.0,
+                    ..OutputOptions::default()
+                },
+                integrator,
+                ..SolverOptions::default()
+            };
+            Solver::new(&b, options).unwrap().run(&group).unwrap()
+        };
+        let exact = run(Integrator::Exact);
+        let dense = run(Integrator::ExactDense);
+        let stats = &exact.stats;
+        let general = stats.configurations - stats.secular_decompositions;
+        let fresh = general - stats.updated_decompositions;
+        // The chains restart from a fresh decomposition every 32 event groups (cut at the
+        // window's start): general/32 + 1 of them at most; a few updates are refused.
+        // Measured: 1.9 Hz 6 of 325 afresh, 2 Hz none of 22 (before, this test failed here),
+        // and 1.9e-10 and 1.3e-12 of the peak from the matrix exponential's run.
+        assert!(
+            fresh <= general / 8 + 2,
+            "{pace_hz} Hz: {fresh} of {general} decomposed afresh ({stats:?})"
+        );
+        let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
+        assert!(error < 1e-9, "{pace_hz} Hz: {error:e} of the peak");
+    }
 }
