@@ -86,8 +86,13 @@ fn main() {
             error / peak
         });
         println!(
-            "{name}: {:.3} s, peak {check:.12}, {} configurations, {} updated, {} secular, {} events, error against dense {reference:?}",
-            best, s.configurations, s.updated_decompositions, s.secular_decompositions, s.events
+            "{name}: {:.3} s, peak {check:.12}, {} configurations, {} updated, {} secular, {} dense, {} events, error against dense {reference:?}",
+            best,
+            s.configurations,
+            s.updated_decompositions,
+            s.secular_decompositions,
+            s.dense_fallbacks,
+            s.events
         );
     }
 }

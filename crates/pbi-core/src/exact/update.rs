@@ -16,7 +16,8 @@
 //! are the roots of this characteristic polynomial, found by Aberth–Ehrlich iteration from the
 //! old ones with `P'/P` evaluated in O(N), each root held as its nearest old eigenvalue plus
 //! the distance to it (formed as `(λ₀ − λᵢ) + t`), so that a root the change barely moves
-//! keeps that distance, on which its eigenvector depends, to full relative precision. Near an
+//! keeps that distance, on which its eigenvector depends, to full relative precision (and a
+//! root is converged only once its correction is small against that distance). Near an
 //! old eigenvalue `λ₀` the polynomial is
 //! evaluated with its factor multiplied in: `t det F = t det F₀ − tr(adj F₀ · γ₀β₀ᵀ)` with
 //! `t = μ − λ₀` and `F₀` without λ₀'s term, which has no singularity (the rank-one term's
@@ -29,10 +30,10 @@
 //! halves of a pair's columns folded in: four real products of N × N/2 by N/2 × N/2 each.
 //!
 //! Close eigenvalues (walkers alike) leave the closed-form left vectors less accurate than the
-//! right ones; Newton–Schulz steps then restore `V⁻¹`. Beside a cluster of such eigenvalues, a
-//! root the change barely moves can keep a right vector of residual up to 1e-7 (a cancellation
-//! in its closed form); when the check finds one, every vector above 1e-12 takes one step of
-//! inverse iteration (exact shift, so one step reaches rounding). Errors accumulate along a chain of
+//! right ones; Newton–Schulz steps then restore `V⁻¹`. Beside a cluster of such eigenvalues,
+//! some right vectors keep residuals of 1e-10 to 1e-7 (mostly bridge modes the change barely
+//! moves); when the check finds one, every vector above 1e-12 takes one step of inverse
+//! iteration (its eigenvalue is accurate, so one step reaches rounding). Errors accumulate along a chain of
 //! updates, so each result is checked as a new decomposition is (`A'V z = VΛ z` and
 //! `V V⁻¹ x = x` for fixed pseudo-random vectors) and refused above [`UPDATE_TOLERANCE`],
 //! tighter than a fresh one's [`EIGEN_TOLERANCE`](super::EIGEN_TOLERANCE): the caller then
@@ -47,9 +48,16 @@ use poles::{Secular, Term, aberth};
 /// Most Aberth sweeps before giving up.
 const MAX_SWEEPS: usize = 60;
 
-/// A root is converged once its correction is below this share of its magnitude (the next
-/// error is about its cube).
+/// A root is converged once its correction is below this share of its distance from its
+/// nearest old eigenvalue (the next error is about its cube).
 const CONVERGED: f64 = 1e-8;
+
+/// A root is converged as well once its correction is below this share of its magnitude (a
+/// root on its pole, whose distance is zero; or in a cluster, where rounding bounds the
+/// distance's accuracy. On the identical stream of `benches/examples/identical.rs`, 2121
+/// configurations: 1e-14 carried 1103 over, 1e-13 1555, 1e-12 1824 but with 2.4e-8 of the
+/// peak against the matrix exponential's run, where 1e-13 left 1.4e-8).
+const ROUNDING: f64 = 1e-13;
 
 /// Above this reconstruction error the inverse is refined (Newton–Schulz steps).
 const REFINE_ABOVE: f64 = 1e-12;
@@ -279,9 +287,9 @@ impl Modal {
         if residual <= UPDATE_TOLERANCE {
             return updated.finish_checked(scale, residual, UPDATE_TOLERANCE);
         }
-        // Beside a cluster of close eigenvalues (identical walkers), a root the change barely
-        // moves can keep an eigenvector of residual up to 1e-7: each such vector is refined
-        // by one step of inverse iteration, then V⁻¹ again.
+        // Beside a cluster of close eigenvalues (identical walkers), some right vectors keep
+        // residuals up to 1e-7: each such vector takes one step of inverse iteration, then
+        // V⁻¹ is refined again.
         if !updated.refine_columns(a_new, scale) {
             return None;
         }
@@ -442,9 +450,10 @@ impl Modal {
     /// `‖A v − λ v‖ / (‖A‖ ‖v‖)` (scaled coordinates, max norms) exceeds [`REFINE_COLUMN`]:
     /// `v ← (A − λ)⁻¹ v` (one complex LU of size N each), scaled so that its row of V⁻¹ still
     /// gives 1, and λ the two-sided Rayleigh quotient `wAv / wv`; V⁻¹ is then refined by the
-    /// caller. A root the update barely moves can keep an eigenvector of residual 1e-8 (a
-    /// cancellation in its closed form); one step takes it to rounding, as the shift is
-    /// accurate. `false` when no vector needs it or a solve fails.
+    /// caller. Beside identical walkers' clustered eigenvalues, the closed form leaves some
+    /// vectors (mostly bridge modes a footfall barely moves) at residuals of 1e-10 to 1e-7;
+    /// one step takes them to rounding, as the shift is accurate. `false` when no vector
+    /// needs it or a solve fails.
     fn refine_columns(&mut self, a: &DMatrix<f64>, scale: &DVector<f64>) -> bool {
         use faer::linalg::matmul::matmul;
         use faer::linalg::solvers::SolveCore;

@@ -230,8 +230,8 @@ fn identical_walkers_are_carried_over() {
         let fresh = general - stats.updated_decompositions;
         // The chains restart from a fresh decomposition every 32 event groups (cut at the
         // window's start): general/32 + 1 of them at most; a few updates are refused.
-        // Measured: 1.9 Hz 6 of 325 afresh, 2 Hz none of 22 (before, this test failed here),
-        // and 1.9e-10 and 1.3e-12 of the peak from the matrix exponential's run.
+        // Measured: 1.9 Hz 7 of 325 afresh, 2 Hz none of 22 (before, this test failed here),
+        // and 3.8e-10 and 8.3e-13 of the peak from the matrix exponential's run.
         assert!(
             fresh <= general / 8 + 2,
             "{pace_hz} Hz: {fresh} of {general} decomposed afresh ({stats:?})"

@@ -2,7 +2,7 @@
 //! (portable and AVX2), and the Aberth–Ehrlich iteration for the new eigenvalues.
 
 use super::super::C64;
-use super::{CONVERGED, MAX_SWEEPS};
+use super::{CONVERGED, MAX_SWEEPS, ROUNDING};
 
 /// The rank-one term of one old eigenvalue in `F`: `γᵢβᵢᵀ` as `[γ₁β₁, γ₁β₂, γ₂β₁, γ₂β₂]`.
 pub(super) type Term = [C64; 4];
@@ -266,7 +266,10 @@ pub(super) fn aberth(secular: &mut Secular, kept: usize) -> Option<Vec<(usize, C
                 z[k] = z[k].conj();
             }
             roots[k] = (origin, t);
-            if step.norm() <= CONVERGED * z[k].norm() {
+            // Relative to the distance from its pole as well, on which its eigenvector
+            // depends: a root the change barely moves is otherwise done after one step.
+            let size = step.norm();
+            if size <= CONVERGED * t.norm() || size <= ROUNDING * z[k].norm() {
                 done[k] = true;
                 converged += 1;
             }
