@@ -35,7 +35,8 @@ pub struct Modal {
     w: Split,
     /// Size N of the state.
     size: usize,
-    /// Largest of ‖AV − VΛ‖/‖A‖ and ‖V V⁻¹ − I‖ (max norms).
+    /// Largest of ‖Avⱼ − λⱼvⱼ‖/(|λⱼ| ‖vⱼ‖) over the eigenpairs and ‖V V⁻¹ − I‖ (max norms,
+    /// scaled coordinates).
     pub residual: f64,
 }
 
@@ -61,15 +62,20 @@ impl Modal {
         // The largest moduli, compared squared (a square root per entry cost 8 % of a crowd's
         // run).
         let (mut av_residual, mut vv_residual) = (0.0f64, 0.0f64);
+        // Each eigenpair against its own eigenvalue (u's columns have unit norm; floored at
+        // 1e-6 ‖A‖): against ‖A‖ alone, near-defective pairs of identical walkers' slow modes
+        // passed with errors of 1e-8 of their own, and a crowd's response was 6.5e-8 of its
+        // peak from the matrix exponential's (`benches/examples/identical.rs`).
         for j in 0..n {
+            let magnitude = s[j].norm_sqr().max((1e-6 * norm_a).powi(2));
             for i in 0..n {
                 let r = av[(i, j)] - u[(i, j)] * s[j];
-                av_residual = av_residual.max(r.norm_sqr());
+                av_residual = av_residual.max(r.norm_sqr() / magnitude);
                 let e = vv[(i, j)] - faer::c64::new(f64::from(i == j), 0.0);
                 vv_residual = vv_residual.max(e.norm_sqr());
             }
         }
-        let residual = (av_residual.sqrt() / norm_a).max(vv_residual.sqrt());
+        let residual = av_residual.sqrt().max(vv_residual.sqrt());
         fe_beam::simd::clear_upper_state();
         if !(residual <= EIGEN_TOLERANCE) {
             return None;

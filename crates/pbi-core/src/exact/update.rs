@@ -32,8 +32,8 @@
 //! Close eigenvalues (walkers alike) leave the closed-form left vectors less accurate than the
 //! right ones; Newton–Schulz steps then restore `V⁻¹`. Beside a cluster of such eigenvalues,
 //! some right vectors keep residuals of 1e-10 to 1e-7 (mostly bridge modes the change barely
-//! moves); when the check finds one, every vector above 1e-12 takes one step of inverse
-//! iteration (its eigenvalue is accurate, so one step reaches rounding). Errors accumulate along a chain of
+//! moves); when the check finds one, every vector above 1e-12 takes one Newton step, the
+//! decomposition itself inverting `A − λ` on the others (O(N²) a vector). Errors accumulate along a chain of
 //! updates, so each result is checked as a new decomposition is (`A'V z = VΛ z` and
 //! `V V⁻¹ x = x` for fixed pseudo-random vectors) and refused above [`UPDATE_TOLERANCE`],
 //! tighter than a fresh one's [`EIGEN_TOLERANCE`](super::EIGEN_TOLERANCE): the caller then
@@ -70,7 +70,7 @@ const MAX_REFINEMENTS: usize = 4;
 /// leave room for the next.
 const UPDATE_TOLERANCE: f64 = 1e-10;
 
-/// Above this residual an updated right eigenvector is refined by inverse iteration
+/// Above this residual an updated right eigenvector is refined by a Newton step
 /// ([`Modal::refine_columns`]).
 const REFINE_COLUMN: f64 = 1e-12;
 
@@ -288,8 +288,8 @@ impl Modal {
             return updated.finish_checked(scale, residual, UPDATE_TOLERANCE);
         }
         // Beside a cluster of close eigenvalues (identical walkers), some right vectors keep
-        // residuals up to 1e-7: each such vector takes one step of inverse iteration, then
-        // V⁻¹ is refined again.
+        // residuals up to 1e-7: each such vector takes one Newton step, then V⁻¹ is refined
+        // again.
         if !updated.refine_columns(a_new, scale) {
             return None;
         }
@@ -297,35 +297,36 @@ impl Modal {
         updated.checked_against(a_new, scale)
     }
 
-    /// `‖A (V z) − V (Λ z)‖ / (‖A‖ ‖V z‖)` in scaled coordinates (max norms), for the modal
-    /// coordinates `z` of a fixed pseudo-random state: one column of `AV − VΛ` at random.
+    /// `‖A (V z) − V (Λ z)‖ / ‖V (Λ z)‖` in scaled coordinates (max norms), for modal
+    /// coordinates `zⱼ = ξⱼ / (|λⱼ| ‖vⱼ‖)` (|λⱼ| floored at 1e-6 of the largest) with fixed
+    /// pseudo-random ξⱼ of size about 1: each
+    /// eigenpair's residual weighed against its own eigenvalue, so that a slow walker mode's
+    /// error is seen beside the fast modes (against ‖A‖, an error of 1e-8 of a walker mode at
+    /// 2.5 Hz hid in a check of 1e-11 on a deck whose modes reach 435 Hz).
     fn eigen_residual(&self, a: &DMatrix<f64>, scale: &DVector<f64>) -> Option<f64> {
-        let xs = DVector::from_fn(self.size, |i, _| {
-            ((i as f64 + 1.0) * 0.754_877_666_246_692_7).fract() - 0.5
-        });
-        let z = self.to_modal(&xs.component_div(scale));
+        let n = self.size;
+        let fastest = self.lambda.iter().fold(0.0f64, |m, l| m.max(l.norm()));
+        let z: Vec<C64> = (0..self.len())
+            .map(|j| {
+                let xi = C64::new(
+                    ((j as f64 + 1.0) * 0.754_877_666_246_692_7).fract() - 0.5,
+                    ((j as f64 + 1.0) * 0.569_840_290_998_053_3).fract() - 0.5,
+                );
+                let size = (0..n)
+                    .fold(0.0f64, |m, i| {
+                        let v = C64::new(self.v.re[j * n + i], self.v.im[j * n + i]) * scale[i];
+                        m.max(v.norm_sqr())
+                    })
+                    .sqrt();
+                xi / (self.lambda[j].norm().max(1e-6 * fastest) * size)
+            })
+            .collect();
         let vz = self.from_modal(&z);
         let lz: Vec<C64> = z.iter().zip(&self.lambda).map(|(z, l)| z * l).collect();
-        // A (V z) and the scaled norm max |aᵢⱼ sᵢ/sⱼ| in one pass over A.
-        let n = self.size;
-        let mut product = vec![0.0; n];
-        let mut norm_a = [0.0f64; 4];
-        for j in 0..n {
-            let column = a.column(j);
-            let column = &column.as_slice()[..n];
-            let (x, inverse) = (vz[j], 1.0 / scale[j]);
-            for i in (0..n).step_by(4) {
-                for l in 0..4.min(n - i) {
-                    let v = column[i + l];
-                    product[i + l] += v * x;
-                    norm_a[l] = norm_a[l].max((v * scale[i + l] * inverse).abs());
-                }
-            }
-        }
-        let norm_a = norm_a[0].max(norm_a[1]).max(norm_a[2]).max(norm_a[3]);
-        let error = (DVector::from_vec(product) - self.from_modal(&lz)).component_mul(scale);
-        let size = vz.component_mul(scale).amax();
-        let residual = error.amax() / (norm_a * size);
+        let product = a * &vz;
+        let vlz = self.from_modal(&lz);
+        let error = (product - &vlz).component_mul(scale);
+        let residual = error.amax() / vlz.component_mul(scale).amax();
         residual.is_finite().then_some(residual)
     }
 }
@@ -446,30 +447,28 @@ impl Modal {
 }
 
 impl Modal {
-    /// One step of inverse iteration on each right eigenvector whose residual
-    /// `‖A v − λ v‖ / (‖A‖ ‖v‖)` (scaled coordinates, max norms) exceeds [`REFINE_COLUMN`]:
-    /// `v ← (A − λ)⁻¹ v` (one complex LU of size N each), scaled so that its row of V⁻¹ still
-    /// gives 1, and λ the two-sided Rayleigh quotient `wAv / wv`; V⁻¹ is then refined by the
-    /// caller. Beside identical walkers' clustered eigenvalues, the closed form leaves some
-    /// vectors (mostly bridge modes a footfall barely moves) at residuals of 1e-10 to 1e-7;
-    /// one step takes them to rounding, as the shift is accurate. `false` when no vector
-    /// needs it or a solve fails.
+    /// One Newton step on each right eigenvector whose residual `r = A v − λ v`, relative
+    /// (`‖r‖ / (|λ| ‖v‖)`, scaled coordinates, max norms), exceeds [`REFINE_COLUMN`], with
+    /// this decomposition itself for `(A − λ)⁻¹` on the other eigenvectors (all N, the
+    /// conjugates too): `δλ = w r`, `δv = −Σᵢ vᵢ (wᵢ r) / (λᵢ − λ)` over i ≠ its own, O(N²) a
+    /// vector. Its error is that of the decomposition times the residual's, so one step takes
+    /// a vector of residual 1e-7 to rounding. Beside identical walkers' clustered
+    /// eigenvalues, the closed form leaves some vectors (mostly bridge modes a footfall barely
+    /// moves) at residuals of 1e-10 to 1e-7. V⁻¹ is refined by the caller after. `false` when
+    /// no vector needs it.
     fn refine_columns(&mut self, a: &DMatrix<f64>, scale: &DVector<f64>) -> bool {
         use faer::linalg::matmul::matmul;
-        use faer::linalg::solvers::SolveCore;
-        use faer::{Accum, Conj, Mat, Par, c64};
+        use faer::{Accum, Mat, Par};
         let (n, k) = (self.size, self.len());
         let sa = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale[i] / scale[j]);
-        let norm_a = (0..n)
-            .flat_map(|j| (0..n).map(move |i| (i, j)))
-            .fold(0.0f64, |m, (i, j)| m.max(sa[(i, j)].abs()));
-        // The scaled right vectors, real and imaginary parts, and A times them.
+        // The scaled right vectors, real and imaginary parts, and A V.
         let vr = Mat::from_fn(n, k, |i, j| self.v.re[j * n + i] * scale[i]);
         let vi = Mat::from_fn(n, k, |i, j| self.v.im[j * n + i] * scale[i]);
         let (mut avr, mut avi) = (Mat::<f64>::zeros(n, k), Mat::<f64>::zeros(n, k));
         matmul(&mut avr, Accum::Replace, &sa, &vr, 1.0, Par::Seq);
         matmul(&mut avi, Accum::Replace, &sa, &vi, 1.0, Par::Seq);
-        let mut refined = false;
+        // The residuals r = A v − λ v of the vectors above the bound, as columns.
+        let mut bad: Vec<usize> = Vec::new();
         for j in 0..k {
             let lambda = self.lambda[j];
             let (mut error, mut size) = (0.0f64, 0.0f64);
@@ -479,47 +478,77 @@ impl Modal {
                 error = error.max(r.norm_sqr());
                 size = size.max(v.norm_sqr());
             }
-            if error <= (REFINE_COLUMN * norm_a).powi(2) * size {
-                continue;
+            if error > (REFINE_COLUMN * lambda.norm()).powi(2) * size {
+                bad.push(j);
             }
-            let shifted = Mat::from_fn(n, n, |r, q| {
-                let d = if r == q { lambda } else { C64::default() };
-                c64::new(sa[(r, q)] - d.re, -d.im)
-            });
-            let mut x = Mat::from_fn(n, 1, |i, _| c64::new(vr[(i, j)], vi[(i, j)]));
-            shifted
-                .partial_piv_lu()
-                .solve_in_place_with_conj(Conj::No, x.as_mut());
-            // Scaled so that its row of V⁻¹ (scaled: w/S) still gives 1.
-            let w = |i: usize| C64::new(self.w.re[j * n + i], self.w.im[j * n + i]) / scale[i];
-            let wx: C64 = (0..n)
-                .map(|i| w(i) * C64::new(x[(i, 0)].re, x[(i, 0)].im))
-                .sum();
-            let inverse = wx.inv();
-            if !(inverse.re.is_finite() && inverse.im.is_finite()) {
-                return false;
+        }
+        if bad.is_empty() {
+            return false;
+        }
+        let b = bad.len();
+        let residual = |part: usize| {
+            Mat::from_fn(n, b, |i, q| {
+                let j = bad[q];
+                let v = C64::new(vr[(i, j)], vi[(i, j)]);
+                let r = C64::new(avr[(i, j)], avi[(i, j)]) - self.lambda[j] * v;
+                if part == 0 { r.re } else { r.im }
+            })
+        };
+        let (rr, ri) = (residual(0), residual(1));
+        // The scaled rows of V⁻¹ (w/S) against them: W r and W̄ r, from four real products.
+        let wr = Mat::from_fn(k, n, |j, i| self.w.re[j * n + i] / scale[i]);
+        let wi = Mat::from_fn(k, n, |j, i| self.w.im[j * n + i] / scale[i]);
+        let product = |x: &Mat<f64>, y: &Mat<f64>| {
+            let mut out = Mat::<f64>::zeros(x.nrows(), y.ncols());
+            matmul(&mut out, Accum::Replace, x, y, 1.0, Par::Seq);
+            out
+        };
+        let (wrr, wii, wri, wir) = (
+            product(&wr, &rr),
+            product(&wi, &ri),
+            product(&wr, &ri),
+            product(&wi, &rr),
+        );
+        // δv = −(V a + V̄ c), aₗ = (wₗ r)/(λₗ − λ) for l ≠ j, cₗ = (w̄ₗ r)/(λ̄ₗ − λ), as
+        // δv_re = −(Vr P₁ − Vi Q₁), δv_im = −(Vr P₂ + Vi Q₂) with P = a + c, Q = a − c split.
+        let (mut p1, mut p2) = (Mat::<f64>::zeros(k, b), Mat::<f64>::zeros(k, b));
+        let (mut q1, mut q2) = (Mat::<f64>::zeros(k, b), Mat::<f64>::zeros(k, b));
+        let mut shifts = Vec::with_capacity(b);
+        for (q, &j) in bad.iter().enumerate() {
+            let lambda = self.lambda[j];
+            for l in 0..k {
+                let own = C64::new(wrr[(l, q)] - wii[(l, q)], wri[(l, q)] + wir[(l, q)]);
+                let conjugate = C64::new(wrr[(l, q)] + wii[(l, q)], wri[(l, q)] - wir[(l, q)]);
+                let a = if l == j {
+                    C64::default()
+                } else {
+                    own / (self.lambda[l] - lambda)
+                };
+                let c = conjugate / (self.lambda[l].conj() - lambda);
+                (p1[(l, q)], p2[(l, q)]) = (a.re + c.re, a.im + c.im);
+                (q1[(l, q)], q2[(l, q)]) = (a.im - c.im, a.re - c.re);
+                if l == j {
+                    shifts.push(lambda + own);
+                }
             }
-            let x = Mat::from_fn(n, 2, |i, part| {
-                let e = C64::new(x[(i, 0)].re, x[(i, 0)].im) * inverse;
-                if part == 0 { e.re } else { e.im }
-            });
-            let mut ax = Mat::<f64>::zeros(n, 2);
-            matmul(&mut ax, Accum::Replace, &sa, &x, 1.0, Par::Seq);
-            // The two-sided Rayleigh quotient w A x / w x, with w x = 1.
-            let lambda: C64 = (0..n)
-                .map(|i| w(i) * C64::new(ax[(i, 0)], ax[(i, 1)]))
-                .sum();
-            if !(lambda.re.is_finite() && lambda.im > 0.0) {
+        }
+        let mut dr = product(&vr, &p1);
+        matmul(&mut dr, Accum::Add, &vi, &q1, -1.0, Par::Seq);
+        let mut di = product(&vr, &p2);
+        matmul(&mut di, Accum::Add, &vi, &q2, 1.0, Par::Seq);
+        for (q, &j) in bad.iter().enumerate() {
+            let lambda = shifts[q];
+            let finite = (0..n).all(|i| dr[(i, q)].is_finite() && di[(i, q)].is_finite());
+            if !(finite && lambda.re.is_finite() && lambda.im > 0.0) {
                 return false;
             }
             self.lambda[j] = lambda;
             for i in 0..n {
-                self.v.re[j * n + i] = x[(i, 0)] / scale[i];
-                self.v.im[j * n + i] = x[(i, 1)] / scale[i];
+                self.v.re[j * n + i] -= dr[(i, q)] / scale[i];
+                self.v.im[j * n + i] -= di[(i, q)] / scale[i];
             }
-            refined = true;
         }
-        refined
+        true
     }
 
     /// Newton–Schulz steps on V⁻¹ while its reconstruction error exceeds [`REFINE_ABOVE`]

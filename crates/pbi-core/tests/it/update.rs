@@ -240,3 +240,52 @@ fn identical_walkers_are_carried_over() {
         assert!(error < 1e-9, "{pace_hz} Hz: {error:e} of the peak");
     }
 }
+
+/// A stream of identical bodies with scattered gaits (paces 1.6–2.2 Hz, steps 0.6–0.8 m,
+/// entries at irregular times): where two bodies step close together, the system is nearly
+/// defective. Each decomposition, fresh or carried, is checked pair by pair against its own
+/// eigenvalue, and the run agrees with the matrix exponential's. Measured: 2.6e-11 of the
+/// peak; 3.0e-9 when the checks measured every pair against the largest eigenvalue (commit
+/// 6f9a807), the slow walker pairs passing with errors of 1e-8 of their own.
+#[test]
+fn a_stream_of_identical_bodies_agrees_with_the_exponential() {
+    use biodyn::{Gait, HeelStrikeRule};
+    use pbi_core::{Channel, Integrator, OutputOptions, Placement};
+    let b = bridge();
+    let weyl = |i: usize, a: f64| ((i as f64 + 1.0) * a).fract();
+    let mut entry = 0.0;
+    let walkers: Vec<Walker> = (0..40)
+        .map(|i| {
+            entry += 0.3 + 2.0 * weyl(i, 0.618_033_988_749_894_9);
+            let gait = Gait {
+                pace_frequency_hz: 1.6 + 0.6 * weyl(i, 0.754_877_666_246_692_7),
+                step_length_m: 0.6 + 0.2 * weyl(i, 0.569_840_290_998_053_3),
+            };
+            Walker::crossing(
+                &b,
+                Pedestrian::SA,
+                gait,
+                &Placement::StepLength,
+                entry,
+                HeelStrikeRule::Set,
+            )
+            .unwrap()
+        })
+        .collect();
+    let run = |integrator| {
+        let options = SolverOptions {
+            output: OutputOptions {
+                channels: Some(vec![Channel::ResponseAccel]),
+                free_vibration_s: 1.0,
+                ..OutputOptions::default()
+            },
+            integrator,
+            ..SolverOptions::default()
+        };
+        Solver::new(&b, options).unwrap().run(&walkers).unwrap()
+    };
+    let exact = run(Integrator::Exact);
+    let dense = run(Integrator::ExactDense);
+    let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
+    assert!(error < 1e-9, "{error:e} of the peak ({:?})", exact.stats);
+}

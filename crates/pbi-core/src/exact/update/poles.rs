@@ -268,8 +268,10 @@ pub(super) fn aberth(secular: &mut Secular, kept: usize) -> Option<Vec<(usize, C
             roots[k] = (origin, t);
             // Relative to the distance from its pole as well, on which its eigenvector
             // depends: a root the change barely moves is otherwise done after one step.
-            let size = step.norm();
-            if size <= CONVERGED * t.norm() || size <= ROUNDING * z[k].norm() {
+            let size = step.norm_sqr();
+            if size <= CONVERGED * CONVERGED * t.norm_sqr()
+                || size <= ROUNDING * ROUNDING * z[k].norm_sqr()
+            {
                 done[k] = true;
                 converged += 1;
             }
