@@ -53,10 +53,10 @@ const MAX_SWEEPS: usize = 60;
 const CONVERGED: f64 = 1e-8;
 
 /// A root is converged as well once its correction is below this share of its magnitude (a
-/// root on its pole, whose distance is zero; or in a cluster, where rounding bounds the
-/// distance's accuracy. On the identical stream of `benches/examples/identical.rs`, 2121
-/// configurations: 1e-14 carried 1103 over, 1e-13 1555, 1e-12 1824 but with 2.4e-8 of the
-/// peak against the matrix exponential's run, where 1e-13 left 1.4e-8).
+/// root on its pole, whose distance is zero), or below [`CONVERGED`] of it and no longer
+/// falling (in a tight cluster, rounding bounds the distance's accuracy: without this, 399 of
+/// the 2121 configurations of the identical stream of `benches/examples/identical.rs` failed
+/// to converge).
 const ROUNDING: f64 = 1e-13;
 
 /// Above this reconstruction error the inverse is refined (Newton–Schulz steps).

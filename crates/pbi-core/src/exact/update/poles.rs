@@ -238,6 +238,8 @@ pub(super) fn aberth(secular: &mut Secular, kept: usize) -> Option<Vec<(usize, C
     let mut roots: Vec<(usize, C64)> = (0..kept).map(|k| (k, C64::default())).collect();
     let mut z: Vec<C64> = secular.poles[..kept].to_vec();
     let mut done = vec![false; kept];
+    // Each root's last correction, squared (for stagnation).
+    let mut last = vec![f64::INFINITY; kept];
     let mut converged = 0;
     for _ in 0..MAX_SWEEPS {
         for k in 0..kept {
@@ -268,13 +270,18 @@ pub(super) fn aberth(secular: &mut Secular, kept: usize) -> Option<Vec<(usize, C
             roots[k] = (origin, t);
             // Relative to the distance from its pole as well, on which its eigenvector
             // depends: a root the change barely moves is otherwise done after one step.
+            // Or, small against its magnitude, once it no longer falls (rounding: in a tight
+            // cluster the distance is known only to that).
             let size = step.norm_sqr();
+            let small = size <= CONVERGED * CONVERGED * z[k].norm_sqr();
             if size <= CONVERGED * CONVERGED * t.norm_sqr()
                 || size <= ROUNDING * ROUNDING * z[k].norm_sqr()
+                || (small && size > 0.25 * last[k])
             {
                 done[k] = true;
                 converged += 1;
             }
+            last[k] = size;
         }
         if converged == kept {
             let tiny = 1e-12 * z.iter().fold(0.0f64, |m, z| m.max(z.norm()));
