@@ -25,7 +25,16 @@ from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, 
 from . import errors
 from . import _pbi
 from ._pbi import Bridge, Response, Run, Scenario, __version__, default_scenario
-from .errors import FileError, InputError, InputTypeError, ModelError, OutputError, PbiError, ShardError
+from .errors import (
+    FileError,
+    InputError,
+    InputTypeError,
+    MissingFileError,
+    ModelError,
+    OutputError,
+    PbiError,
+    ShardError,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     import os
@@ -91,7 +100,7 @@ _sweep = _checked(_pbi.sweep)
 _tmd = _checked(_pbi.tmd)
 _lateral_coefficients = _checked(_pbi.lateral_coefficients)
 _lateral_stability = _checked(_pbi.lateral_stability)
-comfort_class = _checked(_pbi.comfort_class)
+_comfort_class = _checked(_pbi.comfort_class)
 merge = _checked(_pbi.merge)
 spectrogram = _checked(_pbi.spectrogram)
 
@@ -138,6 +147,19 @@ class Walker:
     headway_s: Optional[float] = None
     placement: Optional[str] = None
     heel_strike_rule: Optional[str] = None
+
+    def __post_init__(self) -> None:
+        # A preset's name is checked here, where it is written, not at the first run.
+        if isinstance(self.pedestrian, str):
+            try:
+                _pedestrian(self.pedestrian)
+            except InputError as e:
+                raise errors._rekeyed(e, "pedestrian") from e
+        elif self.pedestrian is not None and not isinstance(self.pedestrian, Pedestrian):
+            raise InputTypeError(
+                f"`pedestrian`: {self.pedestrian!r}; give a preset's name (\"SA\", \"SB\", "
+                "\"SC\") or a Pedestrian"
+            )
 
     def to_dict(self) -> Dict[str, Any]:
         """The ``[[walkers]]`` table this walker is."""
@@ -196,6 +218,38 @@ class Stream:
         return {"arrivals": arrivals, **out}
 
 
+def comfort_class(peak_accel_m_s2: Any) -> Any:
+    """The Sétra (2006) comfort class of a vertical peak acceleration [m/s²] (of its
+    magnitude), named as the sweep's and the run summary's ``comfort_class`` column writes it:
+    ``"maximum"``, ``"mean"``, ``"minimum"`` or ``"unacceptable"`` (:data:`COMFORT_CLASSES`
+    gives the ranges). A number gives a str; an array or sequence gives a numpy array of str
+    of its shape (a DataFrame column works: ``comfort_class(frame["peak_accel_m_s2"])``)."""
+    if isinstance(peak_accel_m_s2, bool):
+        raise InputTypeError(
+            f"`peak_accel_m_s2`: {peak_accel_m_s2!r} is a bool; give a number or an array of numbers"
+        )
+    if isinstance(peak_accel_m_s2, (int, float)):
+        return _comfort_class(float(peak_accel_m_s2))
+    import numpy
+
+    try:
+        values = numpy.asarray(peak_accel_m_s2, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise InputTypeError(
+            f"`peak_accel_m_s2`: {peak_accel_m_s2!r} is not a number or an array of numbers"
+        ) from e
+    if values.ndim == 0:
+        return _comfort_class(float(values))
+    out = numpy.empty(values.shape, dtype=object)
+    for index, value in numpy.ndenumerate(values):
+        try:
+            out[index] = _comfort_class(float(value))
+        except InputError as e:
+            where = ", ".join(str(i) for i in index)
+            raise errors._rekeyed(e, f"peak_accel_m_s2[{where}]") from e
+    return out
+
+
 #: The Sétra (2006) comfort classes of vertical peak acceleration: (label, from, to) [m/s²].
 COMFORT_CLASSES: Tuple[Tuple[str, float, float], ...] = (
     (comfort_class(0.0), 0.0, 0.5),
@@ -240,7 +294,7 @@ def sweep(
     scenario: Union[Scenario, Mapping[str, Any], "PathLike", None] = None,
     ratios: Union[str, Sequence[float], None] = None,
     metronome: Optional[bool] = None,
-    subjects: Optional[Sequence[str]] = None,
+    subjects: Union[str, Sequence[str], None] = None,
     models: Union[str, Sequence[str], None] = None,
     repetitions: Optional[int] = None,
     seed: Optional[int] = None,
@@ -262,7 +316,7 @@ def sweep(
         scenario=scenario,
         ratios=ratios,
         metronome=metronome,
-        subjects=list(subjects) if subjects is not None else None,
+        subjects=subjects,
         models=models,
         repetitions=repetitions,
         seed=seed,

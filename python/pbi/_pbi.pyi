@@ -132,7 +132,7 @@ def sweep(
     scenario: _ScenarioLike = None,
     ratios: Union[str, Sequence[float], None] = None,
     metronome: Optional[bool] = None,
-    subjects: Optional[List[str]] = None,
+    subjects: Union[str, Sequence[str], None] = None,
     models: Optional[_Models] = None,
     repetitions: Optional[int] = None,
     seed: Optional[int] = None,
@@ -226,5 +226,6 @@ def spectrogram(
     """STFT of a record: `times_s`, `frequencies_hz`, `power` (times × frequencies, in
     signal units² / Hz), `dominant_frequency_hz` (the track in `band_hz`)."""
 def comfort_class(peak_accel_m_s2: float) -> str:
-    """The Sétra (2006) comfort class of a vertical peak acceleration [m/s²]."""
+    """The Sétra (2006) comfort class of a vertical peak acceleration [m/s²] (its
+    magnitude), as the sweep's ``comfort_class`` column names it."""
 def pedestrian(name: str) -> Dict[str, float]: ...

@@ -23,6 +23,7 @@ __all__ = [
     "InputError",
     "InputTypeError",
     "FileError",
+    "MissingFileError",
     "ModelError",
     "ShardError",
     "OutputError",
@@ -48,8 +49,22 @@ class InputTypeError(InputError, TypeError):
     :class:`InputError` that is also the :class:`TypeError` Python code expects."""
 
 
-class FileError(PbiError, OSError):
-    """A file cannot be read, or is not valid TOML or JSON."""
+class _Described(OSError):
+    """An :class:`OSError` whose text is pbi's message, whatever of ``errno``,
+    ``strerror`` and ``filename`` is set (OSError's own text would then replace it)."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else super().__str__()
+
+
+class FileError(PbiError, _Described):
+    """A file cannot be read, or is not valid TOML or JSON. Its ``filename`` (as every
+    :class:`OSError`'s) is the file, as ``file`` is."""
+
+
+class MissingFileError(FileError, FileNotFoundError):
+    """A file that does not exist: a :class:`FileError` that is also the
+    :class:`FileNotFoundError` Python code expects (``errno`` is ``ENOENT``)."""
 
 
 class ModelError(PbiError, ArithmeticError):
@@ -60,5 +75,19 @@ class ShardError(PbiError):
     """Shard folders that are not the N shards of one study, each once."""
 
 
-class OutputError(PbiError, OSError):
-    """An output cannot be written."""
+class OutputError(PbiError, _Described):
+    """An output cannot be written (``filename`` is the file)."""
+
+
+def _rekeyed(error: PbiError, key: str) -> PbiError:
+    """``error`` under another key: its message with the old key's mention replaced, the same
+    class and attributes."""
+    message = str(error)
+    if error.key:
+        message = message.replace(f"`{error.key}`", f"`{key}`", 1)
+    if not message.startswith(f"`{key}`"):
+        message = f"`{key}`: {message}"
+    out = type(error)(message)
+    out.key, out.value, out.allowed = key, error.value, error.allowed
+    out.file, out.line = error.file, error.line
+    return out

@@ -194,3 +194,59 @@ def test_a_numpy_integer_is_a_whole_number():
     numpy = pbi.sweep(**kwargs, repetitions=np.int64(2), threads=np.int32(1))
     plain = pbi.sweep(**kwargs, repetitions=2, threads=1)
     assert numpy.equals(plain) and len(plain) > 0
+
+
+def test_a_missing_file_is_a_file_not_found_error(tmp_path):
+    """What Python code expects of a missing file: FileNotFoundError, filename and errno."""
+    import errno
+
+    from pbi.errors import MissingFileError
+
+    missing = tmp_path / "missing.toml"
+    for read in (pbi.Scenario.from_file, pbi.Bridge.from_file):
+        e = raises(MissingFileError, read, missing)
+        assert isinstance(e, FileNotFoundError) and isinstance(e, FileError)
+        assert e.filename == str(missing) == e.file
+        assert e.errno == errno.ENOENT
+    with pytest.raises(FileNotFoundError):
+        pbi.Scenario.from_file(missing)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[walk\n")
+    e = raises(FileError, pbi.Scenario.from_file, bad)
+    assert e.filename == str(bad) and not isinstance(e, FileNotFoundError)
+
+
+def test_a_walker_preset_is_checked_where_it_is_written():
+    e = raises(InputError, pbi.Walker, "SZ")
+    assert e.key == "pedestrian" and "SZ" in str(e)
+    raises(InputTypeError, pbi.Walker, 3)
+    assert pbi.Walker("SB").to_dict() == {"preset": "SB"}
+    assert pbi.Walker(pbi.SC).to_dict()["mass_kg"] == pbi.SC.mass_kg
+
+
+def test_subjects_as_one_name_or_a_list():
+    """`subjects="SA"` is the subject SA (as `models="pbi"` is one model), never S and A."""
+    one = pbi.sweep(subjects="SA", ratios="0.9:1.0:2", models="mf", metronome=False)
+    assert set(one["subject"]) == {"SA"}
+    two = pbi.sweep(subjects="SA,SB", ratios="0.9:1.0:2", models="mf", metronome=False)
+    assert set(two["subject"]) == {"SA", "SB"}
+    listed = pbi.sweep(subjects=["SA", "SB"], ratios="0.9:1.0:2", models="mf", metronome=False)
+    assert list(listed["peak_accel_m_s2"]) == list(two["peak_accel_m_s2"])
+    e = raises(InputTypeError, pbi.sweep, subjects=3, ratios="0.9:1.0:2")
+    assert e.key == "subjects"
+    e = raises(InputError, pbi.sweep, subjects="SZ", ratios="0.9:1.0:2")
+    assert "SZ" in str(e)
+
+
+def test_comfort_classes_as_the_sweep_names_them():
+    rows = pbi.sweep(ratios="0.7:1.1:9", models="pbi", metronome=False)
+    named = pbi.comfort_class(rows["peak_accel_m_s2"])
+    assert list(named) == list(rows["comfort_class"])
+    assert pbi.comfort_class(0.2) == "maximum" and pbi.comfort_class(3.0) == "unacceptable"
+    grid = pbi.comfort_class(np.array([[0.1, 0.7], [1.5, 2.6]]))
+    assert grid.shape == (2, 2) and grid[1, 0] == "minimum"
+    assert [c[0] for c in pbi.COMFORT_CLASSES] == ["maximum", "mean", "minimum", "unacceptable"]
+    e = raises(InputError, pbi.comfort_class, [0.1, math.nan])
+    assert e.key == "peak_accel_m_s2[1]"
+    raises(InputTypeError, pbi.comfort_class, True)
+    raises(InputTypeError, pbi.comfort_class, ["high"])

@@ -255,6 +255,17 @@ impl ComfortClass {
         }
     }
 
+    /// Its name as every table and report writes it (its serde form): `maximum`, `mean`,
+    /// `minimum`, `unacceptable`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ComfortClass::Maximum => "maximum",
+            ComfortClass::Mean => "mean",
+            ComfortClass::Minimum => "minimum",
+            ComfortClass::Unacceptable => "unacceptable",
+        }
+    }
+
     /// Short label, e.g. `CL1 maximum`.
     pub fn label(&self) -> &'static str {
         match self {
@@ -270,6 +281,15 @@ impl ComfortClass {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_comfort_class_is_named_as_serde_writes_it() {
+        use ComfortClass::*;
+        for c in [Maximum, Mean, Minimum, Unacceptable] {
+            let written = serde_json::to_string(&c).unwrap();
+            assert_eq!(written, format!("\"{}\"", c.name()));
+        }
+    }
 
     #[test]
     fn quantiles_by_linear_interpolation() {

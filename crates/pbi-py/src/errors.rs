@@ -9,12 +9,14 @@ use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 
 /// The classes of `pbi.errors` (defined there once, with the builtin each also is:
-/// `InputError` a `ValueError`, `FileError` an `OSError`, …), imported by type.
+/// `InputError` a `ValueError`, `FileError` an `OSError`, `MissingFileError` a
+/// `FileNotFoundError`, …), imported by type.
 mod classes {
     pyo3::import_exception!(pbi.errors, PbiError);
     pyo3::import_exception!(pbi.errors, InputError);
     pyo3::import_exception!(pbi.errors, InputTypeError);
     pyo3::import_exception!(pbi.errors, FileError);
+    pyo3::import_exception!(pbi.errors, MissingFileError);
     pyo3::import_exception!(pbi.errors, ModelError);
     pyo3::import_exception!(pbi.errors, ShardError);
     pyo3::import_exception!(pbi.errors, OutputError);
@@ -29,6 +31,8 @@ enum Class {
     /// An argument of the wrong Python type: `InputTypeError`, also a `TypeError`.
     InputType,
     File,
+    /// A file that does not exist: `MissingFileError`, also a `FileNotFoundError`.
+    MissingFile,
     Model,
     Shard,
     Output,
@@ -108,6 +112,9 @@ impl From<ParameterError> for Failure {
 impl From<FileError> for Failure {
     fn from(e: FileError) -> Failure {
         let (class, file, line) = match &e {
+            FileError::Read { path, io } if io.kind() == std::io::ErrorKind::NotFound => {
+                (Class::MissingFile, path, None)
+            }
             FileError::Read { path, .. } => (Class::File, path, None),
             FileError::Syntax { path, .. } => (Class::File, path, None),
             FileError::Bridge { path, .. } | FileError::Pedestrian { path, .. } => {
@@ -224,6 +231,7 @@ impl From<Failure> for PyErr {
             Class::Input => classes::InputError::new_err(message),
             Class::InputType => classes::InputTypeError::new_err(message),
             Class::File => classes::FileError::new_err(message),
+            Class::MissingFile => classes::MissingFileError::new_err(message),
             Class::Model => classes::ModelError::new_err(message),
             Class::Shard => classes::ShardError::new_err(message),
             Class::Output => classes::OutputError::new_err(message),
@@ -231,6 +239,14 @@ impl From<Failure> for PyErr {
         Python::attach(|py| {
             let value = error.value(py);
             let set = || -> PyResult<()> {
+                // An OSError's own attributes, as Python code reads them.
+                if matches!(f.class, Class::File | Class::MissingFile | Class::Output) {
+                    value.setattr("filename", f.file.clone())?;
+                }
+                if f.class == Class::MissingFile {
+                    value.setattr("errno", 2)?; // ENOENT
+                    value.setattr("strerror", "No such file or directory")?;
+                }
                 value.setattr("key", f.key)?;
                 value.setattr("value", f.value)?;
                 value.setattr("allowed", f.allowed)?;

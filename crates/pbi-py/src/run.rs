@@ -235,17 +235,27 @@ impl Run {
 
 /// The models named in a Python argument (a string or a sequence of them).
 pub(crate) fn models_of(object: &Bound<'_, PyAny>) -> PyResult<Vec<Model>> {
-    let names: Vec<String> = match object.extract::<String>() {
-        Ok(s) => s.split(',').map(|s| s.trim().to_string()).collect(),
-        Err(_) => object.extract().map_err(|_| {
-            PyErr::from(Failure::input(
-                "models",
-                object,
-                "give model names: \"pbi\", \"mf\", \"mo\" or \"all\", or a list of them",
-            ))
-        })?,
-    };
+    let names = names_of(
+        object,
+        "models",
+        "give model names: \"pbi\", \"mf\", \"mo\" or \"all\", or a list of them",
+    )?;
     pbi::study::parse_models(&names, "models").or_raise()
+}
+
+/// Names given as a list of str or as one str, comma-separated as the CLI takes them
+/// (`"SA,SB"`; never its letters); anything else refused under `key`.
+pub(crate) fn names_of(
+    object: &Bound<'_, PyAny>,
+    key: &str,
+    allowed: &str,
+) -> PyResult<Vec<String>> {
+    match object.extract::<String>() {
+        Ok(s) => Ok(s.split(',').map(|s| s.trim().to_string()).collect()),
+        Err(_) => object
+            .extract()
+            .map_err(|_| PyErr::from(Failure::input_type(key, object, allowed))),
+    }
 }
 
 /// Runs a scenario (or walkers on a bridge) through the models.

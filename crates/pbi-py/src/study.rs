@@ -3,7 +3,7 @@
 //! Ctrl-C stops them between walks.
 
 use crate::errors::{Failure, OrRaise};
-use crate::run::models_of;
+use crate::run::{models_of, names_of};
 use crate::scenario::scenario_of;
 use crate::value::whole;
 use numpy::{PyArray1, PyArray2};
@@ -129,7 +129,7 @@ fn sweep<'py>(
     scenario: Option<&Bound<'py, PyAny>>,
     ratios: Option<&Bound<'py, PyAny>>,
     metronome: Option<bool>,
-    subjects: Option<Vec<String>>,
+    subjects: Option<&Bound<'py, PyAny>>,
     models: Option<&Bound<'py, PyAny>>,
     repetitions: Option<&Bound<'py, PyAny>>,
     seed: Option<&Bound<'py, PyAny>>,
@@ -151,7 +151,15 @@ fn sweep<'py>(
     request.given = SweepSettings {
         ratios: ratios.map(ratios_of).transpose()?,
         metronome,
-        subjects,
+        subjects: subjects
+            .map(|s| {
+                names_of(
+                    s,
+                    "subjects",
+                    "give subject names: \"SA\", a list, or \"SA,SB\"",
+                )
+            })
+            .transpose()?,
         models: models.map(models_of).transpose()?,
         repetitions,
         seed,
@@ -375,7 +383,8 @@ fn spectrogram<'py>(
     Ok(out)
 }
 
-/// The Sétra (2006) comfort class of a vertical peak acceleration \[m/s²\]: its label.
+/// The Sétra (2006) comfort class of a vertical peak acceleration \[m/s²\] (its magnitude):
+/// its name as the sweep's and the run summary's `comfort_class` write it.
 #[pyfunction]
 fn comfort_class(peak_accel_m_s2: f64) -> PyResult<&'static str> {
     if !peak_accel_m_s2.is_finite() {
@@ -386,7 +395,7 @@ fn comfort_class(peak_accel_m_s2: f64) -> PyResult<&'static str> {
         )
         .into());
     }
-    Ok(pbi::metrics::ComfortClass::of_vertical(peak_accel_m_s2).label())
+    Ok(pbi::metrics::ComfortClass::of_vertical(peak_accel_m_s2).name())
 }
 
 /// A pedestrian's four parameters, under the keys of a pedestrian file, into `d`.
