@@ -297,36 +297,38 @@ impl Modal {
         updated.checked_against(a_new, scale)
     }
 
-    /// `‖A (V z) − V (Λ z)‖ / ‖V (Λ z)‖` in scaled coordinates (max norms), for modal
-    /// coordinates `zⱼ = ξⱼ / (|λⱼ| ‖vⱼ‖)` (|λⱼ| floored at 1e-6 of the largest) with fixed
-    /// pseudo-random ξⱼ of size about 1: each
-    /// eigenpair's residual weighed against its own eigenvalue, so that a slow walker mode's
-    /// error is seen beside the fast modes (against ‖A‖, an error of 1e-8 of a walker mode at
-    /// 2.5 Hz hid in a check of 1e-11 on a deck whose modes reach 435 Hz).
+    /// The largest of `‖A (V z) − V (Λ z)‖` (scaled coordinates, max norm) over two probes,
+    /// modal coordinates `zⱼ = ξⱼ / (|λⱼ| ‖vⱼ‖)` with `ξⱼ` of modulus 1 at fixed pseudo-random
+    /// phases and the same turned by 90° (|λⱼ| floored at 1e-6 of the largest). Each pair's
+    /// term `V Λ z` has size 1, so each pair's residual counts against its own eigenvalue at
+    /// full weight, whatever the others: a sum of errors of random phases, which cancel only by
+    /// chance. (Against ‖A‖, an error of 1e-8 of a walker pair at 2.5 Hz hid in a check of
+    /// 1e-11 on a deck whose modes reach 435 Hz; with weights of random size and the error
+    /// divided by the size of the whole sum, a single pair passed at 2e-9.)
     fn eigen_residual(&self, a: &DMatrix<f64>, scale: &DVector<f64>) -> Option<f64> {
         let n = self.size;
         let fastest = self.lambda.iter().fold(0.0f64, |m, l| m.max(l.norm()));
-        let z: Vec<C64> = (0..self.len())
+        let weights: Vec<C64> = (0..self.len())
             .map(|j| {
-                let xi = C64::new(
-                    ((j as f64 + 1.0) * 0.754_877_666_246_692_7).fract() - 0.5,
-                    ((j as f64 + 1.0) * 0.569_840_290_998_053_3).fract() - 0.5,
-                );
+                let phase =
+                    std::f64::consts::TAU * ((j as f64 + 1.0) * 0.754_877_666_246_692_7).fract();
                 let size = (0..n)
                     .fold(0.0f64, |m, i| {
                         let v = C64::new(self.v.re[j * n + i], self.v.im[j * n + i]) * scale[i];
                         m.max(v.norm_sqr())
                     })
                     .sqrt();
-                xi / (self.lambda[j].norm().max(1e-6 * fastest) * size)
+                C64::from_polar(1.0, phase) / (self.lambda[j].norm().max(1e-6 * fastest) * size)
             })
             .collect();
-        let vz = self.from_modal(&z);
-        let lz: Vec<C64> = z.iter().zip(&self.lambda).map(|(z, l)| z * l).collect();
-        let product = a * &vz;
-        let vlz = self.from_modal(&lz);
-        let error = (product - &vlz).component_mul(scale);
-        let residual = error.amax() / vlz.component_mul(scale).amax();
+        let mut residual = 0.0f64;
+        for turn in [C64::new(1.0, 0.0), C64::new(0.0, 1.0)] {
+            let z: Vec<C64> = weights.iter().map(|w| w * turn).collect();
+            let vz = self.from_modal(&z);
+            let lz: Vec<C64> = z.iter().zip(&self.lambda).map(|(z, l)| z * l).collect();
+            let error = (a * &vz - self.from_modal(&lz)).component_mul(scale);
+            residual = residual.max(error.amax());
+        }
         residual.is_finite().then_some(residual)
     }
 }
@@ -455,7 +457,8 @@ impl Modal {
     /// a vector of residual 1e-7 to rounding. Beside identical walkers' clustered
     /// eigenvalues, the closed form leaves some vectors (mostly bridge modes a footfall barely
     /// moves) at residuals of 1e-10 to 1e-7. V⁻¹ is refined by the caller after. `false` when
-    /// no vector needs it.
+    /// no vector needs it, or when a step is not finite (some vectors may then have been
+    /// changed: the caller refuses the update).
     fn refine_columns(&mut self, a: &DMatrix<f64>, scale: &DVector<f64>) -> bool {
         use faer::linalg::matmul::matmul;
         use faer::{Accum, Mat, Par};

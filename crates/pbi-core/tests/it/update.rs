@@ -230,23 +230,24 @@ fn identical_walkers_are_carried_over() {
         let fresh = general - stats.updated_decompositions;
         // The chains restart from a fresh decomposition every 32 event groups (cut at the
         // window's start): general/32 + 1 of them at most; a few updates are refused.
-        // Measured: 1.9 Hz 7 of 325 afresh, 2 Hz none of 22 (before, this test failed here),
-        // and 3.8e-10 and 8.3e-13 of the peak from the matrix exponential's run.
+        // Measured: 1.9 Hz 11 of 325 afresh, 2 Hz none of 22 (session 18's code: 50 of 325),
+        // and 1.2e-12 and 9.3e-13 of the peak from the matrix exponential's run.
         assert!(
             fresh <= general / 8 + 2,
             "{pace_hz} Hz: {fresh} of {general} decomposed afresh ({stats:?})"
         );
         let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
-        assert!(error < 1e-9, "{pace_hz} Hz: {error:e} of the peak");
+        assert!(error < 1e-10, "{pace_hz} Hz: {error:e} of the peak");
     }
 }
 
 /// A stream of identical bodies with scattered gaits (paces 1.6–2.2 Hz, steps 0.6–0.8 m,
 /// entries at irregular times): where two bodies step close together, the system is nearly
 /// defective. Each decomposition, fresh or carried, is checked pair by pair against its own
-/// eigenvalue, and the run agrees with the matrix exponential's. Measured: 2.6e-11 of the
-/// peak; 3.0e-9 when the checks measured every pair against the largest eigenvalue (commit
-/// 6f9a807), the slow walker pairs passing with errors of 1e-8 of their own.
+/// eigenvalue, and the run agrees with the matrix exponential's. Measured: 5.5e-12 of the
+/// peak; 6.6e-10 with session 18's code, 3.0e-9 when the checks measured every pair against
+/// the largest eigenvalue (commit 6f9a807), 5.0e-11 when the carried check divided by the
+/// size of the whole probe (commit 7012057).
 #[test]
 fn a_stream_of_identical_bodies_agrees_with_the_exponential() {
     use biodyn::{Gait, HeelStrikeRule};
@@ -287,5 +288,13 @@ fn a_stream_of_identical_bodies_agrees_with_the_exponential() {
     let exact = run(Integrator::Exact);
     let dense = run(Integrator::ExactDense);
     let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
-    assert!(error < 1e-9, "{error:e} of the peak ({:?})", exact.stats);
+    assert!(error < 3e-11, "{error:e} of the peak ({:?})", exact.stats);
+    let stats = &exact.stats;
+    let general = stats.configurations - stats.secular_decompositions;
+    let fresh = general - stats.updated_decompositions - stats.dense_fallbacks;
+    // Measured: 22 of 849 afresh (the chains' starts are most of them); 48 at commit 6f9a807.
+    assert!(
+        fresh <= general / 24,
+        "{fresh} of {general} decomposed afresh ({stats:?})"
+    );
 }
