@@ -57,29 +57,22 @@ fn first_difference(a: &[f64], b: &[f64]) -> Option<(usize, f64, f64)> {
         .map(|i| (i, a[i], b[i]))
 }
 
-#[test]
-fn a_crowd_run_is_the_same_whatever_ran_before_and_on_any_number_of_threads() {
-    // Identical walkers on the same nodes: the groups at other paces or headways meet the
-    // same contact sets (the same cache keys) in other orders.
-    let target = group(2.0, 12, 0.37);
-    let fresh = on_threads(1, || solver().run(&target).unwrap());
+/// `target` run on a fresh solver against the same run on 1 or 2 threads after other runs
+/// (`histories`): the same to the bit.
+fn the_same_whatever_ran_before(target: &[Walker], histories: Vec<(usize, Vec<Vec<Walker>>)>) {
+    let fresh = on_threads(1, || solver().run(target).unwrap());
     assert!(
         fresh.stats.updated_decompositions > 0,
         "chains are carried over: {:?}",
         fresh.stats
     );
-    for (threads, before) in [
-        (1, vec![group(1.9, 12, 0.37)]),
-        (2, vec![]),
-        (2, vec![group(2.1, 12, 0.37), group(2.0, 8, 0.53)]),
-        (1, vec![target.clone()]),
-    ] {
+    for (threads, before) in histories {
         let again = on_threads(threads, || {
             let mut s = solver();
             for walkers in &before {
                 s.run(walkers).unwrap();
             }
-            s.run(&target).unwrap()
+            s.run(target).unwrap()
         });
         assert_eq!(
             first_difference(&again.data[0], &fresh.data[0]),
@@ -88,6 +81,37 @@ fn a_crowd_run_is_the_same_whatever_ran_before_and_on_any_number_of_threads() {
             before.len()
         );
     }
+}
+
+#[test]
+fn a_crowd_run_is_the_same_whatever_ran_before_and_on_any_number_of_threads() {
+    // Identical walkers on the same nodes: the groups at other paces or headways meet the
+    // same contact sets (the same cache keys) in other orders.
+    let target = group(2.0, 12, 0.37);
+    the_same_whatever_ran_before(
+        &target,
+        vec![
+            (1, vec![group(1.9, 12, 0.37)]),
+            (2, vec![]),
+            (2, vec![group(2.1, 12, 0.37), group(2.0, 8, 0.53)]),
+            (1, vec![target.clone()]),
+        ],
+    );
+}
+
+/// Walkers stepping at one instant (2 Hz, 1 s apart: every footfall coincides with the
+/// others'), carried over one walker at a time through the configurations between.
+#[test]
+fn coincident_footfalls_are_the_same_whatever_ran_before_and_on_any_number_of_threads() {
+    let target = group(2.0, 4, 1.0);
+    the_same_whatever_ran_before(
+        &target,
+        vec![
+            (2, vec![]),
+            (1, vec![group(2.0, 4, 0.5)]),
+            (2, vec![group(2.0, 3, 1.0), target.clone()]),
+        ],
+    );
 }
 
 #[test]

@@ -196,6 +196,27 @@ fn walkers_enter_and_leave_by_updates() {
     assert!(modal.with_walker_inserted(0, 100.0, 50.0).is_none());
 }
 
+/// The walkers' run by the exact engine (response acceleration only) and its largest
+/// difference from the matrix exponential's run, relative to that run's peak.
+fn against_the_exponential(b: &fe_beam::Bridge, walkers: &[Walker]) -> (pbi_core::Response, f64) {
+    use pbi_core::{Channel, Integrator, OutputOptions};
+    let run = |integrator| {
+        let options = SolverOptions {
+            output: OutputOptions {
+                channels: Some(vec![Channel::ResponseAccel]),
+                free_vibration_s: 1.0,
+                ..OutputOptions::default()
+            },
+            integrator,
+            ..SolverOptions::default()
+        };
+        Solver::new(b, options).unwrap().run(walkers).unwrap()
+    };
+    let (exact, dense) = (run(Integrator::Exact), run(Integrator::ExactDense));
+    let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
+    (exact, error)
+}
+
 /// Groups of identical walkers, the guidelines' crowds: their eigenvalues cluster (1e-6 to
 /// 1e-5 apart), where the closed-form vectors lose digits, and at 2 Hz with 1 s headways
 /// every footfall coincides with the other walkers' (several change at one instant). The
@@ -204,27 +225,13 @@ fn walkers_enter_and_leave_by_updates() {
 /// exponential's run.
 #[test]
 fn identical_walkers_are_carried_over() {
-    use pbi_core::{Channel, Integrator, OutputOptions};
     let b = bridge();
     // 16 at 1.9 Hz; 4 at 2 Hz, all stepping together (at most 4 walkers are carried over
     // one at a time at one instant).
     for (pace_hz, count) in [(1.9, 16), (2.0, 4)] {
         let one = walker(&b, Pedestrian::SA, pace_hz);
         let group: Vec<Walker> = (0..count).map(|i| one.delayed(i as f64)).collect();
-        let run = |integrator| {
-            let options = SolverOptions {
-                output: OutputOptions {
-                    channels: Some(vec![Channel::ResponseAccel]),
-                    free_vibration_s: 1.0,
-                    ..OutputOptions::default()
-                },
-                integrator,
-                ..SolverOptions::default()
-            };
-            Solver::new(&b, options).unwrap().run(&group).unwrap()
-        };
-        let exact = run(Integrator::Exact);
-        let dense = run(Integrator::ExactDense);
+        let (exact, error) = against_the_exponential(&b, &group);
         let stats = &exact.stats;
         let general = stats.configurations - stats.secular_decompositions;
         let fresh = general - stats.updated_decompositions;
@@ -236,7 +243,6 @@ fn identical_walkers_are_carried_over() {
             fresh <= general / 8 + 2,
             "{pace_hz} Hz: {fresh} of {general} decomposed afresh ({stats:?})"
         );
-        let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
         assert!(error < 1e-10, "{pace_hz} Hz: {error:e} of the peak");
     }
 }
@@ -251,7 +257,7 @@ fn identical_walkers_are_carried_over() {
 #[test]
 fn a_stream_of_identical_bodies_agrees_with_the_exponential() {
     use biodyn::{Gait, HeelStrikeRule};
-    use pbi_core::{Channel, Integrator, OutputOptions, Placement};
+    use pbi_core::Placement;
     let b = bridge();
     let weyl = |i: usize, a: f64| ((i as f64 + 1.0) * a).fract();
     let mut entry = 0.0;
@@ -273,21 +279,7 @@ fn a_stream_of_identical_bodies_agrees_with_the_exponential() {
             .unwrap()
         })
         .collect();
-    let run = |integrator| {
-        let options = SolverOptions {
-            output: OutputOptions {
-                channels: Some(vec![Channel::ResponseAccel]),
-                free_vibration_s: 1.0,
-                ..OutputOptions::default()
-            },
-            integrator,
-            ..SolverOptions::default()
-        };
-        Solver::new(&b, options).unwrap().run(&walkers).unwrap()
-    };
-    let exact = run(Integrator::Exact);
-    let dense = run(Integrator::ExactDense);
-    let error = max_abs_diff(&exact.data[0], &dense.data[0]) / peak(&dense.data[0]);
+    let (exact, error) = against_the_exponential(&b, &walkers);
     assert!(error < 3e-11, "{error:e} of the peak ({:?})", exact.stats);
     let stats = &exact.stats;
     let general = stats.configurations - stats.secular_decompositions;
