@@ -10,6 +10,7 @@ mod cache;
 mod configuration;
 mod impulse;
 mod options;
+mod structured;
 
 use crate::exact::ModalChannel;
 use crate::system::{Contact, CoupledSystem, StateLayout};
@@ -186,6 +187,17 @@ impl Solver {
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
         let mut kicks = self.kicks(impulses, end)?;
         self.check_steps(samples)?;
+        let structured = match self.options.integrator {
+            Integrator::Structured => true,
+            Integrator::Auto => {
+                let (exact, structured) = self.estimated_costs_s(walkers, samples);
+                structured < exact
+            }
+            _ => false,
+        };
+        if structured {
+            return self.run_structured(walkers, &mut kicks, channels, (samples, data), end);
+        }
         // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
         let mut tracks: Vec<Track> = walkers
             .iter()
@@ -212,6 +224,7 @@ impl Solver {
         let mut records = Vec::new();
         let mut buffers = Buffers::default();
         self.stats.events = 0;
+        self.stats.series_steps = 0;
         for (g, group) in groups.iter().enumerate() {
             // For configurations of several walkers, or any on a deck whose damping is not
             // diagonal (one walker's otherwise takes microseconds by the secular equation;

@@ -64,6 +64,9 @@ pub struct SolveStats {
     pub eigen_residual: f64,
     /// Events (heel strikes and exits, grouped by time).
     pub events: usize,
+    /// Steps of the structured integrator's series in the last run (pbi-core's
+    /// `Integrator::Structured`; 0 when the exact engine ran it, building configurations).
+    pub series_steps: usize,
 }
 
 /// The response of a simulation on the uniform grid `tᵢ = i / sample_rate_hz`.

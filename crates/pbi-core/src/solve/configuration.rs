@@ -253,7 +253,8 @@ impl Solver {
         let (mut secular, mut updated, mut dense_fallback, mut residual) =
             (false, false, false, 0.0);
         let engine = match &self.options.integrator {
-            Integrator::Exact => {
+            // (`auto` builds configurations when it chose the exact engine.)
+            Integrator::Exact | Integrator::Auto => {
                 let modal = match self.secular(&system, walkers) {
                     Some(m) => {
                         secular = true;
@@ -281,7 +282,8 @@ impl Solver {
                     }
                 }
             }
-            Integrator::ExactDense => {
+            // (The structured integrator runs without configurations, `structured`.)
+            Integrator::ExactDense | Integrator::Structured => {
                 Engine::Stepped(Box::new(Dense::new(&system.a, &system.state_scale, dt)))
             }
             Integrator::Newmark {

@@ -9,13 +9,26 @@ use std::sync::Arc;
 #[derive(schemars::JsonSchema, Debug, Clone, Serialize, Deserialize, Default)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Integrator {
+    /// Whichever of `exact` and `structured` the run's estimated cost favours (default): the
+    /// exact engine for a single walker and for a few at a time, the structured integrator for
+    /// crowds. The estimate reads only the run's inputs (the walkers' times on the deck and
+    /// footfalls, the modes and the sample rate), so the choice is the same on any machine and
+    /// any number of threads; both are exact, they differ by rounding (below 1e-11 of the
+    /// peak on the crowd tests).
+    #[default]
+    Auto,
     /// Exact: eigen-decomposition of each configuration, O(states) per sample and channel
     /// (falls back to `exact_dense` for a configuration whose eigenvectors are
-    /// ill-conditioned). Default.
-    #[default]
+    /// ill-conditioned).
     Exact,
     /// Exact by the matrix exponential, O(states²) per sample: the reference.
     ExactDense,
+    /// Exact to rounding by the matrix exponential's Taylor series applied through the
+    /// system's structure (walkers couple only through the bridge's modes), never forming a
+    /// matrix: O(modes × walkers on the deck) per sample and term, with no decomposition at
+    /// events. For crowds, where the exact engine's decompositions grow with the cube of the
+    /// walkers on the deck.
+    Structured,
     /// Newmark-β with time step ≤ `time_step_s` \[s\] (average acceleration: β = 1/4, γ = 1/2).
     Newmark {
         /// β [-] (default 0.25).
@@ -44,7 +57,9 @@ impl PartialEq for Integrator {
     fn eq(&self, other: &Integrator) -> bool {
         use Integrator::*;
         match (self, other) {
-            (Exact, Exact) | (ExactDense, ExactDense) => true,
+            (Auto, Auto) | (Exact, Exact) | (ExactDense, ExactDense) | (Structured, Structured) => {
+                true
+            }
             (
                 Newmark {
                     beta: b1,
@@ -77,7 +92,7 @@ pub struct SolverOptions {
     /// What every model records and how: sample rate, free vibration, response point,
     /// channels, the walkers' weight.
     pub output: OutputOptions,
-    /// Integrator (default exact).
+    /// Integrator (default auto: exact, or structured for crowds).
     pub integrator: Integrator,
     /// Keep the absolute body displacement (and velocity, before the heel-strike rule) continuous
     /// when the contact moves: `w ← w + (r_old − r_new)·y` (default false: `w` carried over).

@@ -12,5 +12,6 @@ mod impulse;
 mod limits;
 mod plugin;
 mod secular;
+mod structured;
 mod support;
 mod update;

@@ -153,7 +153,8 @@ pub struct OutputRaw {
 #[derive(schemars::JsonSchema, Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverRaw {
-    /// Integrator (default exact).
+    /// Integrator (default auto: the exact engine, or the structured integrator where the
+    /// run's estimated cost favours it, as for crowds).
     pub integrator: Option<Integrator>,
     /// Include the static weight (default false).
     #[serde(default)]

@@ -1,0 +1,661 @@
+//! The structured integrator ([`Integrator::Structured`](super::Integrator::Structured)): the
+//! same events, transfers and outputs as the exact engine, with the state advanced between
+//! them by the Taylor series of the matrix exponential applied through the system's structure
+//! instead of a decomposition of each configuration.
+//!
+//! Walkers couple only through the bridge's modes (`system` module docs): with
+//! `F_p = k_p w_p + c_p ẇ_p`, the rate of the state is
+//!
+//! ```text
+//! η̈   = −Ω² η − D η̇ + Σ_p ψ_p F_p
+//! ẅ_p = −F_p / m_p − ψ_pᵀ η̈ − g·[weight]
+//! ```
+//!
+//! so `A x` costs O(k·P) for P walkers on k modes, never forming A (dense, (2k + 2P)²). The
+//! series `x(t + h) = Σⱼ (hA)ʲ x / j!` (with the weight's constant as an augmented state) is
+//! summed until two successive terms are below 2⁻⁵² of the state in the scaled norm of
+//! [`CoupledSystem::state_scale`](crate::CoupledSystem) (ωⱼ ηⱼ, η̇ⱼ, √(k_p/m_p) w_p, ẇ_p), with
+//! steps no longer than `STEP_THETA / ρ` for a bound ρ of the system's rates: exact to
+//! rounding, like the eigen-decomposition, at O(k·P) per term. A footfall changes one walker's
+//! ψ (O(k)), an entry or exit the state's length (O(k·P)): a run costs O(k·P) per sample and
+//! term, so a simulated second of a crowd grows linearly with the walkers on the deck where
+//! the exact engine's decompositions grow with their cube.
+
+use super::impulse::Kicks;
+use super::{Event, Solver, event_groups};
+use nalgebra::DVector;
+use pbi_types::{Channel, EventRecord, ModelError, Response, Track, Walker, samples_before};
+
+/// Largest `ρ h` of one series: 2ʲ/j! falls below 2⁻⁵² at j = 26, about 13 terms per unit of
+/// `ρ h` (against 19 at 1 and 10 at 3, where rounding grows as e^{ρh}).
+const STEP_THETA: f64 = 2.0;
+
+/// Terms of one series before its step is halved (a bound ρ the coupling exceeded).
+const MOST_TERMS: usize = 60;
+
+/// Relative size of the last two terms summed.
+const TERM_TOLERANCE: f64 = f64::EPSILON;
+
+/// The bridge's damping in modal coordinates.
+enum ModalDamping {
+    Diagonal(Vec<f64>),
+    /// Row-major k × k.
+    Full(Vec<f64>),
+}
+
+/// The walkers on the deck, in walker order, with what the rate needs of each, stored by
+/// field (`psi[j][p]`: mode j, place p) so that the sums over walkers run contiguously.
+#[derive(Default, Clone)]
+struct Contacts {
+    walker: Vec<usize>,
+    position_m: Vec<f64>,
+    psi: Vec<Vec<f64>>,
+    stiffness: Vec<f64>,
+    damping: Vec<f64>,
+    inverse_mass: Vec<f64>,
+    omega: Vec<f64>,
+}
+
+impl Contacts {
+    fn len(&self) -> usize {
+        self.walker.len()
+    }
+
+    fn psi_of(&self, p: usize) -> impl Iterator<Item = f64> + '_ {
+        self.psi.iter().map(move |m| m[p])
+    }
+}
+
+/// The coupled system of the current configuration, by its parts.
+struct Crowd<'a> {
+    modes: usize,
+    omega: &'a [f64],
+    omega_squared: Vec<f64>,
+    damping: ModalDamping,
+    gravity_m_s2: Option<f64>,
+    contacts: Contacts,
+    /// The scale of each state in the norm of the series' terms.
+    scale: Vec<f64>,
+    /// A bound of the system's rates ρ [1/s].
+    rate_bound: f64,
+}
+
+/// Work space of the series and of the samples.
+#[derive(Default)]
+struct Work {
+    term: Vec<f64>,
+    next: Vec<f64>,
+    start: Vec<f64>,
+    force: Vec<f64>,
+    accel: Vec<f64>,
+    /// `A x + b` of the current state, when `valid`: the outputs need it, and it is the first
+    /// term of the series that follows.
+    rate: Vec<f64>,
+    valid: bool,
+    /// Steps summed.
+    steps: usize,
+}
+
+impl Crowd<'_> {
+    /// `y = A x + constant·b`, keeping the walkers' forces and the modal accelerations η̈.
+    fn rate(
+        &self,
+        x: &[f64],
+        y: &mut [f64],
+        force: &mut Vec<f64>,
+        accel: &mut Vec<f64>,
+        constant: f64,
+    ) {
+        let k = self.modes;
+        let c = &self.contacts;
+        let places = c.len();
+        let (eta, rest) = x.split_at(k);
+        let (eta_dot, bodies) = rest.split_at(k);
+        force.resize(places, 0.0);
+        accel.resize(k, 0.0);
+        for (p, f) in force.iter_mut().enumerate() {
+            *f = c.stiffness[p] * bodies[2 * p] + c.damping[p] * bodies[2 * p + 1];
+        }
+        for j in 0..k {
+            let mut a = -self.omega_squared[j] * eta[j];
+            match &self.damping {
+                ModalDamping::Diagonal(d) => a -= d[j] * eta_dot[j],
+                ModalDamping::Full(d) => {
+                    a -= d[j * k..(j + 1) * k]
+                        .iter()
+                        .zip(eta_dot)
+                        .map(|(d, v)| d * v)
+                        .sum::<f64>()
+                }
+            }
+            a += c.psi[j]
+                .iter()
+                .zip(force.iter())
+                .map(|(s, f)| s * f)
+                .sum::<f64>();
+            accel[j] = a;
+        }
+        y[..k].copy_from_slice(eta_dot);
+        y[k..2 * k].copy_from_slice(accel);
+        let g = constant * self.gravity_m_s2.unwrap_or(0.0);
+        let walkers = &mut y[2 * k..];
+        for p in 0..places {
+            walkers[2 * p] = bodies[2 * p + 1];
+            walkers[2 * p + 1] = -force[p] * c.inverse_mass[p] - g;
+        }
+        for (psi, a) in c.psi.iter().zip(accel.iter()) {
+            for (p, s) in psi.iter().enumerate() {
+                walkers[2 * p + 1] -= s * a;
+            }
+        }
+    }
+
+    /// The state's size in the series' norm.
+    fn norm(&self, x: &[f64]) -> f64 {
+        x.iter()
+            .zip(&self.scale)
+            .fold(0.0f64, |m, (v, s)| m.max((v * s).abs()))
+    }
+
+    /// Makes `work.rate` the rate of `x` (with the weight's constant).
+    fn load_rate(&self, x: &[f64], work: &mut Work) {
+        if !work.valid {
+            work.rate.resize(x.len(), 0.0);
+            self.rate(x, &mut work.rate, &mut work.force, &mut work.accel, 1.0);
+            work.valid = true;
+        }
+    }
+
+    /// Advances `x` by `tau_s` ≥ 0.
+    fn advance(&self, x: &mut [f64], tau_s: f64, work: &mut Work) -> Result<(), ModelError> {
+        if tau_s <= 0.0 {
+            return Ok(());
+        }
+        let steps = (tau_s * self.rate_bound / STEP_THETA).ceil().max(1.0);
+        let h = tau_s / steps;
+        for _ in 0..steps as usize {
+            self.series(x, h, work)?;
+        }
+        Ok(())
+    }
+
+    /// One step of `h` by the series, halving the step where it does not converge.
+    fn series(&self, x: &mut [f64], h: f64, work: &mut Work) -> Result<(), ModelError> {
+        let n = x.len();
+        work.steps += 1;
+        work.start.clear();
+        work.start.extend_from_slice(x);
+        let reference = self.norm(x);
+        self.load_rate(x, work);
+        work.term.clear();
+        work.term.extend(work.rate.iter().map(|r| r * h));
+        let first = self.norm(&work.term);
+        let reference = reference.max(first);
+        work.valid = false;
+        for (xi, t) in x.iter_mut().zip(&work.term) {
+            *xi += t;
+        }
+        let mut small = first <= TERM_TOLERANCE * reference;
+        work.next.resize(n, 0.0);
+        for j in 2..=MOST_TERMS {
+            self.rate(
+                &work.term,
+                &mut work.next,
+                &mut work.force,
+                &mut work.accel,
+                0.0,
+            );
+            let factor = h / j as f64;
+            let mut size = 0.0f64;
+            for ((xi, t), s) in x.iter_mut().zip(work.next.iter_mut()).zip(&self.scale) {
+                *t *= factor;
+                size = size.max((*t * s).abs());
+                *xi += *t;
+            }
+            std::mem::swap(&mut work.term, &mut work.next);
+            let now_small = size <= TERM_TOLERANCE * reference;
+            if small && now_small {
+                return Ok(());
+            }
+            small = now_small;
+        }
+        if !(h > 1e-9) {
+            return Err(ModelError::Numerical(format!(
+                "the structured integrator's series did not converge in a step of {h:e} s"
+            )));
+        }
+        x.copy_from_slice(&work.start);
+        self.series(x, h / 2.0, work)?;
+        self.series(x, h / 2.0, work)
+    }
+
+    /// Recomputes the scale of each state and the bound of the rates after the contacts
+    /// changed.
+    fn refresh(&mut self) {
+        let k = self.modes;
+        let c = &self.contacts;
+        self.scale.clear();
+        self.scale.extend_from_slice(self.omega);
+        self.scale.extend(std::iter::repeat_n(1.0, k));
+        for &w in &c.omega {
+            self.scale.extend([w, 1.0]);
+        }
+        let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let bridge_damping = match &self.damping {
+            ModalDamping::Diagonal(d) => largest(d),
+            ModalDamping::Full(d) => (0..k)
+                .map(|j| d[j * k..(j + 1) * k].iter().map(|x| x.abs()).sum::<f64>())
+                .fold(0.0, f64::max),
+        };
+        // The walkers' stiffness and damping seen by each mode: Σ_p k_p ψ_pj², Σ_p c_p ψ_pj².
+        let (mut added_stiffness, mut added_damping) = (0.0f64, 0.0f64);
+        for psi in &c.psi {
+            let s = psi
+                .iter()
+                .zip(&c.stiffness)
+                .map(|(s, k)| k * s * s)
+                .sum::<f64>();
+            let d = psi
+                .iter()
+                .zip(&c.damping)
+                .map(|(s, c)| c * s * s)
+                .sum::<f64>();
+            added_stiffness = added_stiffness.max(s);
+            added_damping = added_damping.max(d);
+        }
+        let walker_damping = c
+            .damping
+            .iter()
+            .zip(&c.inverse_mass)
+            .fold(0.0f64, |m, (c, im)| m.max(c * im));
+        let frequencies = largest(self.omega).max(largest(&c.omega));
+        self.rate_bound = (frequencies.powi(2) + added_stiffness).sqrt()
+            + bridge_damping
+            + added_damping
+            + walker_damping;
+    }
+}
+
+/// Where the samples of each channel come from.
+#[derive(Default)]
+struct Outputs {
+    /// (channel, `None` for the response point or `Some(i)` for further point i, quantity).
+    deck: Vec<(usize, Option<usize>, Quantity)>,
+    /// Per walker, its contact force's channel and its body acceleration's.
+    force: Vec<Option<usize>>,
+    body: Vec<Option<usize>>,
+}
+
+#[derive(Clone, Copy)]
+enum Quantity {
+    Displacement,
+    Velocity,
+    Acceleration,
+}
+
+impl Outputs {
+    fn new(channels: &[Channel], walkers: usize) -> Outputs {
+        let mut out = Outputs {
+            force: vec![None; walkers],
+            body: vec![None; walkers],
+            ..Outputs::default()
+        };
+        for (c, channel) in channels.iter().enumerate() {
+            use Quantity::*;
+            match *channel {
+                Channel::ResponseDisplacement => out.deck.push((c, None, Displacement)),
+                Channel::ResponseVelocity => out.deck.push((c, None, Velocity)),
+                Channel::ResponseAccel => out.deck.push((c, None, Acceleration)),
+                Channel::PointDisplacement(i) => out.deck.push((c, Some(i), Displacement)),
+                Channel::PointVelocity(i) => out.deck.push((c, Some(i), Velocity)),
+                Channel::PointAccel(i) => out.deck.push((c, Some(i), Acceleration)),
+                Channel::ContactForce(w) => out.force[w] = Some(c),
+                Channel::BodyAccel(w) => out.body[w] = Some(c),
+            }
+        }
+        out
+    }
+}
+
+/// The run in progress: the configuration, the state and where the samples go.
+struct Run<'a> {
+    crowd: Crowd<'a>,
+    outputs: Outputs,
+    response_psi: &'a [f64],
+    points_psi: &'a [DVector<f64>],
+    fs: f64,
+    x: Vec<f64>,
+    t: f64,
+    next_sample: usize,
+    data: Vec<Vec<f64>>,
+    tracks: Vec<Track>,
+    work: Work,
+}
+
+impl Run<'_> {
+    /// Propagates to `until`, writing the samples before `stop` and applying on the way every
+    /// impulse at or before `until`.
+    fn to(&mut self, (until, stop): (f64, usize), kicks: &mut Kicks) -> Result<(), ModelError> {
+        while let Some((ti, dv)) = kicks.next_if(|k| k.0 <= until) {
+            self.segment(ti, samples_before(ti, self.fs).min(stop))?;
+            self.kick(&dv);
+        }
+        self.segment(until, stop)
+    }
+
+    /// Propagates to `t_b`, writing the samples from the next one to `stop` (excluded).
+    fn segment(&mut self, t_b: f64, stop: usize) -> Result<(), ModelError> {
+        let range = self.next_sample..stop.max(self.next_sample);
+        for s in range.clone() {
+            let ts = s as f64 / self.fs;
+            self.crowd
+                .advance(&mut self.x, ts - self.t, &mut self.work)?;
+            self.t = ts;
+            self.sample(s);
+        }
+        let c = &self.crowd.contacts;
+        for (&w, &x) in c.walker.iter().zip(&c.position_m) {
+            self.tracks[w].fill(range.clone(), x);
+        }
+        self.next_sample = range.end;
+        self.crowd
+            .advance(&mut self.x, t_b - self.t, &mut self.work)?;
+        self.t = t_b;
+        Ok(())
+    }
+
+    /// Writes sample `s` of every channel from the current state.
+    fn sample(&mut self, s: usize) {
+        self.crowd.load_rate(&self.x, &mut self.work);
+        let k = self.crowd.modes;
+        let (x, work) = (&self.x, &self.work);
+        let dot = |psi: &[f64], v: &[f64]| psi.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+        for &(c, point, quantity) in &self.outputs.deck {
+            let psi = match point {
+                None => self.response_psi,
+                Some(i) => self.points_psi[i].as_slice(),
+            };
+            self.data[c][s] = match quantity {
+                Quantity::Displacement => dot(psi, &x[..k]),
+                Quantity::Velocity => dot(psi, &x[k..2 * k]),
+                Quantity::Acceleration => dot(psi, &work.accel),
+            };
+        }
+        // A walker's channels while it is on the deck (NaN elsewhere, as the buffers start):
+        // its contact force F_p, and its body's acceleration ψ_pᵀ η̈ + ẅ_p = −F_p/m_p − g.
+        let g = self.crowd.gravity_m_s2.unwrap_or(0.0);
+        let c = &self.crowd.contacts;
+        for (p, &w) in c.walker.iter().enumerate() {
+            if let Some(col) = self.outputs.force[w] {
+                self.data[col][s] = work.force[p];
+            }
+            if let Some(col) = self.outputs.body[w] {
+                self.data[col][s] = -work.force[p] * c.inverse_mass[p] - g;
+            }
+        }
+    }
+
+    /// An impulse's jump of the modal velocities `dv`: the deck's, and each walker's velocity
+    /// relative to its contact by `−ψ_pᵀ dv` (`impulse::kick`).
+    fn kick(&mut self, dv: &DVector<f64>) {
+        let k = self.crowd.modes;
+        for (j, d) in dv.iter().enumerate() {
+            self.x[k + j] += d;
+        }
+        let c = &self.crowd.contacts;
+        for p in 0..c.len() {
+            let jump: f64 = c.psi_of(p).zip(dv.iter()).map(|(s, d)| s * d).sum();
+            self.x[2 * k + 2 * p + 1] -= jump;
+        }
+        self.work.valid = false;
+    }
+}
+
+/// The estimate of [`Solver::estimated_costs_s`], measured on the project's 2-core machine
+/// (BENCHMARKS.md, session 20): seconds per term of the series per unit of `(4k + 10)·P`, the
+/// exact engine's per configuration per state cubed, and per sample per state.
+const STRUCTURED_S_PER_TERM: f64 = 0.6e-9;
+const EXACT_S_PER_STATE_CUBED: f64 = 1.1e-9;
+const EXACT_S_PER_SAMPLE_STATE: f64 = 13e-9;
+
+/// Terms of a series of `ρh = theta` summed: the first j with θʲ/j! below the tolerance, and
+/// one more (two small terms end it).
+fn series_terms(theta: f64) -> f64 {
+    let (mut size, mut j) = (1.0f64, 0);
+    while size > TERM_TOLERANCE && j < MOST_TERMS {
+        j += 1;
+        size *= theta / j as f64;
+    }
+    (j + 1) as f64
+}
+
+impl Solver {
+    /// Estimates of a run's time [s] by the exact engine and by the structured integrator,
+    /// from its inputs alone (what [`Integrator::Auto`](super::Integrator::Auto) compares):
+    /// the exact engine decomposes a configuration of n = 2k + 2P states at each footfall
+    /// (∝ n³) and writes each sample from n modal coordinates; the structured integrator sums
+    /// a series at every sample and footfall, each term ∝ k·P, with terms set by the fastest
+    /// rate against the sample rate. P is the mean of the walkers on the deck over the run.
+    /// With at most one walker on the deck at a time, the exact engine's secular equation
+    /// takes microseconds per configuration: the structured estimate is then infinite.
+    pub fn estimated_costs_s(&self, walkers: &[Walker], samples: usize) -> (f64, f64) {
+        let fs = self.options.output.sample_rate_hz;
+        let k = self.ops.modes as f64;
+        let mut changes: Vec<(f64, i32)> = walkers
+            .iter()
+            .flat_map(|w| [(w.entry_time_s(), 1), (w.exit_time_s, -1)])
+            .collect();
+        changes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let most = changes
+            .iter()
+            .scan(0i32, |on, c| {
+                *on += c.1;
+                Some(*on)
+            })
+            .max()
+            .unwrap_or(0);
+        let duration_s = samples as f64 / fs;
+        let walker_s: f64 = walkers
+            .iter()
+            .map(|w| w.exit_time_s - w.entry_time_s())
+            .sum();
+        let on_deck = walker_s / duration_s.max(1.0 / fs);
+        let events: f64 = walkers.iter().map(|w| w.footfalls.len() as f64 + 1.0).sum();
+        let largest = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, f64::max);
+        let rate = largest(&mut self.ops.omega.iter().copied())
+            .max(largest(&mut walkers.iter().map(|w| w.pedestrian.omega_n())));
+        let theta = rate / fs;
+        let substeps = (theta / STEP_THETA).ceil().max(1.0);
+        let terms = substeps * series_terms(theta / substeps);
+        let full_damping = match self.ops.diagonal_damping {
+            Some(_) => 0.0,
+            None => k * k,
+        };
+        let structured = (samples as f64 + events)
+            * terms
+            * ((4.0 * k + 10.0) * on_deck + 4.0 * k + full_damping)
+            * STRUCTURED_S_PER_TERM;
+        let states = 2.0 * k + 2.0 * on_deck;
+        let exact = events * states.powi(3) * EXACT_S_PER_STATE_CUBED
+            + samples as f64 * states * EXACT_S_PER_SAMPLE_STATE;
+        match most {
+            0 | 1 => (exact, f64::INFINITY),
+            _ => (exact, structured),
+        }
+    }
+
+    /// [`Solver::run_with_impulses`] by the structured integrator, from its checked inputs:
+    /// the impulses' jumps, the channels and their buffers.
+    pub(super) fn run_structured(
+        &mut self,
+        walkers: &[Walker],
+        kicks: &mut Kicks,
+        channels: Vec<Channel>,
+        (samples, data): (usize, Vec<Vec<f64>>),
+        end: f64,
+    ) -> Result<Response, ModelError> {
+        let fs = self.options.output.sample_rate_hz;
+        let tracks: Vec<Track> = walkers
+            .iter()
+            .map(|w| Track {
+                first_sample: 0,
+                position_m: Vec::with_capacity(
+                    ((w.exit_time_s - w.entry_time_s()) * fs).ceil() as usize + 2,
+                ),
+            })
+            .collect();
+        let (events, groups, mut sets) = event_groups(walkers);
+        let ops = &self.ops;
+        let k = ops.modes;
+        let omega: Vec<f64> = ops.omega.iter().copied().collect();
+        let damping = match &ops.diagonal_damping {
+            Some(d) => ModalDamping::Diagonal(d.clone()),
+            None => ModalDamping::Full(
+                (0..k * k)
+                    .map(|i| ops.modal_damping[(i / k, i % k)])
+                    .collect(),
+            ),
+        };
+        let mut crowd = Crowd {
+            modes: k,
+            omega: &omega,
+            omega_squared: omega.iter().map(|w| w * w).collect(),
+            damping,
+            gravity_m_s2: self
+                .options
+                .output
+                .include_weight
+                .then_some(self.options.output.gravity_m_s2),
+            contacts: Contacts {
+                psi: vec![Vec::new(); k],
+                ..Contacts::default()
+            },
+            scale: Vec::new(),
+            rate_bound: 0.0,
+        };
+        crowd.refresh();
+        let mut run = Run {
+            crowd,
+            outputs: Outputs::new(&channels, walkers.len()),
+            response_psi: self.response_psi.as_slice(),
+            points_psi: &self.points_psi,
+            fs,
+            x: vec![0.0; 2 * k],
+            t: 0.0,
+            next_sample: 0,
+            data,
+            tracks,
+            work: Work::default(),
+        };
+        let mut records = Vec::new();
+        let mut events_done = 0;
+        for (g, group) in groups.iter().enumerate() {
+            let te = events[group.start].0;
+            run.to((te, samples_before(te, fs).min(samples)), kicks)?;
+            let new_contacts = std::mem::take(&mut sets[g]);
+            let before = self.options.record_events.then(|| {
+                let c = &run.crowd.contacts;
+                let contacts = c.walker.iter().copied().zip(c.position_m.iter().copied());
+                (run.x.clone(), contacts.collect::<Vec<_>>())
+            });
+            self.transfer_crowd(&mut run, walkers, &new_contacts, &events[group.clone()])?;
+            if let Some((before, contacts_before)) = before {
+                records.push(EventRecord {
+                    time_s: te,
+                    before,
+                    after: run.x.clone(),
+                    contacts_before,
+                    contacts_after: new_contacts,
+                });
+            }
+            events_done += 1;
+        }
+        run.to((end, samples), kicks)?;
+        let Run {
+            data, tracks, work, ..
+        } = run;
+        self.stats.events = events_done;
+        self.stats.series_steps = work.steps;
+        let response = self.response(walkers, channels, (samples, data), tracks, records);
+        response.check_finite()?;
+        Ok(response)
+    }
+
+    /// The state after an event group, as [`Solver::transfer`] makes it: the bridge carried
+    /// over, walkers that stay keep (w, ẇ) (adjusted for continuity when asked), walkers that
+    /// enter start at w = 0 (or the static compression with weight) at rest, then each
+    /// footfall applies the heel-strike rule; the contacts become `new_contacts`.
+    fn transfer_crowd(
+        &self,
+        run: &mut Run<'_>,
+        walkers: &[Walker],
+        new_contacts: &[(usize, f64)],
+        group: &[Event],
+    ) -> Result<(), ModelError> {
+        let k = self.ops.modes;
+        let old = std::mem::take(&mut run.crowd.contacts);
+        let x = &run.x;
+        let mut next = Contacts {
+            psi: vec![Vec::with_capacity(new_contacts.len()); k],
+            ..Contacts::default()
+        };
+        let mut state = Vec::with_capacity(2 * k + 2 * new_contacts.len());
+        state.extend_from_slice(&x[..2 * k]);
+        // The old places of the walkers, found by walking both lists in walker order.
+        let mut o = 0;
+        let mut psi = vec![0.0; k];
+        for &(w, position_m) in new_contacts {
+            while o < old.len() && old.walker[o] < w {
+                o += 1;
+            }
+            let stays = o < old.len() && old.walker[o] == w;
+            let walker = &walkers[w];
+            if stays && old.position_m[o] == position_m {
+                psi.iter_mut().zip(old.psi_of(o)).for_each(|(a, b)| *a = b);
+            } else {
+                let row = DVector::from_vec(self.bridge.interpolation_row(position_m)?);
+                psi.copy_from_slice(self.ops.participation(&row).as_slice());
+            }
+            let (mut body, mut velocity) = if stays {
+                (x[2 * k + 2 * o], x[2 * k + 2 * o + 1])
+            } else {
+                let w0 = match self.options.output.include_weight {
+                    true => walker
+                        .pedestrian
+                        .static_displacement_m(self.options.output.gravity_m_s2),
+                    false => 0.0,
+                };
+                (w0, 0.0)
+            };
+            if stays && self.options.continuous_body_motion {
+                for (j, (new, was)) in psi.iter().zip(old.psi_of(o)).enumerate() {
+                    body += (was - new) * x[j];
+                    velocity += (was - new) * x[k + j];
+                }
+            }
+            if let Some((_, kick)) = group
+                .iter()
+                .find(|e| e.1 == w && e.2.is_some())
+                .and_then(|e| e.2)
+            {
+                velocity = walker.rule.apply(velocity, kick);
+            }
+            state.extend([body, velocity]);
+            let ped = &walker.pedestrian;
+            next.walker.push(w);
+            next.position_m.push(position_m);
+            for (column, s) in next.psi.iter_mut().zip(&psi) {
+                column.push(*s);
+            }
+            next.stiffness.push(ped.stiffness_n_per_m);
+            next.damping.push(ped.damping_n_s_per_m);
+            next.inverse_mass.push(1.0 / ped.mass_kg);
+            next.omega.push(ped.omega_n());
+        }
+        run.crowd.contacts = next;
+        run.crowd.refresh();
+        run.x = state;
+        run.work.valid = false;
+        Ok(())
+    }
+}
