@@ -7,7 +7,7 @@
 
 use biodyn::{Gait, HeelStrikeRule, Pedestrian};
 use fe_beam::BridgeSpec;
-use pbi_core::{Channel, OutputOptions, Placement, Solver, SolverOptions, Walker};
+use pbi_core::{Channel, Integrator, OutputOptions, Placement, Solver, SolverOptions, Walker};
 
 fn group(pace_hz: f64, count: usize, headway_s: f64) -> Vec<Walker> {
     let bridge = BridgeSpec::paper_beam().build().unwrap();
@@ -29,13 +29,19 @@ fn group(pace_hz: f64, count: usize, headway_s: f64) -> Vec<Walker> {
         .collect()
 }
 
+/// A solver of the exact engine, whose carried decompositions and cache these tests are about.
 fn solver() -> Solver {
+    solver_of(Integrator::Exact)
+}
+
+fn solver_of(integrator: Integrator) -> Solver {
     let options = SolverOptions {
         output: OutputOptions {
             channels: Some(vec![Channel::ResponseAccel]),
             free_vibration_s: 1.0,
             ..OutputOptions::default()
         },
+        integrator,
         ..SolverOptions::default()
     };
     Solver::new(&BridgeSpec::paper_beam().build().unwrap(), options).unwrap()
@@ -128,5 +134,33 @@ fn a_cache_too_small_for_a_run_changes_nothing() {
             None,
             "budget {budget}"
         );
+    }
+}
+
+/// The structured integrator keeps no cache and runs on one thread, but a solver of either
+/// engine can run the other's runs before: a crowd by the structured integrator is the same to
+/// the bit on 1 and 2 threads, fresh or after runs of its own and of the exact engine.
+#[test]
+fn a_structured_crowd_is_the_same_whatever_ran_before_and_on_any_number_of_threads() {
+    let target = group(2.0, 16, 0.37);
+    let fresh = on_threads(1, || {
+        solver_of(Integrator::Structured).run(&target).unwrap()
+    });
+    assert!(fresh.stats.series_steps > 0, "{:?}", fresh.stats);
+    for threads in [1, 2] {
+        let again = on_threads(threads, || {
+            let mut s = solver_of(Integrator::Structured);
+            s.run(&group(1.9, 12, 0.5)).unwrap();
+            s.run(&target).unwrap()
+        });
+        assert_eq!(first_difference(&again.data[0], &fresh.data[0]), None);
+        let mut auto = solver_of(Integrator::Auto);
+        on_threads(threads, || auto.run(&group(2.1, 12, 0.37)).unwrap());
+        let mut structured = solver_of(Integrator::Structured);
+        let after = on_threads(threads, || {
+            structured.run(&group(2.1, 12, 0.37)).unwrap();
+            structured.run(&target).unwrap()
+        });
+        assert_eq!(first_difference(&after.data[0], &fresh.data[0]), None);
     }
 }
