@@ -19,16 +19,20 @@ Units are SI and written in every name: ``_m``, ``_s``, ``_hz``, ``_kg``, ``_m_s
 from __future__ import annotations
 
 import functools
-from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Set, Tuple, Union
+import inspect
+from dataclasses import asdict, dataclass, fields
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Set, Tuple, Union
 
 from . import errors
+from . import _display
 from . import _pbi
+from . import progress
 from ._pbi import Bridge, Response, Run, Scenario, __version__, default_scenario
 from .errors import (
     FileError,
     InputError,
     InputTypeError,
+    MissingDependencyError,
     MissingFileError,
     ModelError,
     OutputError,
@@ -51,6 +55,8 @@ __all__ = [
     "Pedestrian",
     "Walker",
     "Stream",
+    "CheckReport",
+    "MonteCarloReport",
     "SA",
     "SB",
     "SC",
@@ -69,14 +75,64 @@ __all__ = [
     "spectrogram",
     "comfort_class",
     "errors",
+    "progress",
     *errors.__all__,
     "__version__",
 ]
 
 
+def _is_number(value: Any) -> bool:
+    """What pyo3 reads as a float: anything with ``__float__`` but text."""
+    return not isinstance(value, (str, bytes)) and hasattr(type(value), "__float__")
+
+
+def _is_whole(value: Any) -> bool:
+    """What pyo3 reads as an integer: anything with ``__index__``."""
+    return hasattr(type(value), "__index__")
+
+
+def _is_pair(value: Any) -> bool:
+    return isinstance(value, tuple) and len(value) == 2 and all(_is_number(v) for v in value)
+
+
+#: The arguments pyo3 converts itself, by what each takes: (test, what is allowed). pyo3's
+#: message names no argument ("must be real number, not str"), so a TypeError of the extension
+#: is laid at the first of these that fails its test.
+_CONVERTED = {
+    **{
+        name: (_is_number, "a number (an int or a float)")
+        for name in (
+            "sample_rate_hz", "mass_kg", "max_lag_s", "ire_threshold", "window_s", "overlap",
+            "mass_ratio", "position_m", "step_time_cv", "kick_cv", "pace_frequency_hz",
+            "gravity_m_s2", "k_n_s_per_m", "max_walkers",
+        )
+    },
+    **{name: (_is_whole, "a whole number") for name in ("mode", "iterations", "zero_pad")},
+    "band_hz": (_is_pair, "a tuple of two numbers (from_hz, to_hz)"),
+}
+
+
+def _conversion_error(function: Any, error: TypeError, args: Any, kwargs: Any) -> InputTypeError:
+    """A TypeError of pyo3's argument conversion as a keyed :class:`InputTypeError`: the
+    argument, the value given and what the argument takes (keyless when no argument of
+    :data:`_CONVERTED` is to blame)."""
+    try:
+        given = inspect.signature(function).bind_partial(*args, **kwargs).arguments
+    except (TypeError, ValueError):
+        given = {}
+    for name, value in given.items():
+        test, allowed = _CONVERTED.get(name, (None, ""))
+        if test is not None and value is not None and not test(value):
+            out = InputTypeError(f"`{name}` = {value!r} (a {type(value).__name__}): give {allowed}")
+            out.key, out.value, out.allowed = name, repr(value), allowed
+            return out
+    return InputTypeError(str(error))
+
+
 def _checked(function: Any) -> Any:
     """``function`` of the extension with a wrong argument type raised as
-    :class:`InputTypeError` (a :class:`PbiError` and a :class:`TypeError`)."""
+    :class:`InputTypeError` (a :class:`PbiError` and a :class:`TypeError`), keyed by the
+    argument pyo3's conversion refused."""
 
     @functools.wraps(function)
     def call(*args: Any, **kwargs: Any) -> Any:
@@ -85,7 +141,7 @@ def _checked(function: Any) -> Any:
         except TypeError as e:
             if isinstance(e, PbiError):
                 raise
-            raise InputTypeError(str(e)) from e
+            raise _conversion_error(function, e, args, kwargs) from e
 
     return call
 
@@ -162,7 +218,7 @@ class Walker:
             )
 
     def to_dict(self) -> Dict[str, Any]:
-        """The ``[[walkers]]`` table this walker is."""
+        """The ``[[walkers]]`` table this walker is (``Walker.from_dict(w.to_dict()) == w``)."""
         out = _set_fields(self, leave_out={"pedestrian"})
         p = self.pedestrian
         if isinstance(p, str):
@@ -170,6 +226,25 @@ class Walker:
         elif isinstance(p, Pedestrian):
             out.update(asdict(p))
         return out
+
+    @staticmethod
+    def from_dict(table: Mapping[str, Any]) -> "Walker":
+        """The walker of a ``[[walkers]]`` table: ``preset``, or the four parameters of
+        :class:`Pedestrian`, and the walk's keys (a table with a ``file``, or a preset with
+        parameters overridden, has no :class:`Walker`: give it to a scenario as a dict)."""
+        table = _table_of(table, "walkers")
+        body = {f.name for f in fields(Pedestrian)}
+        walk = {f.name for f in fields(Walker)} - {"pedestrian"}
+        _refuse_unknown(table, body | walk | {"preset"}, "walkers")
+        given = {k: table[k] for k in body if table.get(k) is not None}
+        if table.get("preset") is not None and given:
+            key = sorted(given)[0]
+            raise InputError(f"`walkers.{key}`: a Walker has a preset or the four parameters, not both")
+        if given and len(given) != len(body):
+            missing = sorted(body - set(given))[0]
+            raise InputError(f"`walkers.{missing}`: missing: give the four parameters of a Pedestrian, or a preset")
+        pedestrian: Union[Pedestrian, str, None] = Pedestrian(**given) if given else table.get("preset")
+        return Walker(pedestrian, **{k: v for k, v in table.items() if k in walk})
 
 
 @dataclass(frozen=True)
@@ -216,6 +291,52 @@ class Stream:
         if self.population is not None:
             out["population"] = dict(self.population)
         return {"arrivals": arrivals, **out}
+
+    @staticmethod
+    def from_dict(table: Mapping[str, Any]) -> "Stream":
+        """The stream of a ``[[streams]]`` table (``Stream.from_dict(s.to_dict()) == s``)."""
+        table = _table_of(table, "streams")
+        own = {f.name for f in fields(Stream)} - {"persons_per_s", "persons_per_m2", "traffic_class", "deck_width_m"}
+        _refuse_unknown(table, own | {"arrivals"}, "streams")
+        arrivals = _table_of(table.get("arrivals", {}), "streams.arrivals")
+        kinds = {"flow": ["persons_per_s"], "density": ["persons_per_m2", "deck_width_m"], "traffic_class": ["class", "deck_width_m"]}
+        kind = arrivals.get("kind")
+        if kind not in kinds:
+            raise InputError(f"`streams.arrivals.kind` = {kind!r}: one of \"flow\", \"density\", \"traffic_class\"")
+        _refuse_unknown(arrivals, set(kinds[kind]) | {"kind"}, "streams.arrivals")
+        named = {"class": "traffic_class"}
+        given = {named.get(k, k): arrivals[k] for k in kinds[kind] if k in arrivals}
+        return Stream(**given, **{k: v for k, v in table.items() if k in own})
+
+
+def _table_of(table: Any, key: str) -> Dict[str, Any]:
+    if not isinstance(table, Mapping):
+        raise InputTypeError(f"`{key}`: {table!r}; give a dict with the keys of the table")
+    return dict(table)
+
+
+def _refuse_unknown(table: Mapping[str, Any], known: Set[str], key: str) -> None:
+    unknown = sorted(set(table) - known)
+    if unknown:
+        e = InputError(f"`{key}.{unknown[0]}`: unknown key; the keys are {', '.join(sorted(known))}")
+        e.key, e.allowed = f"{key}.{unknown[0]}", ", ".join(sorted(known))
+        raise e
+
+
+class CheckReport(Dict[str, Any]):
+    """The report of :func:`check`: a dict (the CLI's ``pbi check --json``) that a notebook
+    shows as a table of the checks."""
+
+    def _repr_html_(self) -> str:
+        return _display.check_html(self)
+
+
+class MonteCarloReport(Dict[str, Any]):
+    """The report of :func:`monte_carlo` (``monte-carlo.json``): a dict that a notebook shows
+    as a table of each model's statistics."""
+
+    def _repr_html_(self) -> str:
+        return _display.monte_carlo_html(self)
 
 
 def comfort_class(peak_accel_m_s2: Any) -> Any:
@@ -265,6 +386,7 @@ def simulate(
     models: Union[str, Sequence[str], None] = None,
     signal: Optional[str] = None,
     streams: Union[Stream, Mapping[str, Any], Sequence[Union[Stream, Mapping[str, Any]]], None] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Run:
     """Runs a scenario through the models.
 
@@ -276,8 +398,9 @@ def simulate(
     ``None``). ``signal`` overrides the scenario's ``[output] signal`` (``"raw"``, ``"lowpass:10"``,
     ``"wb"``, …). Returns a :class:`Run`: ``run["pbi"]["accel_m_s2"]`` is a numpy array,
     ``run.summary()`` what ``pbi run --json`` prints, ``run.to_pandas()`` a DataFrame.
+    ``progress(done, total)`` is called with the models run so far (:mod:`pbi.progress`).
     """
-    return _simulate(scenario, walkers, models, signal, streams)
+    return _simulate(scenario, walkers, models, signal, streams, progress)
 
 
 def _frame(columns: Mapping[str, Any]) -> "pandas.DataFrame":
@@ -304,13 +427,15 @@ def sweep(
     threads: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     out: Optional["PathLike"] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> "pandas.DataFrame":
     """A sweep of pace over F_p/F_1, as ``pbi sweep``: every (subject, pace, repetition) walk
     through every model, in parallel (``threads``, default all cores) with the GIL released;
     Ctrl-C stops it between walks. Arguments override the sweep file's keys (docs/sweeps.md);
     ``ratios`` is ``"FROM:TO:COUNT"`` or a sequence. With ``out``, writes the files of
     ``pbi sweep --out`` there; with ``shard=(k, n)`` only part k of n (for :func:`merge`).
-    Returns the rows of ``sweep.csv`` as a DataFrame (pandas needed)."""
+    ``progress(done, total)`` is called with the walks done (:mod:`pbi.progress`; the rows
+    do not depend on it). Returns the rows of ``sweep.csv`` as a DataFrame (pandas needed)."""
     columns = _sweep(
         sweep_file,
         scenario=scenario,
@@ -326,6 +451,7 @@ def sweep(
         threads=threads,
         shard=shard,
         out=out,
+        progress=progress,
     )
     return _frame(columns)
 
@@ -340,13 +466,15 @@ def monte_carlo(
     threads: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     out: Optional["PathLike"] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Optional["pandas.DataFrame"]:
     """A Monte Carlo over the scenario's streams, as ``pbi run --realisations N``: one row per
     (model, realisation) as ``monte-carlo.csv``; the report of ``monte-carlo.json`` (each
     model's statistics: mean, standard deviation, 95th percentile, comfort class) in
     ``frame.attrs["report"]``, and what is legal but suspect (an undamped first mode, a peak
     above g) in ``frame.attrs["warnings"]``. With ``shard=(k, n)`` writes part k of n to
-    ``out`` and returns ``None``."""
+    ``out`` and returns ``None``. ``progress(done, total)`` is called with the realisations
+    done, of every model (:mod:`pbi.progress`). The report is a :class:`MonteCarloReport`."""
     result = _monte_carlo(
         scenario,
         realisations=realisations,
@@ -356,12 +484,13 @@ def monte_carlo(
         threads=threads,
         shard=shard,
         out=out,
+        progress=progress,
     )
     if result is None:
         return None
     columns, report, warnings = result
     frame = _frame(columns)
-    frame.attrs["report"] = report
+    frame.attrs["report"] = MonteCarloReport(report)
     frame.attrs["warnings"] = warnings
     return frame
 
@@ -408,7 +537,7 @@ def check(
     *,
     models: bool = False,
     **settings: Any,
-) -> Dict[str, Any]:
+) -> "CheckReport":
     """The scenario's bridge checked to a footbridge guideline, as ``pbi check``: ``settings``
     are the keys of a scenario's ``[check]`` table (``guideline="hivoss"``, ``width_m=2.5``,
     ``traffic_class="TC3"``, ``bridge_class="C"``, ``k1=0.8``, …) and win over the scenario's
@@ -416,8 +545,8 @@ def check(
     with lateral modes each lateral crowd walking in time. The report as a dict: ``modes``,
     ``report`` (``inputs``, ``checks`` per mode and load case with their quantities, peak,
     limit and verdict, ``notes``), ``interaction``, ``lateral`` (its ``report`` and ``crowds``)
-    and ``verdict``."""
-    return _check(scenario, models=models, **settings)
+    and ``verdict``; a :class:`CheckReport` (a dict a notebook shows as a table)."""
+    return CheckReport(_check(scenario, models=models, **settings))
 
 
 def lateral_coefficients(

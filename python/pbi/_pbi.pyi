@@ -1,6 +1,6 @@
 # Type stubs of the extension module (crates/pbi-py). Units are SI, in every name.
 import os
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -9,6 +9,8 @@ import pandas
 _Path = Union[str, os.PathLike[str]]
 _ScenarioLike = Union["Scenario", Mapping[str, Any], _Path, None]
 _Models = Union[str, Sequence[str]]
+_Progress = Optional[Callable[[int, int], Any]]
+_Floats = npt.ArrayLike
 
 __version__: str
 
@@ -23,7 +25,7 @@ class Bridge:
         """An FE beam bridge from a dict with the keys of a `[beam]` bridge file."""
     @staticmethod
     def beam(
-        spans_m: Sequence[float],
+        spans_m: _Floats,
         flexural_rigidity_n_m2: float,
         mass_per_length_kg_per_m: float,
         damping_ratios: Optional[Sequence[float]] = None,
@@ -40,11 +42,11 @@ class Bridge:
         """The paper's beam (W30x132, 14.64 m, F_1 tuned to 2.15 Hz, measured damping)."""
     @staticmethod
     def modal(
-        frequencies_hz: Sequence[float],
-        damping_ratios: Sequence[float],
-        shapes: Union[Sequence[Sequence[float]], npt.NDArray[np.float64]],
-        stations_m: Sequence[float],
-        modal_masses_kg: Optional[Sequence[float]] = None,
+        frequencies_hz: _Floats,
+        damping_ratios: _Floats,
+        shapes: _Floats,
+        stations_m: _Floats,
+        modal_masses_kg: Optional[_Floats] = None,
         name: Optional[str] = None,
         response_position_m: Optional[float] = None,
         interpolation: Optional[str] = None,
@@ -66,13 +68,19 @@ class Bridge:
         """Writes the bridge as `pbi export` does into the folder `out`: `modal.toml`,
         `shapes.csv` and, for an fe-beam bridge, `matrices.toml`, `M.mtx`, `K.mtx`,
         `line.csv`; returns the files' names."""
-    def mode_shapes(self, positions_m: Sequence[float], n: Optional[int] = None) -> npt.NDArray[np.float64]:
+    def mode_shapes(self, positions_m: _Floats, n: Optional[int] = None) -> npt.NDArray[np.float64]:
         """Mass-normalised mode shapes [1/√kg] at the positions: positions × modes."""
     def coupled_modes(
-        self, pedestrian: Union[str, Any], positions_m: Optional[Sequence[float]] = None
+        self, pedestrian: Union[str, Any], positions_m: Optional[_Floats] = None
     ) -> Dict[str, npt.NDArray[Any]]:
         """Frozen-time coupled modes with the pedestrian standing at each position: arrays
         `position_m`, `mode`, `frequency_hz`, `natural_frequency_hz`, `damping_ratio`."""
+    def to_dict(self) -> Dict[str, Any]:
+        """A beam's keys as `Bridge.from_dict` takes them; a modal bridge's from arrays as
+        `Bridge.modal`'s keywords."""
+    def __eq__(self, other: object) -> bool: ...
+    def _repr_html_(self) -> str: ...
+    def __reduce__(self) -> Tuple[Any, ...]: ...
 
 class Scenario:
     """A checked scenario: bridge, walkers or streams, output and model options."""
@@ -92,6 +100,15 @@ class Scenario:
     def sample_rate_hz(self) -> float: ...
     @property
     def first_frequency_hz(self) -> float: ...
+    @property
+    def walkers(self) -> int: ...
+    @property
+    def streams(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """The scenario's keys as `Scenario.from_dict` takes them (paths absolute, the name)."""
+    def __eq__(self, other: object) -> bool: ...
+    def _repr_html_(self) -> str: ...
+    def __reduce__(self) -> Tuple[Any, ...]: ...
 
 class Response:
     """One model's response: channels as numpy arrays, `time_s` first."""
@@ -106,6 +123,8 @@ class Response:
     def __len__(self) -> int: ...
     def contact_position_m(self, walker: int) -> npt.NDArray[np.float64]: ...
     def to_pandas(self) -> pandas.DataFrame: ...
+    def _repr_html_(self) -> str: ...
+    def __reduce__(self) -> Tuple[Any, ...]: ...
 
 class Run:
     """A scenario run through one or more models."""
@@ -117,6 +136,8 @@ class Run:
     def __len__(self) -> int: ...
     def __iter__(self) -> Iterator[str]: ...
     def to_pandas(self) -> pandas.DataFrame: ...
+    def _repr_html_(self) -> str: ...
+    def __reduce__(self) -> Tuple[Any, ...]: ...
 
 def default_scenario() -> Scenario: ...
 def simulate(
@@ -125,12 +146,13 @@ def simulate(
     models: Optional[_Models] = None,
     signal: Optional[str] = None,
     streams: Any = None,
+    progress: _Progress = None,
 ) -> Run: ...
 def sweep(
     sweep_file: Optional[_Path] = None,
     *,
     scenario: _ScenarioLike = None,
-    ratios: Union[str, Sequence[float], None] = None,
+    ratios: Union[str, _Floats, None] = None,
     metronome: Optional[bool] = None,
     subjects: Union[str, Sequence[str], None] = None,
     models: Optional[_Models] = None,
@@ -142,6 +164,7 @@ def sweep(
     threads: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     out: Optional[_Path] = None,
+    progress: _Progress = None,
 ) -> Dict[str, Any]:
     """The rows of `sweep.csv` as columns (numpy arrays of numbers, lists otherwise)."""
 def monte_carlo(
@@ -154,19 +177,20 @@ def monte_carlo(
     threads: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     out: Optional[_Path] = None,
+    progress: _Progress = None,
 ) -> Optional[Tuple[Dict[str, Any], Dict[str, Any], List[str]]]:
     """The realisations as columns, the report as a dict, the warnings; `None` for a shard."""
 def merge(shards: Sequence[_Path], out: _Path) -> str:
     """Merges the shard folders of one sweep or Monte Carlo into `out`, as `pbi merge`."""
 def identify(
-    accel_m_s2: Sequence[float],
+    accel_m_s2: _Floats,
     sample_rate_hz: float,
     mass_kg: float,
-    heel_strikes_s: Sequence[float],
+    heel_strikes_s: _Floats,
     rule: str = "both",
 ) -> List[Dict[str, Any]]: ...
 def compare(
-    measured_accel_m_s2: Sequence[float],
+    measured_accel_m_s2: _Floats,
     sample_rate_hz: float,
     scenario: _ScenarioLike = None,
     models: Optional[_Models] = None,
@@ -182,7 +206,7 @@ def check(
 ) -> Dict[str, Any]:
     """A scenario's bridge to a guideline; the report as a dict."""
 def lateral_coefficients(
-    frequencies_hz: Optional[Sequence[float]] = None,
+    frequencies_hz: Optional[_Floats] = None,
     *,
     pedestrian: Union[str, Mapping[str, Any], None] = None,
     pace_frequency_hz: float = 1.8,
@@ -211,12 +235,12 @@ def tmd(
     mode: int = 1,
     position_m: Optional[float] = None,
     iterations: int = 40,
-    paces_hz: Optional[Sequence[float]] = None,
+    paces_hz: Optional[_Floats] = None,
     own_pace: bool = False,
 ) -> Dict[str, Any]:
     """A tuned mass damper for a scenario, as `pbi tmd`; the design as a dict."""
 def spectrogram(
-    signal: Sequence[float],
+    signal: _Floats,
     sample_rate_hz: float,
     band_hz: Tuple[float, float] = (1.0, 4.0),
     window_s: float = 4.0,
@@ -229,3 +253,15 @@ def comfort_class(peak_accel_m_s2: float) -> str:
     """The Sétra (2006) comfort class of a vertical peak acceleration [m/s²] (its
     magnitude), as the sweep's ``comfort_class`` column names it."""
 def pedestrian(name: str) -> Dict[str, float]: ...
+def _bridge(kind: str, payload: Any) -> Bridge: ...
+def _scenario(kind: str, payload: Any, name: str, source: str) -> Scenario: ...
+def _run(models: List[str], responses: List[Response], report: Dict[str, Any]) -> Run: ...
+def _response(
+    model: str,
+    sample_rate_hz: float,
+    response_position_m: float,
+    on_deck_s: List[Tuple[float, float]],
+    channels: List[Tuple[str, npt.NDArray[np.float64]]],
+    tracks: List[Tuple[int, List[float]]],
+    samples: int,
+) -> Response: ...

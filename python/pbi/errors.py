@@ -27,6 +27,7 @@ __all__ = [
     "ModelError",
     "ShardError",
     "OutputError",
+    "MissingDependencyError",
 ]
 
 
@@ -77,6 +78,12 @@ class ShardError(PbiError):
 
 class OutputError(PbiError, _Described):
     """An output cannot be written (``filename`` is the file)."""
+
+
+class MissingDependencyError(PbiError, ModuleNotFoundError):
+    """An optional dependency pbi imports only where it is needed (tqdm for
+    :func:`pbi.progress.tqdm`) is not installed: a :class:`PbiError` that is also the
+    :class:`ModuleNotFoundError` Python code expects (``name`` is the module)."""
 
 
 def _rekeyed(error: PbiError, key: str) -> PbiError:

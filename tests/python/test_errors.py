@@ -3,6 +3,7 @@ allowed; none crashes the interpreter (a panic would surface as pyo3's PanicExce
 is not a PbiError, and fail these tests)."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -146,10 +147,6 @@ def test_wrong_bridges():
     assert "beam" in (e.key or str(e))
     with pytest.raises(InputError):
         ok.modes(5)
-    with pytest.raises(PbiError):
-        import pickle
-
-        pickle.dumps(ok)
 
 
 def test_the_hierarchy():
@@ -250,3 +247,63 @@ def test_comfort_classes_as_the_sweep_names_them():
     assert e.key == "peak_accel_m_s2[1]"
     raises(InputTypeError, pbi.comfort_class, True)
     raises(InputTypeError, pbi.comfort_class, ["high"])
+
+
+def test_a_conversion_of_an_argument_names_it():
+    """Where pyo3's own conversion gave a message naming no argument (issue 36)."""
+    fs = 100.0
+    accel = np.sin(2 * np.pi * 2 * np.arange(0, 10, 1 / fs))
+    strikes = np.arange(0.5, 9, 0.5)
+    e = raises(InputTypeError, pbi.identify, accel, "100", 70.0, strikes)
+    assert e.key == "sample_rate_hz" and e.value == "'100'" and "number" in e.allowed, str(e)
+    e = raises(InputTypeError, pbi.identify, accel, fs, "heavy", strikes)
+    assert e.key == "mass_kg"
+    e = raises(InputTypeError, pbi.spectrogram, accel, fs, band_hz=3.0)
+    assert e.key == "band_hz" and e.value == "3.0" and "two numbers" in e.allowed, str(e)
+    assert "band_hz" in str(e) and "3.0" in str(e)
+    e = raises(InputTypeError, pbi.compare, accel, fs, max_lag_s="long")
+    assert e.key == "max_lag_s"
+
+
+@pytest.mark.parametrize(
+    "call, kwargs, kind, key",
+    [
+        (pbi.tmd, dict(mode=-1), InputError, "mode"),
+        (pbi.tmd, dict(iterations=-3), InputError, "iterations"),
+        (pbi.tmd, dict(mode=1.5), InputTypeError, "mode"),
+        (pbi.spectrogram, dict(signal=[0.0] * 1000, sample_rate_hz=100.0, zero_pad=-1), InputError, "zero_pad"),
+        (pbi.spectrogram, dict(signal=[0.0] * 1000, sample_rate_hz=100.0, zero_pad=2.0), InputTypeError, "zero_pad"),
+        (pbi.sweep, dict(ratios="1:1:1", shard=(-1, 2), out="x"), InputError, "shard"),
+        (pbi.sweep, dict(ratios="1:1:1", shard=3, out="x"), InputTypeError, "shard"),
+    ],
+)
+def test_whole_numbers_with_a_default_are_keyed(call, kwargs, kind, key):
+    e = raises(kind, call, **kwargs)
+    assert e.key == key, str(e)
+
+
+def test_a_modal_bridge_from_arrays_blames_the_argument():
+    stations = np.linspace(0, 10, 11)
+    shape = np.sin(np.pi * stations / 10)[:, None] / 100
+    bad = shape.copy()
+    bad[4, 0] = math.nan
+    e = raises(InputError, pbi.Bridge.modal, [2.0], [0.01], bad, stations)
+    assert e.key == "shapes[4][0]" and e.file is None and e.line is None, str(e)
+    assert "finite" in e.allowed and "unit" not in str(e)
+    unsorted = stations.copy()
+    unsorted[[3, 4]] = unsorted[[4, 3]]
+    e = raises(InputError, pbi.Bridge.modal, [2.0], [0.01], shape, unsorted)
+    assert e.key == "stations_m[4]" and e.value == "3" and "increase" in e.allowed, str(e)
+    assert e.file is None and not re.search(r"line \d", str(e)) and "shift" not in str(e)
+    # A row of the wrong length is the row of `shapes`, not a line of a file.
+    rows = [[0.01]] * 5 + [[0.01, 0.02]] + [[0.01]] * 5
+    e = raises(InputError, pbi.Bridge.modal, [2.0], [0.01], rows, stations)
+    assert e.key == "shapes[5]" and e.file is None and not re.search(r"line \d", str(e)), str(e)
+
+
+def test_a_missing_field_is_keyed_by_the_field():
+    beam = {"spans_m": [10.0], "supports": [{"kind": "pin"}, {"kind": "roller"}], "mass_per_length_kg_per_m": 500.0}
+    e = raises(InputError, pbi.Bridge.from_dict, {"beam": beam})
+    assert e.key == "beam.flexural_rigidity_n_m2", e.key
+    e = raises(InputError, pbi.Scenario.from_dict, {"streams": [{"duration_s": 10.0}]})
+    assert e.key == "streams[0].arrivals", e.key

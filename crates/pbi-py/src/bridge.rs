@@ -2,6 +2,7 @@
 //! coupled modes and export.
 
 use crate::errors::{Failure, OrRaise};
+use crate::scenario::Scenario;
 use crate::value::from_dict;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -12,24 +13,35 @@ use std::path::PathBuf;
 #[pyclass(module = "pbi", frozen)]
 pub struct Bridge {
     pub(crate) inner: pbi::fe_beam::Bridge,
-    /// Where it came from, to send it to another process (`None`: built from arrays).
-    origin: Option<Origin>,
+    /// What it is made of: to send it to another process (pickling), to compare it and to
+    /// give it back as a dict.
+    origin: Origin,
 }
 
 impl Bridge {
-    /// A bridge built in Rust (it travels to another process only as what it is made of).
-    pub(crate) fn built(inner: pbi::fe_beam::Bridge) -> Bridge {
+    /// A scenario's bridge (with its dampers and occupants): made again with the scenario.
+    pub(crate) fn of_scenario(inner: pbi::fe_beam::Bridge, scenario: Py<Scenario>) -> Bridge {
         Bridge {
             inner,
-            origin: None,
+            origin: Origin::Scenario(scenario),
         }
     }
 }
 
-#[derive(Clone)]
 enum Origin {
+    /// A bridge file.
     File(PathBuf),
+    /// An FE beam bridge file's contents (a dict, `Bridge.beam`, `Bridge.paper_beam`), as TOML.
     Toml(String),
+    /// `Bridge.modal`'s arrays: the file of a `[modal]` bridge as TOML, and the table of its
+    /// shapes.
+    Modal {
+        spec: String,
+        stations_m: Vec<f64>,
+        shapes: Vec<Vec<f64>>,
+    },
+    /// The bridge of a scenario.
+    Scenario(Py<Scenario>),
 }
 
 #[pymethods]
@@ -202,15 +214,7 @@ impl Bridge {
         let mut file = toml::Table::new();
         file.insert("name".into(), name);
         file.insert("modal".into(), toml::Value::Table(section));
-        let spec: pbi::fe_beam::ModalBridgeSpec =
-            crate::value::deserialize(file.into(), "bridge").or_raise()?;
-        let inner = spec
-            .build_from_shapes("shapes", &stations_m, &shapes)
-            .or_raise()?;
-        Ok(Bridge {
-            inner,
-            origin: None,
-        })
+        Bridge::modal_of(toml_text(&toml::Value::Table(file)), stations_m, shapes)
     }
 
     /// The bridge's name.
@@ -403,36 +407,141 @@ impl Bridge {
 
     fn __repr__(&self) -> String {
         format!(
-            "Bridge({:?}, {:.2} m, F_1 = {:.4} Hz)",
-            self.inner.name,
+            "Bridge({}, {:.2} m, F_1 = {:.4} Hz)",
+            self.label(),
             self.inner.line.deck_length_m(),
             self.inner.modes.frequencies_hz()[0]
         )
+    }
+
+    /// A notebook's view: the name, deck length, DOFs and the modes (frequency, damping, modal
+    /// mass), as an HTML table (`pbi._display`).
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py()
+            .import("pbi._display")?
+            .call_method1("bridge_html", (slf,))
+    }
+
+    /// The bridge as the keys its constructor takes: an FE beam's as `Bridge.from_dict` takes
+    /// them (so `Bridge.from_dict(b.to_dict()) == b`), a modal bridge's from arrays as
+    /// `Bridge.modal`'s keywords (`Bridge.modal(**b.to_dict()) == b`). A bridge of a `[modal]`
+    /// or `[matrices]` file, or a scenario's, has none (an `InputError`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match &self.origin {
+            Origin::Toml(text) => crate::data::object(py, &parse(text, "bridge")?),
+            Origin::File(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| Failure::other(format!("`{}`: {e}", path.display())))
+                    .or_raise()?;
+                let value = parse(&text, "bridge")?;
+                if value.get("beam").is_none() {
+                    return Err(Failure::input(
+                        "bridge",
+                        path.display(),
+                        "only an FE beam bridge file (`[beam]`) has the form of a dict; a \
+                         `[modal]` or `[matrices]` file is read with Bridge.from_file",
+                    )
+                    .into());
+                }
+                crate::data::object(py, &value)
+            }
+            Origin::Modal {
+                spec,
+                stations_m,
+                shapes,
+            } => {
+                let file = parse(spec, "bridge")?;
+                let out = PyDict::new(py);
+                let modal = &file["modal"];
+                for key in ["frequencies_hz", "damping_ratios", "modal_masses_kg"] {
+                    if let Some(v) = modal.get(key) {
+                        let values: Vec<f64> = v
+                            .as_array()
+                            .into_iter()
+                            .flatten()
+                            .filter_map(toml::Value::as_float)
+                            .collect();
+                        out.set_item(key, PyArray1::from_vec(py, values))?;
+                    }
+                }
+                let table = if shapes.is_empty() || shapes[0].is_empty() {
+                    numpy::PyArray2::zeros(py, [shapes.len(), 0], false)
+                } else {
+                    numpy::PyArray2::from_vec2(py, shapes)
+                        .map_err(|e| Failure::other(e.to_string()))
+                        .or_raise()?
+                };
+                out.set_item("shapes", table)?;
+                out.set_item("stations_m", PyArray1::from_slice(py, stations_m))?;
+                out.set_item("name", file.get("name").and_then(toml::Value::as_str))?;
+                for key in ["response_position_m", "interpolation"] {
+                    out.set_item(
+                        key,
+                        modal
+                            .get(key)
+                            .map(|v| crate::data::object(py, v))
+                            .transpose()?,
+                    )?;
+                }
+                Ok(out.into_any())
+            }
+            Origin::Scenario(_) => Err(Failure::input(
+                "bridge",
+                "a scenario's bridge",
+                "a scenario's bridge has no dict of its own: its keys are the scenario's \
+                 (`scenario.to_dict()[\"bridge\"]`)",
+            )
+            .into()),
+        }
+    }
+
+    /// Two bridges are equal when they are made of the same: the same file, the same keys
+    /// (as a dict or a file's contents), the same arrays, the same scenario's.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let Ok(other) = other.cast::<Bridge>() else {
+            return Ok(false);
+        };
+        let other = &other.get().origin;
+        Ok(match (&self.origin, other) {
+            (Origin::File(a), Origin::File(b)) => absolute(a) == absolute(b),
+            (Origin::Toml(a), Origin::Toml(b)) => parse(a, "bridge")? == parse(b, "bridge")?,
+            (
+                Origin::Modal {
+                    spec: a,
+                    stations_m: xa,
+                    shapes: sa,
+                },
+                Origin::Modal {
+                    spec: b,
+                    stations_m: xb,
+                    shapes: sb,
+                },
+            ) => xa == xb && sa == sb && parse(a, "bridge")? == parse(b, "bridge")?,
+            (Origin::Scenario(a), Origin::Scenario(b)) => {
+                Python::attach(|py| a.bind(py).as_any().eq(b.bind(py)))?
+            }
+            _ => false,
+        })
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let me = slf.get();
         let rebuild = py.import("pbi._pbi")?.getattr("_bridge")?;
-        let args = match &me.origin {
-            Some(Origin::File(p)) => ("file", p.display().to_string()),
-            Some(Origin::Toml(t)) => ("toml", t.clone()),
-            None => {
-                return Err(Failure::other(
-                    "a bridge built from arrays cannot be sent to another process: write it \
-                     to a modal bridge file (docs/external-bridges.md) and use \
-                     Bridge.from_file",
-                )
-                .into());
+        let args: Bound<'py, PyTuple> = match &me.origin {
+            // By its absolute path: a worker may run in another folder.
+            Origin::File(p) => ("file", absolute(p).display().to_string()).into_pyobject(py)?,
+            Origin::Toml(t) => ("toml", t.as_str()).into_pyobject(py)?,
+            Origin::Modal {
+                spec,
+                stations_m,
+                shapes,
+            } => {
+                ("modal", (spec.as_str(), stations_m.clone(), shapes.clone())).into_pyobject(py)?
             }
+            Origin::Scenario(s) => ("scenario", s.clone_ref(py)).into_pyobject(py)?,
         };
-        PyTuple::new(
-            py,
-            [
-                rebuild,
-                PyTuple::new(py, [args.0, args.1.as_str()])?.into_any(),
-            ],
-        )
+        PyTuple::new(py, [rebuild, args.into_any()])
     }
 }
 
@@ -445,7 +554,7 @@ impl Bridge {
             .or_raise()?;
         Ok(Bridge {
             inner: spec.build().or_raise()?,
-            origin: Some(Origin::Toml(text)),
+            origin: Origin::Toml(text),
         })
     }
 
@@ -453,9 +562,68 @@ impl Bridge {
         let inner = py.detach(|| pbi::study::load_bridge(&path)).or_raise()?;
         Ok(Bridge {
             inner,
-            origin: Some(Origin::File(path)),
+            origin: Origin::File(path),
         })
     }
+
+    /// A modal bridge from the text of its file (`[modal]`, its shapes given apart) and the
+    /// table of shapes: stations ascending, errors keyed by the arguments of `Bridge.modal`.
+    fn modal_of(spec: String, stations_m: Vec<f64>, shapes: Vec<Vec<f64>>) -> PyResult<Bridge> {
+        if let Some(i) = (1..stations_m.len()).find(|&i| stations_m[i] <= stations_m[i - 1]) {
+            return Err(Failure::input(
+                &format!("stations_m[{i}]"),
+                stations_m[i],
+                &format!(
+                    "the stations must increase along the walking line (stations_m[{}] = {})",
+                    i - 1,
+                    stations_m[i - 1]
+                ),
+            )
+            .into());
+        }
+        let parsed: pbi::fe_beam::ModalBridgeSpec =
+            crate::value::deserialize(parse(&spec, "bridge")?, "bridge").or_raise()?;
+        let inner = parsed
+            .build_from_shapes("shapes", &stations_m, &shapes)
+            .map_err(|e| match e {
+                // The table is the argument `shapes`, not a file: its row, not a line.
+                pbi::fe_beam::BeamError::File { line, message, .. } => {
+                    let key = line.map_or("shapes".to_string(), |l| format!("shapes[{}]", l - 1));
+                    Failure::at(&key, &message)
+                }
+                e => Failure::from(e),
+            })
+            .or_raise()?;
+        Ok(Bridge {
+            inner,
+            origin: Origin::Modal {
+                spec,
+                stations_m,
+                shapes,
+            },
+        })
+    }
+
+    /// The bridge's name for its repr: quoted, or what it is when it has none.
+    pub(crate) fn label(&self) -> String {
+        match (&self.inner.name, &self.origin) {
+            (n, _) if !n.is_empty() => format!("{n:?}"),
+            (_, Origin::Modal { .. }) => "modal bridge".into(),
+            _ => "unnamed".into(),
+        }
+    }
+}
+
+/// A TOML text pbi wrote (a bridge's or a scenario's), as its value.
+pub(crate) fn parse(text: &str, what: &str) -> PyResult<toml::Value> {
+    toml::from_str(text)
+        .map_err(|e| Failure::other(format!("{what} as TOML: {e}")))
+        .or_raise()
+}
+
+/// `path` from the root (as given when it cannot be made so).
+pub(crate) fn absolute(path: &std::path::Path) -> PathBuf {
+    std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
 /// A pedestrian given in Python: a Table 1 preset's name or an object with the four
@@ -493,16 +661,31 @@ pub(crate) fn toml_text(value: &toml::Value) -> String {
     toml::to_string(value).expect("a table of TOML values serialises")
 }
 
-/// Rebuilds a pickled bridge.
+/// Rebuilds a pickled bridge: from a file, a beam's TOML, `Bridge.modal`'s arrays (`payload`
+/// the file's text, the stations and the shapes) or a scenario (its bridge).
 #[pyfunction]
-pub fn _bridge(kind: &str, payload: &str) -> PyResult<Bridge> {
-    Python::attach(|py| match kind {
-        "file" => Bridge::load(py, PathBuf::from(payload)),
-        _ => {
-            let value: toml::Value = toml::from_str(payload)
-                .map_err(|e| Failure::other(format!("a pickled bridge: {e}")))
-                .or_raise()?;
-            Bridge::of_spec(crate::value::deserialize(value, "bridge").or_raise()?)
+pub fn _bridge(kind: &str, payload: &Bound<'_, PyAny>) -> PyResult<Bridge> {
+    let py = payload.py();
+    match kind {
+        "file" => Bridge::load(py, payload.extract()?),
+        "modal" => {
+            let (spec, stations_m, shapes): (String, Vec<f64>, Vec<Vec<f64>>) =
+                payload.extract()?;
+            Bridge::modal_of(spec, stations_m, shapes)
         }
-    })
+        "scenario" => {
+            let scenario = payload.cast::<Scenario>()?;
+            Ok(Bridge::of_scenario(
+                scenario.get().inner.bridge.clone(),
+                scenario.clone().unbind(),
+            ))
+        }
+        _ => {
+            let text: String = payload.extract()?;
+            Bridge::of_spec(
+                crate::value::deserialize(parse(&text, "a pickled bridge")?, "bridge")
+                    .or_raise()?,
+            )
+        }
+    }
 }

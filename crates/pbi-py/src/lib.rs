@@ -28,6 +28,8 @@ fn _pbi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(bridge::_bridge, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(run::_run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::_response, m)?)?;
     study::register(m)?;
     lateral::register(m)?;
     Ok(())

@@ -8,7 +8,7 @@ use numpy::PyArray1;
 use pbi::study::Model;
 use pbi::types::{Channel, Response as RustResponse};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyTuple};
 use std::ops::ControlFlow;
 
 /// One model's response: every channel as a numpy array (SI units in the names).
@@ -162,6 +162,38 @@ impl Response {
         pandas.call_method("DataFrame", (columns,), Some(&kwargs))
     }
 
+    /// A notebook's view: the model, the samples and each channel's peak, as an HTML table
+    /// (`pbi._display`).
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py()
+            .import("pbi._display")?
+            .call_method1("response_html", (slf,))
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let rebuild = py.import("pbi._pbi")?.getattr("_response")?;
+        let channels = PyList::empty(py);
+        for (name, values) in &self.channels {
+            channels.append((name, values.bind(py)))?;
+        }
+        let tracks: Vec<(usize, Vec<f64>)> = self
+            .tracks
+            .iter()
+            .map(|t| (t.first_sample, t.position_m.clone()))
+            .collect();
+        let args = (
+            &self.model,
+            self.sample_rate_hz,
+            self.response_position_m,
+            self.on_deck_s.clone(),
+            channels,
+            tracks,
+            self.samples,
+        )
+            .into_pyobject(py)?;
+        PyTuple::new(py, [rebuild, args.into_any()])
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Response({}, {} samples at {} Hz: {})",
@@ -180,8 +212,57 @@ pub struct Run {
     #[pyo3(get)]
     models: Vec<String>,
     responses: Vec<Py<Response>>,
-    /// The report (`pbi run --json`).
-    report: pbi::study::RunReport,
+    /// The report (`pbi run --json`) as Python objects, made once (a copy to each caller).
+    report: Py<PyAny>,
+}
+
+/// Rebuilds a pickled response: its channels (made read-only again) and tracks.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn _response(
+    py: Python<'_>,
+    model: String,
+    sample_rate_hz: f64,
+    response_position_m: f64,
+    on_deck_s: Vec<(f64, f64)>,
+    channels: Vec<(String, Bound<'_, PyArray1<f64>>)>,
+    tracks: Vec<(usize, Vec<f64>)>,
+    samples: usize,
+) -> PyResult<Response> {
+    let flags = PyDict::new(py);
+    flags.set_item("write", false)?;
+    let channels = channels
+        .into_iter()
+        .map(|(name, values)| {
+            values.call_method("setflags", (), Some(&flags))?;
+            Ok((name, values.unbind()))
+        })
+        .collect::<PyResult<_>>()?;
+    Ok(Response {
+        model,
+        sample_rate_hz,
+        response_position_m,
+        on_deck_s,
+        channels,
+        tracks: tracks
+            .into_iter()
+            .map(|(first_sample, position_m)| pbi::types::Track {
+                first_sample,
+                position_m,
+            })
+            .collect(),
+        samples,
+    })
+}
+
+/// Rebuilds a pickled run.
+#[pyfunction]
+pub fn _run(models: Vec<String>, responses: Vec<Py<Response>>, report: Py<PyAny>) -> Run {
+    Run {
+        models,
+        responses,
+        report,
+    }
 }
 
 #[pymethods]
@@ -190,7 +271,8 @@ impl Run {
     /// model's summary (peak, RMS, VDV, comfort class, EN 1990 check), as a dict.
     /// A new dict at each call: editing it changes neither the run nor the next summary.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::data::object(py, &self.report)
+        py.import("copy")?
+            .call_method1("deepcopy", (self.report.bind(py),))
     }
 
     fn __getitem__<'py>(&self, py: Python<'py>, model: &str) -> PyResult<Bound<'py, Response>> {
@@ -231,6 +313,22 @@ impl Run {
     fn __repr__(&self) -> String {
         format!("Run({})", self.models.join(", "))
     }
+
+    /// A notebook's view: each model's peak, RMS, VDV and comfort class, as an HTML table
+    /// (`pbi._display`).
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py()
+            .import("pbi._display")?
+            .call_method1("run_html", (slf,))
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let rebuild = py.import("pbi._pbi")?.getattr("_run")?;
+        let responses: Vec<Bound<'py, Response>> =
+            self.responses.iter().map(|r| r.bind(py).clone()).collect();
+        let args = (self.models.clone(), responses, self.report.bind(py)).into_pyobject(py)?;
+        PyTuple::new(py, [rebuild, args.into_any()])
+    }
 }
 
 /// The models named in a Python argument (a string or a sequence of them).
@@ -260,7 +358,7 @@ pub(crate) fn names_of(
 
 /// Runs a scenario (or walkers on a bridge) through the models.
 #[pyfunction]
-#[pyo3(signature = (scenario=None, walkers=None, models=None, signal=None, streams=None))]
+#[pyo3(signature = (scenario=None, walkers=None, models=None, signal=None, streams=None, progress=None))]
 pub fn simulate(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
@@ -268,7 +366,9 @@ pub fn simulate(
     models: Option<&Bound<'_, PyAny>>,
     signal: Option<&str>,
     streams: Option<&Bound<'_, PyAny>>,
+    progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Run> {
+    let progress = crate::study::callback(progress)?;
     let given = |o: Option<&Bound<'_, PyAny>>| o.is_some_and(|o| !o.is_none());
     let models = match models {
         Some(m) => models_of(m)?,
@@ -276,7 +376,7 @@ pub fn simulate(
     };
     let chosen = match scenario {
         Some(b) if b.cast::<Bridge>().is_ok() => {
-            let bridge = b.cast::<Bridge>().expect("a bridge").get();
+            let bridge = b.cast::<Bridge>().expect("a bridge");
             let spec = PyDict::new(py);
             if let Some(w) = walkers.filter(|w| !w.is_none()) {
                 spec.set_item("walkers", walkers_of(w)?)?;
@@ -302,17 +402,31 @@ pub fn simulate(
         models: models.clone(),
         ..Default::default()
     };
-    // Ctrl-C between models (one model's run is not interrupted): its exception kept.
-    let signal = std::sync::Mutex::new(None);
-    let progress = || match Python::attach(|py| py.check_signals()) {
+    // Ctrl-C between models (one model's run is not interrupted), and the caller's progress
+    // after each: its exception kept.
+    let failure = std::sync::Mutex::new(None);
+    let total = models.len();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    if let Some(p) = &progress {
+        p.call1((0, total))?;
+    }
+    let progress = progress.map(Bound::unbind);
+    let after_each = || match Python::attach(|py| {
+        py.check_signals()?;
+        let done = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        match &progress {
+            Some(p) => p.call1(py, (done, total)).map(drop),
+            None => Ok(()),
+        }
+    }) {
         Ok(()) => ControlFlow::Continue(()),
         Err(e) => {
-            *signal.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+            *failure.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
             ControlFlow::Break(())
         }
     };
-    let done = py.detach(|| pbi::study::run::run(&scenario, &request, &progress));
-    if let Some(e) = signal.into_inner().unwrap_or_else(|e| e.into_inner()) {
+    let done = py.detach(|| pbi::study::run::run(&scenario, &request, &after_each));
+    if let Some(e) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {
         return Err(e);
     }
     let pbi::study::run::Report { runs, report } = done.or_raise()?;
@@ -326,7 +440,7 @@ pub fn simulate(
     Ok(Run {
         models: models.iter().map(|m| m.name().to_string()).collect(),
         responses,
-        report,
+        report: crate::data::object(py, &report)?.unbind(),
     })
 }
 

@@ -1,6 +1,6 @@
 //! `pbi.Scenario`: a scenario from a file, a dict or a bridge, and the default one.
 
-use crate::bridge::{Bridge, toml_text};
+use crate::bridge::{Bridge, absolute, parse, toml_text};
 use crate::errors::{Failure, OrRaise};
 use crate::value::from_dict;
 use pbi::study::ScenarioFile;
@@ -16,14 +16,30 @@ pub struct Scenario {
     spec: Spec,
 }
 
-#[derive(Clone)]
 pub(crate) enum Spec {
     Default,
     File(PathBuf),
     /// A dict, as TOML text.
     Toml(String),
-    /// Built on a bridge given apart: not sent to other processes.
-    OnBridge,
+    /// A dict (as TOML text) on a bridge given apart.
+    OnBridge {
+        toml: String,
+        bridge: Py<Bridge>,
+    },
+}
+
+impl Clone for Spec {
+    fn clone(&self) -> Spec {
+        match self {
+            Spec::Default => Spec::Default,
+            Spec::File(p) => Spec::File(p.clone()),
+            Spec::Toml(t) => Spec::Toml(t.clone()),
+            Spec::OnBridge { toml, bridge } => Python::attach(|py| Spec::OnBridge {
+                toml: toml.clone(),
+                bridge: bridge.clone_ref(py),
+            }),
+        }
+    }
 }
 
 impl Scenario {
@@ -57,19 +73,67 @@ impl Scenario {
         self.inner.with_signal(parsed).or_raise()
     }
 
-    pub(crate) fn spec(&self) -> PyResult<(String, String)> {
-        Ok(match &self.spec {
-            Spec::Default => ("default".into(), String::new()),
-            Spec::File(p) => ("file".into(), p.display().to_string()),
-            Spec::Toml(t) => ("toml".into(), t.clone()),
-            Spec::OnBridge => {
-                return Err(Failure::other(
-                    "a scenario built on a bridge object cannot be sent to another process: \
-                     give the bridge in the scenario's `bridge` table (a file or `inline`)",
-                )
-                .into());
+    /// The scenario's keys as a table: a dict's or a file's (its paths made absolute, as
+    /// they are relative to the file and a dict's to the working directory), with the name
+    /// it has.
+    fn table(&self) -> PyResult<toml::Table> {
+        let mut table = match &self.spec {
+            Spec::Default => toml::Table::new(),
+            Spec::Toml(text) | Spec::OnBridge { toml: text, .. } => {
+                as_table(parse(text, "scenario")?)
             }
-        })
+            Spec::File(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| Failure::other(format!("`{}`: {e}", path.display())))
+                    .or_raise()?;
+                let mut table = as_table(parse(&text, "scenario")?);
+                let folder = absolute(path)
+                    .parent()
+                    .map(PathBuf::from)
+                    .unwrap_or_default();
+                anchor_paths(&mut table, &folder);
+                table
+            }
+        };
+        table.insert("name".into(), self.inner.name.clone().into());
+        Ok(table)
+    }
+}
+
+/// A TOML value that is a table (a scenario pbi read), as one.
+fn as_table(value: toml::Value) -> toml::Table {
+    match value {
+        toml::Value::Table(t) => t,
+        _ => toml::Table::new(),
+    }
+}
+
+/// The paths a scenario file holds (`bridge.file`, `pedestrian.file`, `walkers[i].file`,
+/// `lateral.bridge`), relative to its folder, made relative to nothing.
+fn anchor_paths(table: &mut toml::Table, folder: &std::path::Path) {
+    let anchor = |value: &mut toml::Value| {
+        if let toml::Value::String(p) = value {
+            *p = folder.join(&*p).display().to_string();
+        }
+    };
+    let at = |table: &mut toml::Table, section: &str, key: &str| {
+        if let Some(v) = table
+            .get_mut(section)
+            .and_then(toml::Value::as_table_mut)
+            .and_then(|t| t.get_mut(key))
+        {
+            anchor(v);
+        }
+    };
+    at(table, "bridge", "file");
+    at(table, "pedestrian", "file");
+    at(table, "lateral", "bridge");
+    if let Some(walkers) = table.get_mut("walkers").and_then(toml::Value::as_array_mut) {
+        for w in walkers {
+            if let Some(v) = w.as_table_mut().and_then(|t| t.get_mut("file")) {
+                anchor(v);
+            }
+        }
     }
 }
 
@@ -94,13 +158,16 @@ impl Scenario {
     #[pyo3(signature = (spec, bridge=None))]
     pub(crate) fn from_dict(
         spec: &Bound<'_, PyAny>,
-        bridge: Option<&Bridge>,
+        bridge: Option<&Bound<'_, Bridge>>,
     ) -> PyResult<Scenario> {
         let (file, value): (ScenarioFile, _) = from_dict(spec, "scenario").or_raise()?;
         match bridge {
             Some(b) => Ok(Scenario {
-                inner: file.build_on(b.inner.clone(), None).or_raise()?,
-                spec: Spec::OnBridge,
+                inner: file.build_on(b.get().inner.clone(), None).or_raise()?,
+                spec: Spec::OnBridge {
+                    toml: toml_text(&value),
+                    bridge: b.clone().unbind(),
+                },
             }),
             None => Ok(Scenario {
                 inner: file.build(None).or_raise()?,
@@ -115,10 +182,10 @@ impl Scenario {
         self.inner.name.clone()
     }
 
-    /// The bridge.
+    /// The bridge (with the scenario's dampers and occupants).
     #[getter]
-    fn bridge(&self) -> Bridge {
-        Bridge::built(self.inner.bridge.clone())
+    fn bridge(slf: &Bound<'_, Self>) -> Bridge {
+        Bridge::of_scenario(slf.get().inner.bridge.clone(), slf.clone().unbind())
     }
 
     /// The signal every summary reads (`[output] signal`), as written.
@@ -143,34 +210,102 @@ impl Scenario {
         format!("Scenario({:?})", self.inner.name)
     }
 
+    /// The scenario's keys, as `Scenario.from_dict` takes them: a dict's, or a file's with
+    /// its paths made absolute, and the name it has (`Scenario.from_dict(s.to_dict()) == s`;
+    /// for a scenario on a bridge object, `Scenario.from_dict(s.to_dict(), bridge=b)`). A new
+    /// dict at each call.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::data::object(py, &self.table()?)
+    }
+
+    /// Two scenarios are equal when they have the same keys (`to_dict()`) and, built on a
+    /// bridge object, equal bridges.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let Ok(other) = other.cast::<Scenario>() else {
+            return Ok(false);
+        };
+        let other = other.get();
+        let same_bridge = match (&self.spec, &other.spec) {
+            (Spec::OnBridge { bridge: a, .. }, Spec::OnBridge { bridge: b, .. }) => {
+                Python::attach(|py| a.bind(py).as_any().eq(b.bind(py)))?
+            }
+            (Spec::OnBridge { .. }, _) | (_, Spec::OnBridge { .. }) => false,
+            _ => true,
+        };
+        Ok(same_bridge && self.table()? == other.table()?)
+    }
+
+    /// A notebook's view: the name, the bridge, the walkers and streams, the signal, as an
+    /// HTML table (`pbi._display`).
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py()
+            .import("pbi._display")?
+            .call_method1("scenario_html", (slf,))
+    }
+
+    /// The walkers and groups of the scenario (a group counts as its members) \[-\].
+    #[getter]
+    fn walkers(&self) -> usize {
+        self.inner.walkers.len()
+    }
+
+    /// The streams of the scenario \[-\].
+    #[getter]
+    fn streams(&self) -> usize {
+        self.inner.streams.len()
+    }
+
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let me = slf.get();
-        let (kind, payload) = me.spec()?;
+        let rebuild = py.import("pbi._pbi")?.getattr("_scenario")?;
+        let (name, source) = (me.inner.name.clone(), me.inner.source.clone());
         // A file by its absolute path (a worker may run elsewhere), the names kept as read
         // here: they are in the reports.
-        let payload = match kind.as_str() {
-            "file" => std::path::absolute(&payload).map_or(payload, |p| p.display().to_string()),
-            _ => payload,
+        let args = match &me.spec {
+            Spec::Default => ("default", py.None(), name, source).into_pyobject(py)?,
+            Spec::File(p) => {
+                ("file", absolute(p).display().to_string(), name, source).into_pyobject(py)?
+            }
+            Spec::Toml(t) => ("toml", t.as_str(), name, source).into_pyobject(py)?,
+            Spec::OnBridge { toml, bridge } => (
+                "on_bridge",
+                (toml.as_str(), bridge.clone_ref(py)),
+                name,
+                source,
+            )
+                .into_pyobject(py)?,
         };
-        let rebuild = py.import("pbi._pbi")?.getattr("_scenario")?;
-        let args = [
-            kind,
-            payload,
-            me.inner.name.clone(),
-            me.inner.source.clone(),
-        ];
-        PyTuple::new(py, [rebuild, PyTuple::new(py, args)?.into_any()])
+        PyTuple::new(py, [rebuild, args.into_any()])
     }
 }
 
-/// Rebuilds a pickled scenario, with the name and source it had.
+/// Rebuilds a pickled scenario, with the name and source it had: the default, a file, a
+/// dict's TOML, or a dict's TOML on a bridge (`payload` the text and the bridge).
 #[pyfunction]
-pub fn _scenario(kind: &str, payload: &str, name: String, source: String) -> PyResult<Scenario> {
+pub fn _scenario(
+    kind: &str,
+    payload: &Bound<'_, PyAny>,
+    name: String,
+    source: String,
+) -> PyResult<Scenario> {
     let mut scenario = match kind {
         "default" => Scenario::load(None),
-        "file" => Scenario::load(Some(PathBuf::from(payload))),
-        _ => Scenario::of_toml(payload),
+        "file" => Scenario::load(Some(payload.extract()?)),
+        "on_bridge" => {
+            let (text, bridge): (String, Bound<'_, Bridge>) = payload.extract()?;
+            let file: ScenarioFile =
+                crate::value::deserialize(parse(&text, "a pickled scenario")?, "scenario")
+                    .or_raise()?;
+            Ok(Scenario {
+                inner: file.build_on(bridge.get().inner.clone(), None).or_raise()?,
+                spec: Spec::OnBridge {
+                    toml: text,
+                    bridge: bridge.unbind(),
+                },
+            })
+        }
+        _ => Scenario::of_toml(&payload.extract::<String>()?),
     }?;
     scenario.inner.name = name;
     scenario.inner.source = source;

@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::RecvTimeoutError;
 use std::time::Duration;
 
@@ -36,12 +36,48 @@ fn threads_of(threads: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
     Ok(whole(threads, "threads", 4096)?.map(|n| n as usize))
 }
 
+/// A `progress` argument: `None`, or a callable `progress(done, total)`.
+pub(crate) fn callback<'py>(
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    match progress.filter(|p| !p.is_none()) {
+        None => Ok(None),
+        Some(p) if p.is_callable() => Ok(Some(p.clone())),
+        Some(p) => Err(Failure::input_type(
+            "progress",
+            crate::value::a_type(p),
+            "give a callable progress(done, total), e.g. pbi.progress.tqdm(), or None",
+        )
+        .into()),
+    }
+}
+
+/// The caller's progress callback and how many steps (walks, realisations) the study has.
+struct Progress {
+    callback: Py<PyAny>,
+    total: usize,
+}
+
+impl Progress {
+    /// The progress of a study of `total` steps, when the caller gave a callback.
+    fn of(callback: Option<Bound<'_, PyAny>>, total: usize) -> Option<Progress> {
+        callback.map(|c| Progress {
+            callback: c.unbind(),
+            total,
+        })
+    }
+}
+
 /// Runs `work` on a rayon pool of `threads` (all cores when `None`) with the GIL released,
-/// while this thread checks for Ctrl-C every 50 ms; on it, `work`'s progress callback breaks
-/// (the walks under way finish, the rest are skipped) and `KeyboardInterrupt` is raised.
+/// while this thread checks for Ctrl-C every 50 ms and, when some steps were done since, calls
+/// the caller's `progress(done, total)` (here, on the calling thread, with the GIL: the work
+/// only counts its steps, so what it computes does not depend on it); on Ctrl-C or an
+/// exception of `progress`, `work`'s progress callback breaks (the walks under way finish, the
+/// rest are skipped) and that exception is raised.
 fn detached<T: Send>(
     py: Python<'_>,
     threads: Option<usize>,
+    progress: Option<Progress>,
     work: impl FnOnce(&(dyn Fn() -> ControlFlow<()> + Sync)) -> Result<T, StudyError> + Send,
 ) -> PyResult<T> {
     if threads == Some(0) {
@@ -53,31 +89,49 @@ fn detached<T: Send>(
         .map_err(|e| Failure::other(format!("cannot start the thread pool: {e}")))
         .or_raise()?;
     let stop = AtomicBool::new(false);
-    let progress = || {
+    let steps = AtomicUsize::new(0);
+    let step = || {
+        steps.fetch_add(1, Ordering::Relaxed);
         if stop.load(Ordering::Relaxed) {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())
         }
     };
+    let mut reported = 0;
+    // The caller's progress, with the GIL: its exception, if any.
+    let report = |reported: &mut usize| -> PyResult<()> {
+        let Some(p) = &progress else { return Ok(()) };
+        let done = steps.load(Ordering::Relaxed).min(p.total);
+        if done != *reported {
+            *reported = done;
+            Python::attach(|py| p.callback.call1(py, (done, p.total)).map(drop))?;
+        }
+        Ok(())
+    };
+    if let Some(p) = &progress {
+        p.callback.call1(py, (0, p.total))?;
+    }
     let (result, signal) = py.detach(|| {
-        let (pool, progress) = (&pool, &progress);
+        let (pool, step) = (&pool, &step);
         std::thread::scope(|scope| {
             // The sender moves into the worker: it is dropped (and the wait ends) whether the
             // work returns or panics.
             let (done, finished) = std::sync::mpsc::channel::<()>();
             let worker = scope.spawn(move || {
-                let result = pool.install(|| work(progress));
+                let result = pool.install(|| work(step));
                 let _ = done.send(());
                 result
             });
             let mut signal = None;
-            // Back as soon as the work is done; a look at Ctrl-C every 50 ms until then.
+            // Back as soon as the work is done; a look at Ctrl-C (and the progress) every
+            // 50 ms until then.
             while let Err(RecvTimeoutError::Timeout) =
                 finished.recv_timeout(Duration::from_millis(50))
             {
                 if signal.is_none()
-                    && let Err(e) = Python::attach(|py| py.check_signals())
+                    && let Err(e) =
+                        Python::attach(|py| py.check_signals()).and_then(|()| report(&mut reported))
                 {
                     stop.store(true, Ordering::Relaxed);
                     signal = Some(e);
@@ -92,14 +146,28 @@ fn detached<T: Send>(
     if let Some(e) = signal {
         return Err(e);
     }
-    result.or_raise()
+    let result = result.or_raise()?;
+    report(&mut reported)?;
+    Ok(result)
 }
 
-/// `shard = (k, n)` as a [`Shard`].
-fn shard_of(shard: Option<(usize, usize)>) -> PyResult<Option<Shard>> {
-    shard
-        .map(|(k, n)| Shard::parse(&format!("{k}/{n}"), "shard"))
-        .transpose()
+/// `shard = (k, n)` as a [`Shard`]: two whole numbers, refused by `shard` otherwise.
+fn shard_of(shard: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Shard>> {
+    let Some(shard) = shard.filter(|s| !s.is_none()) else {
+        return Ok(None);
+    };
+    let allowed = "give (k, n): part k of n, whole numbers with 1 ≤ k ≤ n";
+    let pair: (Bound<'_, PyAny>, Bound<'_, PyAny>) = shard
+        .extract()
+        .map_err(|_| Failure::input_type("shard", crate::value::a_type(shard), allowed))?;
+    let part = |v: &Bound<'_, PyAny>| {
+        whole(Some(v), "shard", u32::MAX as u64)
+            .map_err(|_| PyErr::from(Failure::input("shard", shard, allowed)))
+    };
+    let (k, n) = (part(&pair.0)?, part(&pair.1)?);
+    let (k, n) = (k.unwrap_or(0), n.unwrap_or(0));
+    Shard::parse(&format!("{k}/{n}"), "shard")
+        .map(Some)
         .or_raise()
 }
 
@@ -121,7 +189,7 @@ fn ratios_of(object: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 /// (subject, pace, repetition) walk through every model. Returns the rows of `sweep.csv` as
 /// columns (the package makes a DataFrame).
 #[pyfunction]
-#[pyo3(signature = (sweep_file=None, *, scenario=None, ratios=None, metronome=None, subjects=None, models=None, repetitions=None, seed=None, signal=None, step_time_cv=None, kick_cv=None, threads=None, shard=None, out=None))]
+#[pyo3(signature = (sweep_file=None, *, scenario=None, ratios=None, metronome=None, subjects=None, models=None, repetitions=None, seed=None, signal=None, step_time_cv=None, kick_cv=None, threads=None, shard=None, out=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn sweep<'py>(
     py: Python<'py>,
@@ -137,10 +205,12 @@ fn sweep<'py>(
     step_time_cv: Option<f64>,
     kick_cv: Option<f64>,
     threads: Option<&Bound<'py, PyAny>>,
-    shard: Option<(usize, usize)>,
+    shard: Option<&Bound<'py, PyAny>>,
     out: Option<PathBuf>,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     use pbi::study::sweep::{Request, SweepSettings};
+    let progress = callback(progress)?;
     let repetitions = whole(repetitions, "repetitions", usize::MAX as u64)?.map(|n| n as usize);
     let seed = whole(seed, "seed", u64::MAX)?;
     let threads = threads_of(threads)?;
@@ -185,8 +255,13 @@ fn sweep<'py>(
         (None, path) => crate::scenario::Scenario::load(path)?,
     };
     let plan = pbi::study::sweep::plan(scenario.inner, &request).map_err(setting)?;
-    let report = detached(py, threads, |progress| {
-        pbi::study::sweep::run(&plan, &request, progress)
+    let walks = plan.jobs().len();
+    let walks = request
+        .shard
+        .as_ref()
+        .map_or(walks, |s| s.range(walks).len());
+    let report = detached(py, threads, Progress::of(progress, walks), |step| {
+        pbi::study::sweep::run(&plan, &request, step)
     })?;
     crate::data::columns(py, pbi::study::sweep::records(&report.rows))
 }
@@ -199,7 +274,7 @@ type MonteCarloResult<'py> = (Bound<'py, PyDict>, Bound<'py, PyAny>, Vec<String>
 /// `monte-carlo.json` as a dict, and the warnings; a shard writes its part to `out` and
 /// returns `None`.
 #[pyfunction]
-#[pyo3(signature = (scenario=None, *, realisations=None, seed=None, models=None, signal=None, threads=None, shard=None, out=None))]
+#[pyo3(signature = (scenario=None, *, realisations=None, seed=None, models=None, signal=None, threads=None, shard=None, out=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -209,10 +284,12 @@ fn monte_carlo<'py>(
     models: Option<&Bound<'py, PyAny>>,
     signal: Option<&str>,
     threads: Option<&Bound<'py, PyAny>>,
-    shard: Option<(usize, usize)>,
+    shard: Option<&Bound<'py, PyAny>>,
     out: Option<PathBuf>,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Option<MonteCarloResult<'py>>> {
     use pbi::study::monte_carlo::{Report, Request};
+    let progress = callback(progress)?;
     let realisations = whole(realisations, "realisations", usize::MAX as u64)?.map(|n| n as usize);
     let seed = whole(seed, "seed", u64::MAX)?;
     let threads = threads_of(threads)?;
@@ -227,8 +304,17 @@ fn monte_carlo<'py>(
         shard: shard_of(shard)?,
         out,
     };
-    let report = detached(py, threads, |progress| {
-        pbi::study::monte_carlo::run(&scenario, &request, progress)
+    // Each model's realisations (the request's shard of them), one step each.
+    let realisations = pbi::study::monte_carlo::settings(&scenario, &request)
+        .or_raise()?
+        .map_or(0, |mc| mc.realisations);
+    let realisations = request
+        .shard
+        .as_ref()
+        .map_or(realisations, |s| s.range(realisations).len());
+    let steps = realisations * request.models.len();
+    let report = detached(py, threads, Progress::of(progress, steps), |step| {
+        pbi::study::monte_carlo::run(&scenario, &request, step)
     })?;
     match report {
         Report::Shard { .. } => Ok(None),
@@ -349,8 +435,10 @@ fn spectrogram<'py>(
     band_hz: (f64, f64),
     window_s: f64,
     overlap: f64,
-    zero_pad: usize,
+    zero_pad: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let zero_pad =
+        crate::value::whole_number(zero_pad, "zero_pad", u32::MAX as u64).or_raise()? as usize;
     let request = pbi::study::spectral::Request {
         signal: crate::value::floats(signal, "signal").or_raise()?,
         sample_rate_hz,
@@ -459,13 +547,16 @@ fn tmd<'py>(
     py: Python<'py>,
     scenario: Option<&Bound<'py, PyAny>>,
     mass_ratio: f64,
-    mode: usize,
+    mode: i64,
     position_m: Option<f64>,
-    iterations: usize,
+    iterations: i64,
     paces_hz: Option<&Bound<'py, PyAny>>,
     own_pace: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     use pbi::study::tmd::{LoadCases, Request};
+    let mode = crate::value::whole_number(mode, "mode", u32::MAX as u64).or_raise()? as usize;
+    let iterations =
+        crate::value::whole_number(iterations, "iterations", u32::MAX as u64).or_raise()? as usize;
     let scenario = scenario_of(scenario)?;
     let load_cases = match (paces_hz, own_pace) {
         (Some(_), true) => {

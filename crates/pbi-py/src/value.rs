@@ -115,7 +115,7 @@ pub fn from_argument<T: serde::de::DeserializeOwned>(
         } else {
             format!("{argument}.{path}")
         };
-        Failure::at(&key, &message)
+        Failure::at(&with_missing_field(&key, &message), &message)
     })
 }
 
@@ -129,12 +129,26 @@ pub fn deserialize<T: serde::de::DeserializeOwned>(
         let key = e.path().to_string();
         let message = e.into_inner().message().trim_end().to_string();
         let key = if key == "." || key.is_empty() {
-            what
+            what.to_string()
         } else {
-            &key
+            key
         };
-        Failure::at(key, &message)
+        Failure::at(&with_missing_field(&key, &message), &message)
     })
+}
+
+/// The key a message of serde is about: serde names a missing field only in its message
+/// ("missing field `flexural_rigidity_n_m2`") and keys it by the table that lacks it, so the
+/// field is put after the table's key (`beam.flexural_rigidity_n_m2`).
+fn with_missing_field(key: &str, message: &str) -> String {
+    let field = message
+        .strip_prefix("missing field `")
+        .and_then(|rest| rest.split('`').next());
+    match field {
+        Some(field) if key.is_empty() => field.to_string(),
+        Some(field) => format!("{key}.{field}"),
+        None => key.to_string(),
+    }
 }
 
 /// A sequence of numbers (a 1-D numpy array of float64 read in place, or any sequence of
@@ -177,6 +191,13 @@ pub fn rows(object: &Bound<'_, PyAny>, key: &str) -> Result<Vec<Vec<f64>>, Failu
     if let Ok(array) = object.cast::<numpy::PyArray2<f64>>() {
         let a = array.readonly();
         let a = a.as_array();
+        if let Some(((i, j), v)) = a.indexed_iter().find(|(_, v)| !v.is_finite()) {
+            return Err(Failure::input(
+                &format!("{key}[{i}][{j}]"),
+                v,
+                "must be a finite number",
+            ));
+        }
         return Ok(a.rows().into_iter().map(|r| r.to_vec()).collect());
     }
     if let Ok(array) = object.cast::<numpy::PyUntypedArray>()
@@ -236,6 +257,19 @@ pub fn whole(
     match u64::try_from(n) {
         Ok(n) if n <= max => Ok(Some(n)),
         _ => Err(Failure::input(key, n, &allowed)),
+    }
+}
+
+/// A whole-number argument pyo3 has read as an `i64` (one with a default, `mode=1`): from 0 to
+/// `max`, refused by `key` otherwise (where a `usize` argument raised a bare OverflowError).
+pub fn whole_number(n: i64, key: &str, max: u64) -> Result<u64, Failure> {
+    match u64::try_from(n) {
+        Ok(n) if n <= max => Ok(n),
+        _ => Err(Failure::input(
+            key,
+            n,
+            &format!("a whole number from 0 to {max}"),
+        )),
     }
 }
 
