@@ -91,13 +91,26 @@ def _is_whole(value: Any) -> bool:
     return hasattr(type(value), "__index__")
 
 
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, bool) or type(value).__name__ == "bool_"
+
+
+def _is_text(value: Any) -> bool:
+    return isinstance(value, str)
+
+
+def _is_path(value: Any) -> bool:
+    return isinstance(value, str) or hasattr(type(value), "__fspath__")
+
+
 def _is_pair(value: Any) -> bool:
     return isinstance(value, tuple) and len(value) == 2 and all(_is_number(v) for v in value)
 
 
 #: The arguments pyo3 converts itself, by what each takes: (test, what is allowed). pyo3's
 #: message names no argument ("must be real number, not str"), so a TypeError of the extension
-#: is laid at the first of these that fails its test.
+#: is laid at the first of these that fails its test. By name, in every function: a name here
+#: takes one type everywhere (not `signal`, an array for `spectrogram` and a str elsewhere).
 _CONVERTED = {
     **{
         name: (_is_number, "a number (an int or a float)")
@@ -108,6 +121,9 @@ _CONVERTED = {
         )
     },
     **{name: (_is_whole, "a whole number") for name in ("mode", "iterations", "zero_pad")},
+    **{name: (_is_bool, "True or False") for name in ("metronome", "own_pace")},
+    **{name: (_is_text, "a str") for name in ("rule", "curve")},
+    **{name: (_is_path, "a path (a str or a pathlib.Path)") for name in ("out", "sweep_file")},
     "band_hz": (_is_pair, "a tuple of two numbers (from_hz, to_hz)"),
 }
 

@@ -263,6 +263,10 @@ def test_a_conversion_of_an_argument_names_it():
     assert "band_hz" in str(e) and "3.0" in str(e)
     e = raises(InputTypeError, pbi.compare, accel, fs, max_lag_s="long")
     assert e.key == "max_lag_s"
+    e = raises(InputTypeError, pbi.sweep, ratios="1:1:1", metronome="yes")
+    assert e.key == "metronome" and e.value == "'yes'"
+    e = raises(InputTypeError, pbi.identify, accel, fs, 70.0, strikes, rule=2)
+    assert e.key == "rule"
 
 
 @pytest.mark.parametrize(
