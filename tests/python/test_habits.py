@@ -60,6 +60,7 @@ def test_a_scenario_pickles_and_copies_and_runs_the_same(kind):
     ran = pbi.simulate(s, models="pbi,mf")
     for other in copies(s):
         assert other == s and other.name == s.name
+        assert hash(other) == hash(s) and hash(other.bridge) == hash(s.bridge)
         same_run(pbi.simulate(other, models="pbi,mf"), ran)
 
 

@@ -524,6 +524,17 @@ impl Bridge {
         })
     }
 
+    /// A hash that equal bridges share: of what they are built into (the name, the DOFs, the
+    /// first frequency).
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.inner.name.hash(&mut h);
+        self.inner.dofs().hash(&mut h);
+        self.inner.modes.frequencies_hz()[0].to_bits().hash(&mut h);
+        h.finish()
+    }
+
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let me = slf.get();

@@ -235,6 +235,14 @@ impl Scenario {
         Ok(same_bridge && self.table()? == other.table()?)
     }
 
+    /// A hash that equal scenarios share: of the name (which `==` compares too).
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.inner.name.hash(&mut h);
+        h.finish()
+    }
+
     /// A notebook's view: the name, the bridge, the walkers and streams, the signal, as an
     /// HTML table (`pbi._display`).
     fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
