@@ -15,7 +15,7 @@
 //! series `x(t + h) = Σⱼ (hA)ʲ x / j!` (with the weight's constant as an augmented state) is
 //! summed until two successive terms are below 2⁻⁵² of the state in the scaled norm of
 //! [`CoupledSystem::state_scale`](crate::CoupledSystem) (ωⱼ ηⱼ, η̇ⱼ, √(k_p/m_p) w_p, ẇ_p), with
-//! steps no longer than `STEP_THETA / ρ` for a bound ρ of the system's rates: exact to
+//! steps no longer than `STEP_THETA / ρ` (6/ρ) for a bound ρ of the system's rates: exact to
 //! rounding, like the eigen-decomposition, at O(k·P) per term. A footfall changes one walker's
 //! ψ (O(k)), an entry or exit the state's length (O(k·P)): a run costs O(k·P) per sample and
 //! term, so a simulated second of a crowd grows linearly with the walkers on the deck where
@@ -26,15 +26,32 @@ use super::{Event, Solver, event_groups};
 use nalgebra::DVector;
 use pbi_types::{Channel, EventRecord, ModelError, Response, Track, Walker, samples_before};
 
-/// Largest `ρ h` of one series: 2ʲ/j! falls below 2⁻⁵² at j = 26, about 13 terms per unit of
-/// `ρ h` (against 19 at 1 and 10 at 3, where rounding grows as e^{ρh}).
-const STEP_THETA: f64 = 2.0;
+/// Largest `ρ h` of one series: 6ʲ/j! falls below 2⁻⁵² at j ≈ 45, 7.5 terms per unit of `ρ h`
+/// (13 at 2, 19 at 1), and the largest term, about 6⁶/6! = 65 times the state, bounds the
+/// rounding at some 65 ulps a step. Measured on the paper's beam (ρh = 2.7 at 1 kHz): 6 takes
+/// 43 % less time than 2, with the same agreement with the matrix exponential.
+const STEP_THETA: f64 = 6.0;
 
 /// Terms of one series before its step is halved (a bound ρ the coupling exceeded).
 const MOST_TERMS: usize = 60;
 
 /// Relative size of the last two terms summed.
 const TERM_TOLERANCE: f64 = f64::EPSILON;
+
+/// `a·b` in four interleaved partial sums (so that it vectorises; the order is fixed, so the
+/// result is the same on every run).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (mut s, n) = ([0.0f64; 4], a.len().min(b.len()));
+    let (ca, cb) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
+}
 
 /// The bridge's damping in modal coordinates.
 enum ModalDamping {
@@ -80,14 +97,23 @@ struct Crowd<'a> {
     rate_bound: f64,
 }
 
+/// What a rate computes on the way: the walkers' forces F_p, the modal accelerations η̈ and
+/// each walker's ψ_pᵀ η̈.
+#[derive(Default)]
+struct Rate {
+    force: Vec<f64>,
+    accel: Vec<f64>,
+    along: Vec<f64>,
+}
+
 /// Work space of the series and of the samples.
 #[derive(Default)]
 struct Work {
     term: Vec<f64>,
     next: Vec<f64>,
     start: Vec<f64>,
-    force: Vec<f64>,
-    accel: Vec<f64>,
+    /// The parts of the last rate.
+    parts: Rate,
     /// `A x + b` of the current state, when `valid`: the outputs need it, and it is the first
     /// term of the series that follows.
     rate: Vec<f64>,
@@ -98,55 +124,51 @@ struct Work {
 
 impl Crowd<'_> {
     /// `y = A x + constant·b`, keeping the walkers' forces and the modal accelerations η̈.
-    fn rate(
-        &self,
-        x: &[f64],
-        y: &mut [f64],
-        force: &mut Vec<f64>,
-        accel: &mut Vec<f64>,
-        constant: f64,
-    ) {
+    fn rate(&self, x: &[f64], y: &mut [f64], work: &mut Rate, constant: f64) {
         let k = self.modes;
         let c = &self.contacts;
         let places = c.len();
         let (eta, rest) = x.split_at(k);
         let (eta_dot, bodies) = rest.split_at(k);
+        let Rate {
+            force,
+            accel,
+            along,
+        } = work;
         force.resize(places, 0.0);
         accel.resize(k, 0.0);
-        for (p, f) in force.iter_mut().enumerate() {
-            *f = c.stiffness[p] * bodies[2 * p] + c.damping[p] * bodies[2 * p + 1];
+        along.clear();
+        along.resize(places, 0.0);
+        for ((f, b), (s, d)) in force
+            .iter_mut()
+            .zip(bodies.chunks_exact(2))
+            .zip(c.stiffness.iter().zip(&c.damping))
+        {
+            *f = s * b[0] + d * b[1];
         }
         for j in 0..k {
             let mut a = -self.omega_squared[j] * eta[j];
             match &self.damping {
                 ModalDamping::Diagonal(d) => a -= d[j] * eta_dot[j],
-                ModalDamping::Full(d) => {
-                    a -= d[j * k..(j + 1) * k]
-                        .iter()
-                        .zip(eta_dot)
-                        .map(|(d, v)| d * v)
-                        .sum::<f64>()
-                }
+                ModalDamping::Full(d) => a -= dot(&d[j * k..(j + 1) * k], eta_dot),
             }
-            a += c.psi[j]
-                .iter()
-                .zip(force.iter())
-                .map(|(s, f)| s * f)
-                .sum::<f64>();
+            a += dot(&c.psi[j], force);
             accel[j] = a;
+            // ψ_pᵀ η̈ for every walker, mode by mode.
+            for (g, s) in along.iter_mut().zip(&c.psi[j]) {
+                *g += s * a;
+            }
         }
         y[..k].copy_from_slice(eta_dot);
         y[k..2 * k].copy_from_slice(accel);
         let g = constant * self.gravity_m_s2.unwrap_or(0.0);
-        let walkers = &mut y[2 * k..];
-        for p in 0..places {
-            walkers[2 * p] = bodies[2 * p + 1];
-            walkers[2 * p + 1] = -force[p] * c.inverse_mass[p] - g;
-        }
-        for (psi, a) in c.psi.iter().zip(accel.iter()) {
-            for (p, s) in psi.iter().enumerate() {
-                walkers[2 * p + 1] -= s * a;
-            }
+        for ((out, b), ((f, im), along)) in y[2 * k..]
+            .chunks_exact_mut(2)
+            .zip(bodies.chunks_exact(2))
+            .zip(force.iter().zip(&c.inverse_mass).zip(along.iter()))
+        {
+            out[0] = b[1];
+            out[1] = -f * im - along - g;
         }
     }
 
@@ -161,7 +183,7 @@ impl Crowd<'_> {
     fn load_rate(&self, x: &[f64], work: &mut Work) {
         if !work.valid {
             work.rate.resize(x.len(), 0.0);
-            self.rate(x, &mut work.rate, &mut work.force, &mut work.accel, 1.0);
+            self.rate(x, &mut work.rate, &mut work.parts, 1.0);
             work.valid = true;
         }
     }
@@ -198,13 +220,7 @@ impl Crowd<'_> {
         let mut small = first <= TERM_TOLERANCE * reference;
         work.next.resize(n, 0.0);
         for j in 2..=MOST_TERMS {
-            self.rate(
-                &work.term,
-                &mut work.next,
-                &mut work.force,
-                &mut work.accel,
-                0.0,
-            );
+            self.rate(&work.term, &mut work.next, &mut work.parts, 0.0);
             let factor = h / j as f64;
             let mut size = 0.0f64;
             for ((xi, t), s) in x.iter_mut().zip(work.next.iter_mut()).zip(&self.scale) {
@@ -369,7 +385,6 @@ impl Run<'_> {
         self.crowd.load_rate(&self.x, &mut self.work);
         let k = self.crowd.modes;
         let (x, work) = (&self.x, &self.work);
-        let dot = |psi: &[f64], v: &[f64]| psi.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
         for &(c, point, quantity) in &self.outputs.deck {
             let psi = match point {
                 None => self.response_psi,
@@ -378,7 +393,7 @@ impl Run<'_> {
             self.data[c][s] = match quantity {
                 Quantity::Displacement => dot(psi, &x[..k]),
                 Quantity::Velocity => dot(psi, &x[k..2 * k]),
-                Quantity::Acceleration => dot(psi, &work.accel),
+                Quantity::Acceleration => dot(psi, &work.parts.accel),
             };
         }
         // A walker's channels while it is on the deck (NaN elsewhere, as the buffers start):
@@ -387,10 +402,10 @@ impl Run<'_> {
         let c = &self.crowd.contacts;
         for (p, &w) in c.walker.iter().enumerate() {
             if let Some(col) = self.outputs.force[w] {
-                self.data[col][s] = work.force[p];
+                self.data[col][s] = work.parts.force[p];
             }
             if let Some(col) = self.outputs.body[w] {
-                self.data[col][s] = -work.force[p] * c.inverse_mass[p] - g;
+                self.data[col][s] = -work.parts.force[p] * c.inverse_mass[p] - g;
             }
         }
     }
@@ -414,7 +429,7 @@ impl Run<'_> {
 /// The estimate of [`Solver::estimated_costs_s`], measured on the project's 2-core machine
 /// (BENCHMARKS.md, session 20): seconds per term of the series per unit of `(4k + 10)·P`, the
 /// exact engine's per configuration per state cubed, and per sample per state.
-const STRUCTURED_S_PER_TERM: f64 = 0.6e-9;
+const STRUCTURED_S_PER_TERM: f64 = 0.42e-9;
 const EXACT_S_PER_STATE_CUBED: f64 = 1.1e-9;
 const EXACT_S_PER_SAMPLE_STATE: f64 = 13e-9;
 
