@@ -114,10 +114,9 @@ struct Work {
     start: Vec<f64>,
     /// The parts of the last rate.
     parts: Rate,
-    /// `A x + b` of the current state, when `valid`: the outputs need it, and it is the first
-    /// term of the series that follows.
-    rate: Vec<f64>,
-    valid: bool,
+    /// Each term's outputs (`width` a term, in the order of [`Run::term_outputs`]): a sample
+    /// inside the step is the polynomial `Σⱼ (τ/h)ʲ cⱼ` of these.
+    outputs: Vec<f64>,
     /// Steps summed.
     steps: usize,
 }
@@ -177,72 +176,6 @@ impl Crowd<'_> {
         x.iter()
             .zip(&self.scale)
             .fold(0.0f64, |m, (v, s)| m.max((v * s).abs()))
-    }
-
-    /// Makes `work.rate` the rate of `x` (with the weight's constant).
-    fn load_rate(&self, x: &[f64], work: &mut Work) {
-        if !work.valid {
-            work.rate.resize(x.len(), 0.0);
-            self.rate(x, &mut work.rate, &mut work.parts, 1.0);
-            work.valid = true;
-        }
-    }
-
-    /// Advances `x` by `tau_s` ≥ 0.
-    fn advance(&self, x: &mut [f64], tau_s: f64, work: &mut Work) -> Result<(), ModelError> {
-        if tau_s <= 0.0 {
-            return Ok(());
-        }
-        let steps = (tau_s * self.rate_bound / STEP_THETA).ceil().max(1.0);
-        let h = tau_s / steps;
-        for _ in 0..steps as usize {
-            self.series(x, h, work)?;
-        }
-        Ok(())
-    }
-
-    /// One step of `h` by the series, halving the step where it does not converge.
-    fn series(&self, x: &mut [f64], h: f64, work: &mut Work) -> Result<(), ModelError> {
-        let n = x.len();
-        work.steps += 1;
-        work.start.clear();
-        work.start.extend_from_slice(x);
-        let reference = self.norm(x);
-        self.load_rate(x, work);
-        work.term.clear();
-        work.term.extend(work.rate.iter().map(|r| r * h));
-        let first = self.norm(&work.term);
-        let reference = reference.max(first);
-        work.valid = false;
-        for (xi, t) in x.iter_mut().zip(&work.term) {
-            *xi += t;
-        }
-        let mut small = first <= TERM_TOLERANCE * reference;
-        work.next.resize(n, 0.0);
-        for j in 2..=MOST_TERMS {
-            self.rate(&work.term, &mut work.next, &mut work.parts, 0.0);
-            let factor = h / j as f64;
-            let mut size = 0.0f64;
-            for ((xi, t), s) in x.iter_mut().zip(work.next.iter_mut()).zip(&self.scale) {
-                *t *= factor;
-                size = size.max((*t * s).abs());
-                *xi += *t;
-            }
-            std::mem::swap(&mut work.term, &mut work.next);
-            let now_small = size <= TERM_TOLERANCE * reference;
-            if small && now_small {
-                return Ok(());
-            }
-            small = now_small;
-        }
-        if !(h > 1e-9) {
-            return Err(ModelError::Numerical(format!(
-                "the structured integrator's series did not converge in a step of {h:e} s"
-            )));
-        }
-        x.copy_from_slice(&work.start);
-        self.series(x, h / 2.0, work)?;
-        self.series(x, h / 2.0, work)
     }
 
     /// Recomputes the scale of each state and the bound of the rates after the contacts
@@ -359,53 +292,184 @@ impl Run<'_> {
         self.segment(until, stop)
     }
 
-    /// Propagates to `t_b`, writing the samples from the next one to `stop` (excluded).
+    /// Propagates to `t_b`, writing the samples from the next one to `stop` (excluded), in
+    /// equal steps of at most `STEP_THETA / ρ`.
     fn segment(&mut self, t_b: f64, stop: usize) -> Result<(), ModelError> {
-        let range = self.next_sample..stop.max(self.next_sample);
-        for s in range.clone() {
-            let ts = s as f64 / self.fs;
-            self.crowd
-                .advance(&mut self.x, ts - self.t, &mut self.work)?;
-            self.t = ts;
-            self.sample(s);
-        }
         let c = &self.crowd.contacts;
+        let range = self.next_sample..stop.max(self.next_sample);
         for (&w, &x) in c.walker.iter().zip(&c.position_m) {
             self.tracks[w].fill(range.clone(), x);
         }
-        self.next_sample = range.end;
-        self.crowd
-            .advance(&mut self.x, t_b - self.t, &mut self.work)?;
-        self.t = t_b;
+        let (start, span) = (self.t, t_b - self.t);
+        let steps = (span * self.crowd.rate_bound / STEP_THETA).ceil().max(1.0) as usize;
+        for i in 0..steps {
+            let end = match i + 1 == steps {
+                true => t_b,
+                false => start + span * (i + 1) as f64 / steps as f64,
+            };
+            self.step(end, stop)?;
+        }
         Ok(())
     }
 
-    /// Writes sample `s` of every channel from the current state.
-    fn sample(&mut self, s: usize) {
-        self.crowd.load_rate(&self.x, &mut self.work);
-        let k = self.crowd.modes;
-        let (x, work) = (&self.x, &self.work);
-        for &(c, point, quantity) in &self.outputs.deck {
-            let psi = match point {
-                None => self.response_psi,
-                Some(i) => self.points_psi[i].as_slice(),
-            };
-            self.data[c][s] = match quantity {
-                Quantity::Displacement => dot(psi, &x[..k]),
-                Quantity::Velocity => dot(psi, &x[k..2 * k]),
-                Quantity::Acceleration => dot(psi, &work.parts.accel),
-            };
+    /// One step of the series from `self.t` to `end`, writing on the way the samples before
+    /// `stop` at or before `end`; a step the series does not converge in is halved.
+    fn step(&mut self, end: f64, stop: usize) -> Result<(), ModelError> {
+        let (t0, h) = (self.t, end - self.t);
+        let fs = self.fs;
+        let first = self.next_sample;
+        let mut last = first;
+        while last < stop && last as f64 / fs <= end {
+            last += 1;
         }
-        // A walker's channels while it is on the deck (NaN elsewhere, as the buffers start):
-        // its contact force F_p, and its body's acceleration ψ_pᵀ η̈ + ẅ_p = −F_p/m_p − g.
-        let g = self.crowd.gravity_m_s2.unwrap_or(0.0);
-        let c = &self.crowd.contacts;
-        for (p, &w) in c.walker.iter().enumerate() {
-            if let Some(col) = self.outputs.force[w] {
-                self.data[col][s] = work.parts.force[p];
+        let work = &mut self.work;
+        work.start.clear();
+        work.start.extend_from_slice(&self.x);
+        if !self.series(h, last > first)? {
+            if !(h > 1e-9) {
+                return Err(ModelError::Numerical(format!(
+                    "the structured integrator's series did not converge in a step of {h:e} s"
+                )));
             }
-            if let Some(col) = self.outputs.body[w] {
-                self.data[col][s] = -work.parts.force[p] * c.inverse_mass[p] - g;
+            self.x.copy_from_slice(&self.work.start);
+            self.step(t0 + 0.5 * h, stop)?;
+            return self.step(end, stop);
+        }
+        self.write_samples(t0, h, first..last);
+        self.next_sample = last;
+        self.t = end;
+        Ok(())
+    }
+
+    /// Sums the series of a step of `h` into the state, keeping each term's outputs when
+    /// `record`; false when it did not converge.
+    fn series(&mut self, h: f64, record: bool) -> Result<bool, ModelError> {
+        let crowd = &self.crowd;
+        let work = &mut self.work;
+        let n = self.x.len();
+        work.steps += 1;
+        work.outputs.clear();
+        work.term.clear();
+        work.term.extend_from_slice(&self.x);
+        work.next.resize(n, 0.0);
+        let mut reference = crowd.norm(&self.x);
+        let mut small = false;
+        for j in 1..=MOST_TERMS {
+            crowd.rate(
+                &work.term,
+                &mut work.next,
+                &mut work.parts,
+                if j == 1 { 1.0 } else { 0.0 },
+            );
+            if record {
+                Self::term_outputs(
+                    crowd,
+                    &self.outputs,
+                    (self.response_psi, self.points_psi),
+                    &work.term,
+                    &work.parts,
+                    j == 1,
+                    &mut work.outputs,
+                );
+            }
+            if h == 0.0 {
+                return Ok(true);
+            }
+            let factor = h / j as f64;
+            let mut size = 0.0f64;
+            for ((xi, t), s) in self
+                .x
+                .iter_mut()
+                .zip(work.next.iter_mut())
+                .zip(&crowd.scale)
+            {
+                *t *= factor;
+                size = size.max((*t * s).abs());
+                *xi += *t;
+            }
+            std::mem::swap(&mut work.term, &mut work.next);
+            // (The first term's size is the reference too: a state at rest with a weight.)
+            if j == 1 {
+                reference = reference.max(size);
+            }
+            let now_small = size <= TERM_TOLERANCE * reference;
+            if small && now_small {
+                return Ok(true);
+            }
+            small = now_small;
+            if j == 1 && reference == 0.0 {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+    /// Appends the outputs of one term of the series (a state `term`, the parts of its rate):
+    /// each deck channel, then each walker's channels in the order of the places on the deck
+    /// (its contact force F_p, its body's acceleration ψ_pᵀ η̈ + ẅ_p = −F_p/m_p − g, the
+    /// weight's constant in the first term only).
+    fn term_outputs(
+        crowd: &Crowd<'_>,
+        outputs: &Outputs,
+        (response_psi, points_psi): (&[f64], &[DVector<f64>]),
+        term: &[f64],
+        parts: &Rate,
+        first: bool,
+        into: &mut Vec<f64>,
+    ) {
+        let k = crowd.modes;
+        for &(_, point, quantity) in &outputs.deck {
+            let psi = match point {
+                None => response_psi,
+                Some(i) => points_psi[i].as_slice(),
+            };
+            into.push(match quantity {
+                Quantity::Displacement => dot(psi, &term[..k]),
+                Quantity::Velocity => dot(psi, &term[k..2 * k]),
+                Quantity::Acceleration => dot(psi, &parts.accel),
+            });
+        }
+        let g = match first {
+            true => crowd.gravity_m_s2.unwrap_or(0.0),
+            false => 0.0,
+        };
+        let c = &crowd.contacts;
+        for (p, &w) in c.walker.iter().enumerate() {
+            if outputs.force[w].is_some() {
+                into.push(parts.force[p]);
+            }
+            if outputs.body[w].is_some() {
+                into.push(-parts.force[p] * c.inverse_mass[p] - g);
+            }
+        }
+    }
+
+    /// Writes the samples `range` of a step of `h` from `t0` as the polynomials of its terms'
+    /// outputs in `(tₛ − t0)/h`; a walker's channels while it is on the deck (NaN elsewhere, as
+    /// the buffers start).
+    fn write_samples(&mut self, t0: f64, h: f64, range: std::ops::Range<usize>) {
+        if range.is_empty() {
+            return;
+        }
+        let c = &self.crowd.contacts;
+        let mut columns: Vec<usize> = self.outputs.deck.iter().map(|d| d.0).collect();
+        for &w in &c.walker {
+            columns.extend(self.outputs.force[w]);
+            columns.extend(self.outputs.body[w]);
+        }
+        let width = columns.len();
+        let values = &self.work.outputs;
+        let terms = values.len() / width.max(1);
+        for s in range {
+            let u = match h > 0.0 {
+                true => ((s as f64 / self.fs - t0) / h).clamp(0.0, 1.0),
+                false => 0.0,
+            };
+            for (i, &col) in columns.iter().enumerate() {
+                let mut v = 0.0;
+                for j in (0..terms).rev() {
+                    v = v * u + values[j * width + i];
+                }
+                self.data[col][s] = v;
             }
         }
     }
@@ -422,14 +486,15 @@ impl Run<'_> {
             let jump: f64 = c.psi_of(p).zip(dv.iter()).map(|(s, d)| s * d).sum();
             self.x[2 * k + 2 * p + 1] -= jump;
         }
-        self.work.valid = false;
     }
 }
 
-/// The estimate of [`Solver::estimated_costs_s`], measured on the project's 2-core machine
-/// (BENCHMARKS.md, session 20): seconds per term of the series per unit of `(4k + 10)·P`, the
+/// The estimate of [`Solver::estimated_costs_s`], fitted to times measured on the project's
+/// 2-core machine by the `engine_choice` example (BENCHMARKS.md, session 20): seconds per term
+/// of the series per unit of `(4k + 10)·P` (the rate's products) and per walker (the rest), the
 /// exact engine's per configuration per state cubed, and per sample per state.
-const STRUCTURED_S_PER_TERM: f64 = 0.42e-9;
+const STRUCTURED_S_PER_TERM: f64 = 0.25e-9;
+const STRUCTURED_S_PER_TERM_WALKER: f64 = 8e-9;
 const EXACT_S_PER_STATE_CUBED: f64 = 1.1e-9;
 const EXACT_S_PER_SAMPLE_STATE: f64 = 13e-9;
 
@@ -449,8 +514,8 @@ impl Solver {
     /// from its inputs alone (what [`Integrator::Auto`](super::Integrator::Auto) compares):
     /// the exact engine decomposes a configuration of n = 2k + 2P states at each footfall
     /// (∝ n³) and writes each sample from n modal coordinates; the structured integrator sums
-    /// a series at every sample and footfall, each term ∝ k·P, with terms set by the fastest
-    /// rate against the sample rate. P is the mean of the walkers on the deck over the run.
+    /// a series between footfalls (in steps of at most 6/ρ), each term ∝ k·P, with terms set
+    /// by the fastest rate ρ against the step. P is the mean of the walkers on the deck over the run.
     /// With at most one walker on the deck at a time, the exact engine's secular equation
     /// takes microseconds per configuration: the structured estimate is then infinite.
     pub fn estimated_costs_s(&self, walkers: &[Walker], samples: usize) -> (f64, f64) {
@@ -479,17 +544,17 @@ impl Solver {
         let largest = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, f64::max);
         let rate = largest(&mut self.ops.omega.iter().copied())
             .max(largest(&mut walkers.iter().map(|w| w.pedestrian.omega_n())));
-        let theta = rate / fs;
-        let substeps = (theta / STEP_THETA).ceil().max(1.0);
-        let terms = substeps * series_terms(theta / substeps);
+        // A step ends at every event and is at most STEP_THETA / ρ long.
+        let steps = events + duration_s * rate / STEP_THETA;
+        let terms = series_terms(rate * duration_s / steps.max(1.0));
         let full_damping = match self.ops.diagonal_damping {
             Some(_) => 0.0,
             None => k * k,
         };
-        let structured = (samples as f64 + events)
+        let structured = steps
             * terms
-            * ((4.0 * k + 10.0) * on_deck + 4.0 * k + full_damping)
-            * STRUCTURED_S_PER_TERM;
+            * (((4.0 * k + 10.0) * on_deck + 4.0 * k + full_damping) * STRUCTURED_S_PER_TERM
+                + on_deck * STRUCTURED_S_PER_TERM_WALKER);
         let states = 2.0 * k + 2.0 * on_deck;
         let exact = events * states.powi(3) * EXACT_S_PER_STATE_CUBED
             + samples as f64 * states * EXACT_S_PER_SAMPLE_STATE;
@@ -670,7 +735,6 @@ impl Solver {
         run.crowd.contacts = next;
         run.crowd.refresh();
         run.x = state;
-        run.work.valid = false;
         Ok(())
     }
 }

@@ -246,10 +246,10 @@ fn deck_50m() -> Bridge {
 /// The default (`auto`) picks the engine by its estimate of their costs: the exact engine for
 /// one walker, and for a group on the paper's beam (20 modes to 435 Hz, the stiffest deck:
 /// the series needs many terms); the structured integrator for a crowd at HiVoSS's TC3
-/// density on the 50 m deck (4 modes). Measured on this project's machine
-/// (`engine_choice` example, BENCHMARKS.md session 20): the group 0.033 s exact against 0.49 s
-/// structured; that crowd 3.8 s against 0.59 s. The test holds the estimates to that order,
-/// with margins of 3× or more.
+/// density on the 50 m deck (4 modes). Measured on this project's machine (`engine_choice`
+/// example, BENCHMARKS.md session 20): a group of 10 on the beam 0.02–0.04 s exact against
+/// 0.17–0.20 s structured; a TC3 stream on the 50 m deck 3.1–4.2 s against 0.13–0.16 s. The test
+/// holds the estimates to that order, with margins of 3× or more.
 #[test]
 fn auto_takes_the_cheaper_engine() {
     let options = |modes| SolverOptions {
