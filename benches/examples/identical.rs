@@ -3,7 +3,8 @@
 //! 1 s apart on every node (the issue's `g100.toml`); the same at 2 Hz, where every walker on
 //! the deck steps at one instant; the benchmark stream of 100 (about 11 on
 //! the deck, bodies scattered); the same stream with every body SA's. `CASE=i` runs case i
-//! alone; `REFERENCE=1` adds each one's error against the dense exponential.
+//! alone; `REFERENCE=1` adds each one's error against the dense exponential; `INTEGRATOR=exact`,
+//! `structured` or `auto` (the default) sets the engine.
 use pbi_benches::{default_walker, paper_beam, stream_walkers};
 use pbi_core::OutputOptions;
 use pbi_core::{Channel, Solver, SolverOptions, Walker};
@@ -21,11 +22,18 @@ fn main() {
     for w in &mut alike {
         w.pedestrian = biodyn::Pedestrian::SA;
     }
+    let integrator = match std::env::var("INTEGRATOR").as_deref() {
+        Ok("exact") => pbi_core::Integrator::Exact,
+        Ok("structured") => pbi_core::Integrator::Structured,
+        Ok("auto") | Err(_) => pbi_core::Integrator::Auto,
+        Ok(other) => panic!("INTEGRATOR={other}: exact, structured or auto"),
+    };
     let options = SolverOptions {
         output: OutputOptions {
             channels: Some(vec![Channel::ResponseAccel]),
             ..OutputOptions::default()
         },
+        integrator,
         ..SolverOptions::default()
     };
     let cases: [(&str, &[Walker]); 4] = [

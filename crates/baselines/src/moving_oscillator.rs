@@ -89,9 +89,19 @@ pub struct MovingOscillator {
     modal: ModalBridge,
     output: OutputOptions,
     options: MovingOscillatorOptions,
+    /// Which unknowns a Newmark step eliminates, when forced (the tests compare the two):
+    /// `Some(true)` the walkers', `Some(false)` the modes'; by default the larger set.
+    eliminate_walkers: Option<bool>,
 }
 
 impl MovingOscillator {
+    /// Whether a step with `walkers` on the deck and `modes` modes eliminates the walkers'
+    /// unknowns (a k × k system, O(k²) a walker) rather than the modes' (a P × P system,
+    /// O(k·P² + P³)): where there are more walkers than modes.
+    fn eliminates_walkers(&self, walkers: usize, modes: usize) -> bool {
+        self.eliminate_walkers.unwrap_or(walkers > modes)
+    }
+
     /// Prepares the model; `output` supplies the sample rate, tail, response point, weight and
     /// gravity (its integrator is not used).
     pub fn new(
@@ -121,6 +131,7 @@ impl MovingOscillator {
             modal: ModalBridge::new(bridge, options.modes, &output)?,
             output,
             options,
+            eliminate_walkers: None,
         })
     }
 }
@@ -395,6 +406,8 @@ impl Simulate for MovingOscillator {
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut schur = SchurSystem::default();
         let (mut psi_rows, mut coupling_row) = (Vec::new(), vec![0.0; riders.len()]);
+        let (mut walker_rows, mut walker_rho): (Vec<(f64, f64)>, Vec<f64>) =
+            (Vec::new(), Vec::new());
         for s in 0..samples {
             let ts = s as f64 / fs;
             while t < ts {
@@ -487,67 +500,122 @@ impl Simulate for MovingOscillator {
                 }
                 // Walker row p: (m a₀ + β) w₁ + ρ·η₁ = r_w with ρ = m (a₀ψ + 2a₁ψ̇ + ψ̈), from
                 // m (ẅ₁ + ψ·η̈₁ + 2ψ̇·η̇₁ + ψ̈·η₁) + k w₁ + c ẇ₁ = F_body.
-                // Schur complement on the walkers: S w₁ = rhs.
-                schur.reset(np);
-                // The walkers' ψ as a k × np table, row j holding every walker's ψⱼ: each row
-                // of S is then Σⱼ ρⱼ (row j), a loop across the walkers that vectorises, each
-                // entry summed over j in order as a dot product would be.
-                // (One walker's row is its own dot product.)
-                if np > 1 {
-                    psi_rows.clear();
-                    psi_rows.resize(k * np, 0.0);
-                    for (l, &rl) in active.iter().enumerate() {
-                        for (j, v) in riders[rl].psi[..k].iter().enumerate() {
-                            psi_rows[j * np + l] = *v;
+                if self.eliminates_walkers(np, k) {
+                    // More walkers than modes: the walkers eliminated instead, a k × k system
+                    // (B + Σ_p (β_p/σ_p) ψ_p ρ_pᵀ) η₁ = r + Σ_p ψ_p β_p r_w,p/σ_p with
+                    // σ_p = m_p a₀ + β_p, then w₁,p = (r_w,p − ρ_p·η₁)/σ_p: O(k²) a walker.
+                    let mut system = DMatrix::<f64>::zeros(k, k);
+                    match coupling {
+                        None => (0..k).for_each(|j| system[(j, j)] = a0 + a1 * d[j] + w2[j]),
+                        Some(dm) => {
+                            for i in 0..k {
+                                for j in 0..k {
+                                    system[(i, j)] = a1 * dm[(i, j)];
+                                }
+                                system[(i, i)] += a0 + w2[i];
+                            }
                         }
                     }
-                }
-                for (i, &ri) in active.iter().enumerate() {
-                    let rd = &riders[ri];
-                    let mut rho_dinv_r = 0.0;
-                    let mut known = 0.0;
-                    let (psi, psi_dot, psi_ddot) =
-                        (&rd.psi[..k], &rd.psi_dot[..k], &rd.psi_ddot[..k]);
-                    let rho = &mut rho[..k];
-                    // The block is symmetric: ρᵀ B⁻¹ x = (B⁻¹ρ)·x.
-                    if let Some(inv) = inverse {
-                        for j in 0..k {
-                            let rho_j =
-                                rd.m * (a0 * psi[j] + 2.0 * a1 * psi_dot[j] + psi_ddot[j]) * inv[j];
-                            known += psi[j] * p[j] + 2.0 * psi_dot[j] * q[j];
-                            rho[j] = rho_j;
-                            rho_dinv_r += rho_j * r[j];
-                        }
-                    } else {
+                    let mut right = nalgebra::DVector::from_column_slice(r);
+                    walker_rows.clear();
+                    for (i, &ri) in active.iter().enumerate() {
+                        let rd = &riders[ri];
+                        let (psi, psi_dot, psi_ddot) =
+                            (&rd.psi[..k], &rd.psi_dot[..k], &rd.psi_ddot[..k]);
+                        let mut known = 0.0;
                         for j in 0..k {
                             rho[j] = rd.m * (a0 * psi[j] + 2.0 * a1 * psi_dot[j] + psi_ddot[j]);
                             known += psi[j] * p[j] + 2.0 * psi_dot[j] * q[j];
                         }
-                        block.solve(rho);
-                        for j in 0..k {
-                            rho_dinv_r += rho[j] * r[j];
+                        let sigma = rd.m * a0 + betas[i];
+                        let rw = fbody[i] - rd.m * pw[i] - rd.m * known - rd.c * qw[i];
+                        let share = betas[i] / sigma;
+                        for a in 0..k {
+                            right[a] += psi[a] * share * rw;
+                            for b in 0..k {
+                                system[(a, b)] += share * psi[a] * rho[b];
+                            }
                         }
+                        walker_rows.push((sigma, rw));
+                        walker_rho.extend_from_slice(&rho[..k]);
                     }
-                    *schur.at(np, i, i) += rd.m * a0 + betas[i];
-                    let coupling_row = &mut coupling_row[..np];
-                    if np == 1 {
-                        coupling_row[0] = (0..k).map(|j| rho[j] * psi[j]).sum();
-                    } else {
-                        coupling_row.fill(0.0);
-                        for (j, row) in psi_rows.chunks_exact(np).enumerate() {
-                            let rho_j = rho[j];
-                            for (c, v) in coupling_row.iter_mut().zip(row) {
-                                *c += rho_j * v;
+                    let eta1 = system.lu().solve(&right).ok_or_else(|| {
+                        ModelError::Numerical("singular MO step (the modes' system)".into())
+                    })?;
+                    schur.rhs.clear();
+                    for (i, &(sigma, rw)) in walker_rows.iter().enumerate() {
+                        let rho = &walker_rho[i * k..(i + 1) * k];
+                        let coupled: f64 = rho.iter().zip(eta1.iter()).map(|(a, b)| a * b).sum();
+                        schur.rhs.push((rw - coupled) / sigma);
+                    }
+                    walker_rho.clear();
+                    if !schur.rhs.iter().all(|v| v.is_finite()) {
+                        return Err(ModelError::Numerical("singular MO step".into()));
+                    }
+                } else {
+                    // Schur complement on the walkers: S w₁ = rhs.
+                    schur.reset(np);
+                    // The walkers' ψ as a k × np table, row j holding every walker's ψⱼ: each row
+                    // of S is then Σⱼ ρⱼ (row j), a loop across the walkers that vectorises, each
+                    // entry summed over j in order as a dot product would be.
+                    // (One walker's row is its own dot product.)
+                    if np > 1 {
+                        psi_rows.clear();
+                        psi_rows.resize(k * np, 0.0);
+                        for (l, &rl) in active.iter().enumerate() {
+                            for (j, v) in riders[rl].psi[..k].iter().enumerate() {
+                                psi_rows[j * np + l] = *v;
                             }
                         }
                     }
-                    for (l, c) in coupling_row.iter().enumerate() {
-                        *schur.at(np, i, l) += c * betas[l];
+                    for (i, &ri) in active.iter().enumerate() {
+                        let rd = &riders[ri];
+                        let mut rho_dinv_r = 0.0;
+                        let mut known = 0.0;
+                        let (psi, psi_dot, psi_ddot) =
+                            (&rd.psi[..k], &rd.psi_dot[..k], &rd.psi_ddot[..k]);
+                        let rho = &mut rho[..k];
+                        // The block is symmetric: ρᵀ B⁻¹ x = (B⁻¹ρ)·x.
+                        if let Some(inv) = inverse {
+                            for j in 0..k {
+                                let rho_j = rd.m
+                                    * (a0 * psi[j] + 2.0 * a1 * psi_dot[j] + psi_ddot[j])
+                                    * inv[j];
+                                known += psi[j] * p[j] + 2.0 * psi_dot[j] * q[j];
+                                rho[j] = rho_j;
+                                rho_dinv_r += rho_j * r[j];
+                            }
+                        } else {
+                            for j in 0..k {
+                                rho[j] = rd.m * (a0 * psi[j] + 2.0 * a1 * psi_dot[j] + psi_ddot[j]);
+                                known += psi[j] * p[j] + 2.0 * psi_dot[j] * q[j];
+                            }
+                            block.solve(rho);
+                            for j in 0..k {
+                                rho_dinv_r += rho[j] * r[j];
+                            }
+                        }
+                        *schur.at(np, i, i) += rd.m * a0 + betas[i];
+                        let coupling_row = &mut coupling_row[..np];
+                        if np == 1 {
+                            coupling_row[0] = (0..k).map(|j| rho[j] * psi[j]).sum();
+                        } else {
+                            coupling_row.fill(0.0);
+                            for (j, row) in psi_rows.chunks_exact(np).enumerate() {
+                                let rho_j = rho[j];
+                                for (c, v) in coupling_row.iter_mut().zip(row) {
+                                    *c += rho_j * v;
+                                }
+                            }
+                        }
+                        for (l, c) in coupling_row.iter().enumerate() {
+                            *schur.at(np, i, l) += c * betas[l];
+                        }
+                        let rw = fbody[i] - rd.m * pw[i] - rd.m * known - rd.c * qw[i];
+                        schur.rhs[i] = rw - rho_dinv_r;
                     }
-                    let rw = fbody[i] - rd.m * pw[i] - rd.m * known - rd.c * qw[i];
-                    schur.rhs[i] = rw - rho_dinv_r;
+                    schur.solve(np)?;
                 }
-                schur.solve(np)?;
                 let w1 = &schur.rhs;
                 let (e0, e1, e2) = (&mut eta[..k], &mut etad[..k], &mut etadd[..k]);
                 e0.copy_from_slice(r);
@@ -650,5 +718,96 @@ impl Simulate for MovingOscillator {
         };
         response.check_finite()?;
         Ok(response)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use biodyn::{Gait, HeelStrikeRule, Pedestrian};
+    use fe_beam::{Attachment, AttachmentKind, BridgeSpec};
+    use pbi_types::{Channel, Direction, Placement};
+
+    /// A crowd on the paper's beam with four modes, both ways of eliminating a step's unknowns
+    /// forced: the walkers' (a k × k system) against the modes' (a P × P system), on a deck
+    /// with proportional damping and on one with a damper fixed to it (full D): the same
+    /// response to rounding, every channel. The rounding accumulates, as
+    /// Newmark's average acceleration damps nothing: the response acceleration's difference
+    /// was measured at 2.7e-14 after 100 samples, 9e-12 after 1000, 3.1e-9 of the peak at the
+    /// end (21.9 s).
+    #[test]
+    fn eliminating_the_walkers_or_the_modes_gives_the_same_steps() {
+        let beam = BridgeSpec::paper_beam().build().unwrap();
+        let damped = beam
+            .with_attachments(&[Attachment {
+                kind: AttachmentKind::Damper,
+                position_m: 5.856,
+                mass_kg: 400.0,
+                frequency_hz: 2.05,
+                damping_ratio: 0.07,
+            }])
+            .unwrap();
+        let walkers: Vec<Walker> = (0..12)
+            .map(|i| {
+                let gait = Gait {
+                    pace_frequency_hz: 1.7 + 0.05 * i as f64,
+                    step_length_m: 0.65 + 0.01 * i as f64,
+                };
+                let direction = if i % 3 == 2 {
+                    Direction::Backward
+                } else {
+                    Direction::Forward
+                };
+                let body = [Pedestrian::SA, Pedestrian::SB, Pedestrian::SC][i % 3];
+                Walker::crossing_in(
+                    direction,
+                    &beam,
+                    body,
+                    gait,
+                    &Placement::StepLength,
+                    0.4 * i as f64,
+                    HeelStrikeRule::Set,
+                )
+                .unwrap()
+            })
+            .collect();
+        let mut channels = vec![Channel::ResponseAccel, Channel::ResponseDisplacement];
+        channels.extend(
+            (0..walkers.len()).flat_map(|w| [Channel::ContactForce(w), Channel::BodyAccel(w)]),
+        );
+        let output = OutputOptions {
+            channels: Some(channels),
+            free_vibration_s: 1.0,
+            ..OutputOptions::default()
+        };
+        for bridge in [&beam, &damped] {
+            let options = MovingOscillatorOptions {
+                modes: Some(4),
+                ..MovingOscillatorOptions::default()
+            };
+            let run = |walkers_side: bool| {
+                let mut mo =
+                    MovingOscillator::new(bridge, output.clone(), options.clone()).unwrap();
+                mo.eliminate_walkers = Some(walkers_side);
+                mo.simulate(&walkers).unwrap()
+            };
+            let (by_modes, by_walkers) = (run(true), run(false));
+            for (c, (a, b)) in by_modes.data.iter().zip(&by_walkers.data).enumerate() {
+                let peak = b
+                    .iter()
+                    .filter(|v| v.is_finite())
+                    .fold(0.0f64, |m, v| m.max(v.abs()));
+                let worst = a
+                    .iter()
+                    .zip(b)
+                    .filter(|(x, y)| x.is_finite() || y.is_finite())
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                assert!(
+                    worst <= 1e-8 * peak,
+                    "{:?}: {worst:e} of {peak:e}",
+                    by_modes.channels[c]
+                );
+            }
+        }
     }
 }
