@@ -7,7 +7,8 @@
 //!
 //! The built-in integrators ([`crate::Integrator`]) are implemented through this interface,
 //! except the exact one, whose modal form writes the samples of every channel in place (see
-//! `solve`), and the structured one, which builds no configurations. A program adds its own with [`crate::Integrator::Custom`]:
+//! `solve`), and the structured one, which builds no configurations. A program adds its own
+//! with [`crate::Integrator::Custom`]:
 //!
 //! ```
 //! use std::sync::Arc;

@@ -175,13 +175,10 @@ impl Solver {
         impulses: &[Impulse],
     ) -> Result<Response, ModelError> {
         require_walkers(walkers)?;
-        self.runs += 1;
-        let previous = self.runs - 1;
-        self.drop_cached(|c| c.last_run >= previous);
-        self.ahead.clear();
         self.check_walkers(walkers)?;
         let fs = self.options.output.sample_rate_hz;
         let channels = self.options.output.channels(walkers.len(), true);
+        self.check_channels(&channels, walkers.len())?;
         let end = walkers.iter().map(|w| w.exit_time_s).fold(0.0, f64::max)
             + self.options.output.free_vibration_s;
         let (samples, mut data) = record_buffers(end, fs, channels.len())?;
@@ -198,6 +195,12 @@ impl Solver {
         if structured {
             return self.run_structured(walkers, &mut kicks, channels, (samples, data), end);
         }
+        // (A structured run builds no configurations: the cache ages by the exact engine's
+        // runs alone.)
+        self.runs += 1;
+        let previous = self.runs - 1;
+        self.drop_cached(|c| c.last_run >= previous);
+        self.ahead.clear();
         // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
         let mut tracks: Vec<Track> = walkers
             .iter()
@@ -321,6 +324,24 @@ impl Solver {
                         "a step ({shortest:e} s) is shorter than one output sample (1/{fs} s): \
                          the pace frequency must be below the sample rate {fs} Hz"
                     ),
+                )
+                .into());
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that every walker channel names one of the run's walkers (the point channels are
+    /// checked with the options, `OutputOptions::check`).
+    fn check_channels(&self, channels: &[Channel], walkers: usize) -> Result<(), ModelError> {
+        for (i, channel) in channels.iter().enumerate() {
+            if let Channel::ContactForce(w) | Channel::BodyAccel(w) = *channel
+                && w >= walkers
+            {
+                return Err(ParameterError::new(
+                    format!("output.channels[{i}]"),
+                    format!("{channel:?}"),
+                    format!("must name one of the run's {walkers} walkers, numbered from 0"),
                 )
                 .into());
             }

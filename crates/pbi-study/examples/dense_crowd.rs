@@ -112,10 +112,18 @@ fn run(path: &std::path::Path, arrivals_s: Option<f64>) -> Result<(), Box<dyn st
         let elapsed = clock.elapsed().as_secs_f64();
         let simulated = response.samples as f64 / response.sample_rate_hz;
         let stats = &response.stats;
+        let engine = match stats.series_steps {
+            0 => format!(
+                "exact engine: {} configurations, {} carried over a footfall, {} decomposed afresh",
+                stats.configurations,
+                stats.updated_decompositions,
+                stats.configurations - stats.updated_decompositions - stats.secular_decompositions,
+            ),
+            steps => format!("structured integrator: {steps} series steps"),
+        };
         println!(
             "PBI run ({}): {simulated:.1} s simulated in {elapsed:.2} s on {} threads ({:.1}× \
-             real time); {} configurations, {} carried over a footfall, {} decomposed afresh; \
-             peak {:.3} m/s² (raw)",
+             real time); {engine}; peak {:.3} m/s² (raw)",
             if every_channel {
                 "every channel"
             } else {
@@ -123,9 +131,6 @@ fn run(path: &std::path::Path, arrivals_s: Option<f64>) -> Result<(), Box<dyn st
             },
             rayon::current_num_threads(),
             simulated / elapsed,
-            stats.configurations,
-            stats.updated_decompositions,
-            stats.configurations - stats.updated_decompositions - stats.secular_decompositions,
             response.data[0].iter().fold(0.0f64, |m, v| m.max(v.abs())),
         );
     }

@@ -64,8 +64,9 @@ pub struct SolveStats {
     pub eigen_residual: f64,
     /// Events (heel strikes and exits, grouped by time).
     pub events: usize,
-    /// Steps of the structured integrator's series in the last run (pbi-core's
-    /// `Integrator::Structured`; 0 when the exact engine ran it, building configurations).
+    /// Steps of the structured integrator's series in the last run, as `events` counts that
+    /// run's (pbi-core's `Integrator::Structured`; attempts halved for convergence included; 0
+    /// when the exact engine ran it, building configurations).
     pub series_steps: usize,
 }
 

@@ -25,8 +25,8 @@ pub enum Integrator {
     ExactDense,
     /// Exact to rounding by the matrix exponential's Taylor series applied through the
     /// system's structure (walkers couple only through the bridge's modes), never forming a
-    /// matrix: O(modes × walkers on the deck) per sample and term, with no decomposition at
-    /// events. For crowds, where the exact engine's decompositions grow with the cube of the
+    /// matrix: O(modes × walkers on the deck) per term of each step between events (plus
+    /// O(modes²) with a full modal damping), with no decomposition at events. For crowds, where the exact engine's decompositions grow with the cube of the
     /// walkers on the deck.
     Structured,
     /// Newmark-β with time step ≤ `time_step_s` \[s\] (average acceleration: β = 1/4, γ = 1/2).

@@ -11,25 +11,27 @@
 //! ẅ_p = −F_p / m_p − ψ_pᵀ η̈ − g·[weight]
 //! ```
 //!
-//! so `A x` costs O(k·P) for P walkers on k modes, never forming A (dense, (2k + 2P)²). The
-//! series `x(t + h) = Σⱼ (hA)ʲ x / j!` (with the weight's constant as an augmented state) is
-//! summed until two successive terms are below 2⁻⁵² of the state in the scaled norm of
-//! [`CoupledSystem::state_scale`](crate::CoupledSystem) (ωⱼ ηⱼ, η̇ⱼ, √(k_p/m_p) w_p, ẇ_p), with
-//! steps no longer than `STEP_THETA / ρ` (6/ρ) for a bound ρ of the system's rates: exact to
-//! rounding, like the eigen-decomposition, at O(k·P) per term. A footfall changes one walker's
-//! ψ (O(k)), an entry or exit the state's length (O(k·P)): a run costs O(k·P) per sample and
-//! term, so a simulated second of a crowd grows linearly with the walkers on the deck where
-//! the exact engine's decompositions grow with their cube.
+//! so `A x` costs O(k·P) for P walkers on k modes, never forming A (dense, (2k + 2P)²). The series
+//! `x(t + h) = Σⱼ (hA)ʲ x / j!` (with the weight's constant as an augmented state) is summed until
+//! two successive terms are below 2⁻⁵² of the state in the scaled norm of
+//! [`CoupledSystem::state_scale`](crate::CoupledSystem::state_scale) (ωⱼ ηⱼ, η̇ⱼ, √(k_p/m_p) w_p,
+//! ẇ_p), with steps no longer than `STEP_THETA / ρ` (6/ρ) for a bound ρ of the system's rates:
+//! exact to rounding, like the eigen-decomposition, at O(k·P) per term. A step ends at every event;
+//! the samples inside it are read from the same series. An event rebuilds the contacts (O(k·P)),
+//! computing ψ only for a walker that moved or entered: a simulated second of a crowd costs O(k·P)
+//! per term and step, where the exact engine's decompositions grow with the cube of the walkers on
+//! the deck.
 
 use super::impulse::Kicks;
 use super::{Event, Solver, event_groups};
 use nalgebra::DVector;
 use pbi_types::{Channel, EventRecord, ModelError, Response, Track, Walker, samples_before};
 
-/// Largest `ρ h` of one series: 6ʲ/j! falls below 2⁻⁵² at j ≈ 45, 7.5 terms per unit of `ρ h`
-/// (13 at 2, 19 at 1), and the largest term, about 6⁶/6! = 65 times the state, bounds the
-/// rounding at some 65 ulps a step. Measured on the paper's beam (ρh = 2.7 at 1 kHz): 6 takes
-/// 43 % less time than 2, with the same agreement with the matrix exponential.
+/// Largest `ρ h` of one series: 40 terms there (`series_terms`), 6.7 per unit of `ρ h` against
+/// 12.5 at 2. The largest term was measured at 63–72 times the state on crowds (up to 2080 on
+/// extreme bodies: the scaled norm is no energy norm), which bounds the rounding of a step at
+/// some hundred ulps there. Measured on the paper's beam (ρh = 2.7 at 1 kHz): 6 takes 43 % less
+/// time than 2, with the same agreement with the matrix exponential.
 const STEP_THETA: f64 = 6.0;
 
 /// Terms of one series before its step is halved (a bound ρ the coupling exceeded).
@@ -212,16 +214,18 @@ impl Crowd<'_> {
             added_stiffness = added_stiffness.max(s);
             added_damping = added_damping.max(d);
         }
-        let walker_damping = c
-            .damping
-            .iter()
-            .zip(&c.inverse_mass)
-            .fold(0.0f64, |m, (c, im)| m.max(c * im));
-        let frequencies = largest(self.omega).max(largest(&c.omega));
-        self.rate_bound = (frequencies.powi(2) + added_stiffness).sqrt()
-            + bridge_damping
-            + added_damping
-            + walker_damping;
+        // Each walker's own: k_p/m_p + k_p |ψ_p|², c_p/m_p + c_p |ψ_p|² (its row holds −ψ_pᵀ η̈).
+        let (mut walker_stiffness, mut walker_damping) = (0.0f64, 0.0f64);
+        for p in 0..c.len() {
+            let psi2: f64 = c.psi_of(p).map(|s| s * s).sum();
+            walker_stiffness =
+                walker_stiffness.max(c.stiffness[p] * c.inverse_mass[p] + c.stiffness[p] * psi2);
+            walker_damping =
+                walker_damping.max(c.damping[p] * c.inverse_mass[p] + c.damping[p] * psi2);
+        }
+        let bridge_stiffness = largest(self.omega).powi(2) + added_stiffness;
+        self.rate_bound = bridge_stiffness.max(walker_stiffness).sqrt()
+            + (bridge_damping + added_damping).max(walker_damping);
     }
 }
 
@@ -392,6 +396,12 @@ impl Run<'_> {
             if j == 1 {
                 reference = reference.max(size);
             }
+            if !size.is_finite() {
+                return Err(ModelError::Numerical(format!(
+                    "the structured integrator's series left the finite numbers in a step of \
+                     {h:e} s (term {j})"
+                )));
+            }
             let now_small = size <= TERM_TOLERANCE * reference;
             if small && now_small {
                 return Ok(true);
@@ -515,7 +525,8 @@ impl Solver {
     /// the exact engine decomposes a configuration of n = 2k + 2P states at each footfall
     /// (∝ n³) and writes each sample from n modal coordinates; the structured integrator sums
     /// a series between footfalls (in steps of at most 6/ρ), each term ∝ k·P, with terms set
-    /// by the fastest rate ρ against the step. P is the mean of the walkers on the deck over the run.
+    /// by the fastest rate ρ against the step. P is the mean of the walkers on the deck over
+    /// the run.
     /// With at most one walker on the deck at a time, the exact engine's secular equation
     /// takes microseconds per configuration: the structured estimate is then infinite.
     pub fn estimated_costs_s(&self, walkers: &[Walker], samples: usize) -> (f64, f64) {
@@ -541,9 +552,7 @@ impl Solver {
             .sum();
         let on_deck = walker_s / duration_s.max(1.0 / fs);
         let events: f64 = walkers.iter().map(|w| w.footfalls.len() as f64 + 1.0).sum();
-        let largest = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, f64::max);
-        let rate = largest(&mut self.ops.omega.iter().copied())
-            .max(largest(&mut walkers.iter().map(|w| w.pedestrian.omega_n())));
+        let rate = self.rate_estimate(walkers);
         // A step ends at every event and is at most STEP_THETA / ρ long.
         let steps = events + duration_s * rate / STEP_THETA;
         let terms = series_terms(rate * duration_s / steps.max(1.0));
@@ -564,6 +573,23 @@ impl Solver {
         }
     }
 
+    /// The bound ρ of the rates [1/s] the series' steps are set by, before the coupling
+    /// (`Crowd::refresh` adds it): the fastest mode or walker, and the largest damping rate of
+    /// either.
+    fn rate_estimate(&self, walkers: &[Walker]) -> f64 {
+        let largest = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, f64::max);
+        let d = &self.ops.modal_damping;
+        let frequency = largest(&mut self.ops.omega.iter().copied())
+            .max(largest(&mut walkers.iter().map(|w| w.pedestrian.omega_n())));
+        let damping =
+            largest(&mut d.row_iter().map(|r| r.iter().map(|x| x.abs()).sum())).max(largest(
+                &mut walkers
+                    .iter()
+                    .map(|w| w.pedestrian.damping_n_s_per_m / w.pedestrian.mass_kg),
+            ));
+        frequency + damping
+    }
+
     /// [`Solver::run_with_impulses`] by the structured integrator, from its checked inputs:
     /// the impulses' jumps, the channels and their buffers.
     pub(super) fn run_structured(
@@ -575,6 +601,18 @@ impl Solver {
         end: f64,
     ) -> Result<Response, ModelError> {
         let fs = self.options.output.sample_rate_hz;
+        let rate = self.rate_estimate(walkers);
+        let events: usize = walkers.iter().map(|w| w.footfalls.len() + 1).sum();
+        pbi_param::limits::STEPS.check(
+            "solver.integrator",
+            "structured",
+            events as f64 + end * rate / STEP_THETA,
+            &format!(
+                "the series' steps are at most {STEP_THETA}/ρ long, and the fastest rate here is \
+                 ρ = {rate:.3e} 1/s (the bridge's modes, a walker's √(k/m) or c/m): use the \
+                 exact engine (`kind = \"exact\"`) or fewer modes"
+            ),
+        )?;
         let tracks: Vec<Track> = walkers
             .iter()
             .map(|w| Track {
