@@ -95,7 +95,7 @@ struct Crowd<'a> {
     contacts: Contacts,
     /// The scale of each state in the norm of the series' terms.
     scale: Vec<f64>,
-    /// A bound of the system's rates ρ [1/s].
+    /// A bound of the system's rates ρ \[1/s\].
     rate_bound: f64,
 }
 
@@ -520,7 +520,7 @@ fn series_terms(theta: f64) -> f64 {
 }
 
 impl Solver {
-    /// Estimates of a run's time [s] by the exact engine and by the structured integrator,
+    /// Estimates of a run's time \[s\] by the exact engine and by the structured integrator,
     /// from its inputs alone (what [`Integrator::Auto`](super::Integrator::Auto) compares):
     /// the exact engine decomposes a configuration of n = 2k + 2P states at each footfall
     /// (∝ n³) and writes each sample from n modal coordinates; the structured integrator sums
@@ -573,7 +573,7 @@ impl Solver {
         }
     }
 
-    /// The bound ρ of the rates [1/s] the series' steps are set by, before the coupling
+    /// The bound ρ of the rates \[1/s\] the series' steps are set by, before the coupling
     /// (`Crowd::refresh` adds it): the fastest mode or walker, and the largest damping rate of
     /// either.
     fn rate_estimate(&self, walkers: &[Walker]) -> f64 {
