@@ -201,16 +201,7 @@ impl Solver {
         let previous = self.runs - 1;
         self.drop_cached(|c| c.last_run >= previous);
         self.ahead.clear();
-        // Each track holds one stay on the deck: reserved whole, not grown sample by sample.
-        let mut tracks: Vec<Track> = walkers
-            .iter()
-            .map(|w| Track {
-                first_sample: 0,
-                position_m: Vec::with_capacity(
-                    ((w.exit_time_s - w.entry_time_s()) * fs).ceil() as usize + 2,
-                ),
-            })
-            .collect();
+        let mut tracks = empty_tracks(walkers, fs);
 
         let (events, groups, mut sets) = event_groups(walkers);
 
@@ -364,8 +355,10 @@ impl Solver {
                 )
                 .into());
             }
-            let row = DVector::from_vec(self.bridge.interpolation_row(imp.position_m)?);
-            kicks.push((imp.time_s, self.ops.participation(&row) * imp.impulse_n_s));
+            kicks.push((
+                imp.time_s,
+                self.participation_at(imp.position_m)? * imp.impulse_n_s,
+            ));
         }
         kicks.sort_by(|a, b| a.0.total_cmp(&b.0));
         Ok(kicks.into_iter().peekable())
@@ -450,16 +443,7 @@ impl Solver {
             let walker = &walkers[contact.walker];
             let (mut w, mut v) = match from.system.walker_offset(contact.walker) {
                 Some(j) => (x[j], x[j + 1]),
-                None => {
-                    let w0 = if self.options.output.include_weight {
-                        walker
-                            .pedestrian
-                            .static_displacement_m(self.options.output.gravity_m_s2)
-                    } else {
-                        0.0
-                    };
-                    (w0, 0.0)
-                }
+                None => self.entry_state(walker),
             };
             if self.options.continuous_body_motion
                 && let Some(j) = from.system.walker_offset(contact.walker)
@@ -469,17 +453,32 @@ impl Solver {
                 w += dr.dot(&x.rows(0, n));
                 v += dr.dot(&x.rows(n, n));
             }
-            if let Some((_, kick)) = group
-                .iter()
-                .find(|g| g.1 == contact.walker && g.2.is_some())
-                .and_then(|g| g.2)
-            {
+            if let Some(kick) = heel_strike(group, contact.walker) {
                 v = walker.rule.apply(v, kick);
             }
             out[i] = w;
             out[i + 1] = v;
         }
         out
+    }
+
+    /// The modal participation ψ = Φᵀ r(x) of a point of the deck at `position_m` \[m\].
+    fn participation_at(&self, position_m: f64) -> Result<DVector<f64>, ModelError> {
+        let row = DVector::from_vec(self.bridge.interpolation_row(position_m)?);
+        Ok(self.ops.participation(&row))
+    }
+
+    /// The relative state (w, ẇ) of a walker entering the deck: at rest, at w = 0 or at the
+    /// static compression when the weight is included.
+    fn entry_state(&self, walker: &Walker) -> (f64, f64) {
+        let output = &self.options.output;
+        match output.include_weight {
+            true => (
+                walker.pedestrian.static_displacement_m(output.gravity_m_s2),
+                0.0,
+            ),
+            false => (0.0, 0.0),
+        }
     }
 
     /// Propagates `x` from `*t` to `until`, writing the samples before `stop` (advancing `*t`
@@ -646,6 +645,29 @@ fn event_groups(
     }
 
     (events, groups, sets)
+}
+
+/// The heel-strike velocity of `walker`'s footfall in an event group, if it has one there.
+fn heel_strike(group: &[Event], walker: usize) -> Option<f64> {
+    group
+        .iter()
+        .find(|e| e.1 == walker && e.2.is_some())
+        .and_then(|e| e.2)
+        .map(|(_, kick)| kick)
+}
+
+/// One empty track per walker, each reserved for its one stay on the deck (not grown sample by
+/// sample).
+fn empty_tracks(walkers: &[Walker], fs: f64) -> Vec<Track> {
+    walkers
+        .iter()
+        .map(|w| Track {
+            first_sample: 0,
+            position_m: Vec::with_capacity(
+                ((w.exit_time_s - w.entry_time_s()) * fs).ceil() as usize + 2,
+            ),
+        })
+        .collect()
 }
 
 fn fill_positions(contacts: &[(usize, f64)], out: &mut [Track], range: std::ops::Range<usize>) {

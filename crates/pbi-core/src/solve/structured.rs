@@ -23,7 +23,7 @@
 //! the deck.
 
 use super::impulse::Kicks;
-use super::{Event, Solver, event_groups};
+use super::{Event, Solver, empty_tracks, event_groups, heel_strike};
 use nalgebra::DVector;
 use pbi_types::{Channel, EventRecord, ModelError, Response, Track, Walker, samples_before};
 
@@ -613,15 +613,7 @@ impl Solver {
                  exact engine (`kind = \"exact\"`) or fewer modes"
             ),
         )?;
-        let tracks: Vec<Track> = walkers
-            .iter()
-            .map(|w| Track {
-                first_sample: 0,
-                position_m: Vec::with_capacity(
-                    ((w.exit_time_s - w.entry_time_s()) * fs).ceil() as usize + 2,
-                ),
-            })
-            .collect();
+        let tracks = empty_tracks(walkers, fs);
         let (events, groups, mut sets) = event_groups(walkers);
         let ops = &self.ops;
         let k = ops.modes;
@@ -731,19 +723,11 @@ impl Solver {
             if stays && old.position_m[o] == position_m {
                 psi.iter_mut().zip(old.psi_of(o)).for_each(|(a, b)| *a = b);
             } else {
-                let row = DVector::from_vec(self.bridge.interpolation_row(position_m)?);
-                psi.copy_from_slice(self.ops.participation(&row).as_slice());
+                psi.copy_from_slice(self.participation_at(position_m)?.as_slice());
             }
-            let (mut body, mut velocity) = if stays {
-                (x[2 * k + 2 * o], x[2 * k + 2 * o + 1])
-            } else {
-                let w0 = match self.options.output.include_weight {
-                    true => walker
-                        .pedestrian
-                        .static_displacement_m(self.options.output.gravity_m_s2),
-                    false => 0.0,
-                };
-                (w0, 0.0)
+            let (mut body, mut velocity) = match stays {
+                true => (x[2 * k + 2 * o], x[2 * k + 2 * o + 1]),
+                false => self.entry_state(walker),
             };
             if stays && self.options.continuous_body_motion {
                 for (j, (new, was)) in psi.iter().zip(old.psi_of(o)).enumerate() {
@@ -751,11 +735,7 @@ impl Solver {
                     velocity += (was - new) * x[k + j];
                 }
             }
-            if let Some((_, kick)) = group
-                .iter()
-                .find(|e| e.1 == w && e.2.is_some())
-                .and_then(|e| e.2)
-            {
+            if let Some(kick) = heel_strike(group, w) {
                 velocity = walker.rule.apply(velocity, kick);
             }
             state.extend([body, velocity]);
